@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+project(tenon VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TENON_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TENON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(assimp REQUIRED)
+
+# Every module target compiles with the same warnings; a warning in our code is a defect.
+add_library(tenon_warnings INTERFACE)
+target_compile_options(tenon_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+
+# A module: one static library whose headers live under src/tenon/<module>/.
+function(tenon_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(tenon_${name} STATIC ${ARG_SOURCES})
+  add_library(tenon::${name} ALIAS tenon_${name})
+  target_include_directories(tenon_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(tenon_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS} tenon_warnings)
+endfunction()
+
+configure_file(src/tenon/core/version.h.in ${PROJECT_BINARY_DIR}/generated/tenon/core/version.h @ONLY)
+
+# Modules in dependency order: each may use only the ones above it.
+foreach(module core geometry robot scene domain csp planners io cli)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/tenon/${module}/CMakeLists.txt)
+    add_subdirectory(src/tenon/${module})
+  endif()
+endforeach()
+
+if(TENON_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TENON_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tenon/geometry/shape.h"
+
+namespace tenon::geometry {
+
+// The collision layer: our own interface over FCL. Every query is answered by FCL's narrow phase
+// on the real shapes. A shape pair FCL has no algorithm for throws UnsupportedQuery; it is never
+// reported as "no contact".
+//
+// CollisionShape is immutable after construction and safe to share between threads.
+class CollisionShape {
+ public:
+  explicit CollisionShape(const Shape& shape);
+  // The floor: the half-space z <= height in world coordinates (pose ignored when queried).
+  static CollisionShape half_space_below(double height);
+
+  [[nodiscard]] const Aabb& local_aabb() const { return local_aabb_; }
+  [[nodiscard]] bool is_half_space() const { return half_space_; }
+
+  struct Impl;
+  [[nodiscard]] const Impl& impl() const { return *impl_; }
+
+ private:
+  CollisionShape() = default;
+  std::shared_ptr<const Impl> impl_;
+  Aabb local_aabb_;
+  bool half_space_ = false;
+};
+
+// True if the two shapes at the given world poses overlap (touching counts as overlap).
+bool intersects(const CollisionShape& a, const Pose& X_WA, const CollisionShape& b,
+                const Pose& X_WB);
+
+// A rigid body made of primitives: a robot link, a part, an obstacle. Holds the FCL geometry of
+// each primitive (built once) and its bounding box, so queries only transform.
+class CollisionBody {
+ public:
+  CollisionBody() = default;
+  CollisionBody(std::string name, std::vector<Primitive> primitives);
+
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] const std::vector<Primitive>& primitives() const { return primitives_; }
+  [[nodiscard]] const std::vector<CollisionShape>& shapes() const { return shapes_; }
+  [[nodiscard]] const Aabb& local_aabb() const { return local_aabb_; }
+  [[nodiscard]] bool empty() const { return primitives_.empty(); }
+
+ private:
+  std::string name_;
+  std::vector<Primitive> primitives_;
+  std::vector<CollisionShape> shapes_;
+  Aabb local_aabb_;
+};
+
+// Body-against-body test: AABB rejects first (per body, then per primitive), then FCL.
+bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                const Pose& X_WB);
+// Body against a single shape (e.g. the floor).
+bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
+                const Pose& X_WB);
+
+}  // namespace tenon::geometry

@@ -1,0 +1,3 @@
+tenon_module(scene
+  SOURCES problem.cpp grasps.cpp
+  DEPENDS tenon::robot)

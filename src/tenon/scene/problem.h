@@ -1,0 +1,135 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tenon/core/error.h"
+#include "tenon/core/ids.h"
+#include "tenon/core/math.h"
+#include "tenon/geometry/collision.h"
+#include "tenon/robot/robot_model.h"
+
+namespace tenon::scene {
+
+// A parallel-jaw grasp of one part: the gripper frame G in the part frame P, and the finger
+// opening when closed on the part.
+struct Grasp {
+  Pose X_PG = Pose::Identity();
+  double width = 0.0;   // distance between the finger inner faces when closed (m)
+  int primitive = -1;   // index of the part primitive the fingers close on
+  bool explicit_grasp = false;  // given in the problem file rather than generated
+};
+
+struct Part {
+  std::string name;
+  geometry::CompositeShape shape;  // in the part frame P
+  geometry::CollisionBody body;    // built from shape
+  std::vector<Grasp> grasps;
+  SourceLocation where;
+};
+
+// A part at its pose in an assembly frame A.
+struct PartPlacement {
+  PartId part;
+  Pose X_AP = Pose::Identity();
+};
+
+// A collection of parts at fixed relative poses. A part by itself is a (trivial) assembly.
+struct Assembly {
+  std::string name;
+  std::vector<PartPlacement> parts;
+  std::optional<PartId> simple_part;  // set when the assembly is a single part
+  OperationId producer;               // the operation whose output this is; invalid for raw parts
+  OperationId consumer;               // the operation that takes it as input; invalid if none
+  SourceLocation where;
+};
+
+// One input of an operation: assembly I at its pose in the output assembly's frame O.
+struct OperationInput {
+  AssemblyId assembly;
+  Pose X_OI = Pose::Identity();
+};
+
+// o = (A_in, a_out, p): robots hold every input at its pose in a_out, with a_out at X_WO.
+// A part grasped where it lies is an operation with one input whose output is the part itself.
+struct Operation {
+  std::string name;
+  std::vector<OperationInput> inputs;
+  AssemblyId output;
+  Pose X_WO = Pose::Identity();
+  SourceLocation where;
+};
+
+struct Obstacle {
+  std::string name;
+  geometry::CollisionBody body;  // in the obstacle frame B
+  Pose X_WB = Pose::Identity();
+  SourceLocation where;
+};
+
+// o produces an assembly that o' consumes as its input number consumer_input.
+struct SequentialPair {
+  OperationId producer;
+  OperationId consumer;
+  int consumer_input = -1;
+};
+
+// Sampling resolution of the grasping-configuration domains.
+struct Discretization {
+  double base_distance_step = 0.02;          // m, along the reach line
+  double base_yaw_step = 10.0 * kPi / 180;   // rad
+  double grasp_step = 0.01;                  // m, between generated grasp positions on a face
+};
+
+struct RobotTeam {
+  robot::RobotModelPtr model;
+  std::string model_name;
+  int count = 0;
+};
+
+// A loaded problem. Immutable after loading; operations are in an order in which every input is
+// produced before it is used.
+struct Problem {
+  std::string name;
+  std::string source_file;
+  RobotTeam team;
+  std::vector<Part> parts;
+  std::vector<Assembly> assemblies;
+  std::vector<Operation> operations;
+  std::vector<Obstacle> obstacles;
+  double floor_height = 0.0;  // world z of the floor (m)
+  Discretization discretization;
+  std::vector<SequentialPair> sequential_pairs;
+
+  [[nodiscard]] const Part& part(PartId id) const { return parts.at(id.index()); }
+  [[nodiscard]] const Assembly& assembly(AssemblyId id) const { return assemblies.at(id.index()); }
+  [[nodiscard]] const Operation& operation(OperationId id) const {
+    return operations.at(id.index());
+  }
+  [[nodiscard]] std::optional<PartId> find_part(const std::string& name) const;
+  [[nodiscard]] std::optional<AssemblyId> find_assembly(const std::string& name) const;
+  [[nodiscard]] std::optional<OperationId> find_operation(const std::string& name) const;
+};
+
+// A grasp of an assembly: a grasp of one of its parts, in the assembly frame A.
+struct AssemblyGrasp {
+  PartId part;
+  GraspId grasp;
+  Pose X_AG = Pose::Identity();
+  double width = 0.0;
+};
+
+// Every grasp of every part of the assembly that the assembly's other parts do not block (the
+// gripper, opened to the grasp width plus clearance, touches no other part).
+std::vector<AssemblyGrasp> assembly_grasps(const Problem& problem, AssemblyId assembly);
+
+// World poses of an operation's parts: each part's X_WP with its id.
+struct PlacedPart {
+  PartId part;
+  Pose X_WP;
+  int input = -1;  // which input of the operation it belongs to
+};
+std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId operation);
+
+}  // namespace tenon::scene

@@ -1,0 +1,1 @@
+tenon_test(core SOURCES test_core.cpp DEPENDS tenon::core)

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "tenon/core/error.h"
+#include "tenon/core/ids.h"
+#include "tenon/core/math.h"
+#include "tenon/core/random.h"
+#include "tenon/core/stop.h"
+
+namespace tenon {
+namespace {
+
+TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
+  Rng a(42), b(42), c(43);
+  int differing = 0;
+  for (int i = 0; i < 100; ++i) {
+    const auto x = a.next();
+    EXPECT_EQ(x, b.next());
+    if (x != c.next()) ++differing;
+  }
+  EXPECT_GT(differing, 95);
+}
+
+TEST(Rng, UniformStaysInRangeAndCoversIt) {
+  Rng rng(7);
+  double low = 1.0, high = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = rng.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    low = std::min(low, u);
+    high = std::max(high, u);
+  }
+  EXPECT_LT(low, 0.01);
+  EXPECT_GT(high, 0.99);
+  std::vector<int> counts(5, 0);
+  for (int i = 0; i < 5000; ++i) ++counts[rng.below(5)];
+  for (int c : counts) EXPECT_NEAR(c, 1000, 150);
+}
+
+TEST(Math, WrapAngleMapsIntoHalfOpenInterval) {
+  EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_angle(-kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_angle(0.5 - 4 * kPi), 0.5, 1e-12);
+}
+
+TEST(Math, RpyMatchesUrdfConvention) {
+  const Mat3 r = rot_rpy(0.1, 0.2, 0.3);
+  const Mat3 expected = rot_z(0.3) * rot_y(0.2) * rot_x(0.1);
+  EXPECT_TRUE(r.isApprox(expected, 1e-12));
+  const Pose X = make_pose_xyz_rpy(1, 2, 3, 0, 0, kPi / 2);
+  EXPECT_TRUE((X * Vec3(1, 0, 0)).isApprox(Vec3(1, 3, 3), 1e-12));
+}
+
+TEST(Stop, DeadlineFlagAndAnyCompose) {
+  auto flag = std::make_shared<StopFlag>();
+  auto never = stop_never();
+  auto expired = stop_after(0.0);
+  EXPECT_EQ(never->check(), StopReason::kNone);
+  EXPECT_EQ(expired->check(), StopReason::kTimeLimit);
+  auto on_flag = stop_on_flag(flag);
+  auto any = stop_any({never, on_flag});
+  EXPECT_FALSE(any->should_stop());
+  std::thread other([&] { flag->request(); });
+  other.join();
+  EXPECT_EQ(any->check(), StopReason::kInterrupt);
+  EXPECT_EQ(stop_any({expired, on_flag})->check(), StopReason::kTimeLimit);
+}
+
+TEST(Errors, InputErrorNamesFileLineAndCarriesExitCode) {
+  const InputError error({"chair.yaml", 12, 5}, "unknown part 'sead'");
+  EXPECT_STREQ(error.what(), "chair.yaml:12:5: unknown part 'sead'");
+  EXPECT_EQ(error.exit_code(), ExitCode::kInvalidInput);
+}
+
+TEST(Ids, DistinctKindsAndOrdering) {
+  PartId a(3), b(4);
+  EXPECT_LT(a, b);
+  EXPECT_FALSE(PartId().valid());
+  static_assert(!std::is_convertible_v<PartId, OperationId>);
+  static_assert(!std::is_convertible_v<int, PartId>);
+}
+
+}  // namespace
+}  // namespace tenon
