@@ -1,4 +1,8 @@
+set(geometry_sources shape.cpp collision.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh.cpp)
+  list(APPEND geometry_sources mesh.cpp)
+endif()
 tenon_module(geometry
-  SOURCES shape.cpp collision.cpp mesh.cpp
+  SOURCES ${geometry_sources}
   DEPENDS tenon::core
   PRIVATE_DEPENDS fcl assimp::assimp)

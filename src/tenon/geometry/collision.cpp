@@ -1,0 +1,158 @@
+#include "tenon/geometry/collision.h"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <string>
+
+#include "tenon/core/error.h"
+
+namespace tenon::geometry {
+
+struct CollisionShape::Impl {
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  fcl::NODE_TYPE type = fcl::BV_UNKNOWN;
+};
+
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
+  if (const auto* b = std::get_if<Box>(&shape)) {
+    return std::make_shared<fcl::Boxd>(b->size.x(), b->size.y(), b->size.z());
+  }
+  if (const auto* c = std::get_if<Cylinder>(&shape)) {
+    return std::make_shared<fcl::Cylinderd>(c->radius, c->length);
+  }
+  const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
+  if (!mesh || mesh->triangles.empty()) {
+    throw Error("collision geometry: a mesh has no triangles" +
+                (mesh ? " ('" + mesh->source + "')" : std::string()));
+  }
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> vertices(mesh->vertices.begin(), mesh->vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh->triangles.size());
+  for (const auto& t : mesh->triangles) {
+    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
+                           static_cast<std::size_t>(t[2]));
+  }
+  model->beginModel();
+  model->addSubModel(vertices, triangles);
+  model->endModel();
+  return model;
+}
+
+// The shape pairs FCL 0.7 answers with a real algorithm for the geometry we create. FCL itself
+// prints a warning and reports "no contact" for the rest; we refuse instead.
+bool supported_pair(fcl::NODE_TYPE a, fcl::NODE_TYPE b) {
+  auto is_primitive = [](fcl::NODE_TYPE t) {
+    return t == fcl::GEOM_BOX || t == fcl::GEOM_CYLINDER;
+  };
+  auto is_mesh = [](fcl::NODE_TYPE t) { return t == fcl::BV_OBBRSS; };
+  auto is_half_space = [](fcl::NODE_TYPE t) { return t == fcl::GEOM_HALFSPACE; };
+  if (is_primitive(a) && is_primitive(b)) return true;
+  if ((is_primitive(a) && is_half_space(b)) || (is_half_space(a) && is_primitive(b))) return true;
+  if ((is_primitive(a) && is_mesh(b)) || (is_mesh(a) && is_primitive(b))) return true;
+  if (is_mesh(a) && is_mesh(b)) return true;
+  if ((is_mesh(a) && is_half_space(b)) || (is_half_space(a) && is_mesh(b))) return true;
+  return false;
+}
+
+std::string type_name(fcl::NODE_TYPE t) {
+  switch (t) {
+    case fcl::GEOM_BOX: return "box";
+    case fcl::GEOM_CYLINDER: return "cylinder";
+    case fcl::GEOM_HALFSPACE: return "half-space";
+    case fcl::BV_OBBRSS: return "mesh";
+    default: return "FCL node type " + std::to_string(static_cast<int>(t));
+  }
+}
+
+}  // namespace
+
+CollisionShape::CollisionShape(const Shape& shape) {
+  if (!has_positive_size(shape)) {
+    throw Error("collision geometry: " + describe(shape) + " has no positive size");
+  }
+  auto impl = std::make_shared<Impl>();
+  impl->geometry = make_fcl_geometry(shape);
+  impl->type = impl->geometry->getNodeType();
+  impl_ = std::move(impl);
+  local_aabb_ = geometry::local_aabb(shape);
+}
+
+CollisionShape CollisionShape::half_space_below(double height) {
+  CollisionShape shape;
+  auto impl = std::make_shared<Impl>();
+  // FCL's half-space n.x <= d keeps the side the normal points away from.
+  impl->geometry = std::make_shared<fcl::Halfspaced>(fcl::Vector3d(0, 0, 1), height);
+  impl->type = impl->geometry->getNodeType();
+  shape.impl_ = std::move(impl);
+  shape.local_aabb_.min = Vec3(-1e300, -1e300, -1e300);
+  shape.local_aabb_.max = Vec3(1e300, 1e300, height);
+  shape.half_space_ = true;
+  return shape;
+}
+
+bool intersects(const CollisionShape& a, const Pose& X_WA, const CollisionShape& b,
+                const Pose& X_WB) {
+  const auto& ia = a.impl();
+  const auto& ib = b.impl();
+  if (!supported_pair(ia.type, ib.type)) {
+    throw UnsupportedQuery("collision query between a " + type_name(ia.type) + " and a " +
+                           type_name(ib.type) + " is not supported by the collision library");
+  }
+  // A half-space is defined in world coordinates.
+  const Pose& pose_a = a.is_half_space() ? Pose::Identity() : X_WA;
+  const Pose& pose_b = b.is_half_space() ? Pose::Identity() : X_WB;
+  fcl::CollisionRequestd request;  // one contact, no penetration depth: a yes/no question
+  fcl::CollisionResultd result;
+  fcl::collide(ia.geometry.get(), pose_a, ib.geometry.get(), pose_b, request, result);
+  return result.isCollision();
+}
+
+CollisionBody::CollisionBody(std::string name, std::vector<Primitive> primitives)
+    : name_(std::move(name)), primitives_(std::move(primitives)) {
+  shapes_.reserve(primitives_.size());
+  for (const auto& p : primitives_) {
+    shapes_.emplace_back(p.shape);
+    local_aabb_.extend(shapes_.back().local_aabb().transformed(p.X_FS));
+  }
+}
+
+bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                const Pose& X_WB) {
+  if (a.empty() || b.empty()) return false;
+  if (!a.local_aabb().transformed(X_WA).overlaps(b.local_aabb().transformed(X_WB))) return false;
+  const std::size_t na = a.shapes().size();
+  const std::size_t nb = b.shapes().size();
+  for (std::size_t i = 0; i < na; ++i) {
+    const Pose X_WSa = X_WA * a.primitives()[i].X_FS;
+    const Aabb box_a = a.shapes()[i].local_aabb().transformed(X_WSa);
+    for (std::size_t j = 0; j < nb; ++j) {
+      const Pose X_WSb = X_WB * b.primitives()[j].X_FS;
+      if (!box_a.overlaps(b.shapes()[j].local_aabb().transformed(X_WSb))) continue;
+      if (intersects(a.shapes()[i], X_WSa, b.shapes()[j], X_WSb)) return true;
+    }
+  }
+  return false;
+}
+
+bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
+                const Pose& X_WB) {
+  if (a.empty()) return false;
+  const Aabb box_b = b.is_half_space() ? b.local_aabb() : b.local_aabb().transformed(X_WB);
+  if (!a.local_aabb().transformed(X_WA).overlaps(box_b)) return false;
+  for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+    const Pose X_WSa = X_WA * a.primitives()[i].X_FS;
+    if (!a.shapes()[i].local_aabb().transformed(X_WSa).overlaps(box_b)) continue;
+    if (intersects(a.shapes()[i], X_WSa, b, X_WB)) return true;
+  }
+  return false;
+}
+
+}  // namespace tenon::geometry

@@ -1,0 +1,1 @@
+tenon_test(geometry SOURCES test_collision.cpp DEPENDS tenon::geometry)

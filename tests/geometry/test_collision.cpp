@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+
+#include "tenon/core/error.h"
+#include "tenon/core/random.h"
+#include "tenon/geometry/collision.h"
+
+namespace tenon::geometry {
+namespace {
+
+std::shared_ptr<const TriangleMesh> unit_cube_mesh() {
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (int i = 0; i < 8; ++i) {
+    mesh->vertices.emplace_back((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5);
+  }
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& f : faces) mesh->triangles.emplace_back(f[0], f[1], f[2]);
+  mesh->source = "unit cube";
+  return mesh;
+}
+
+TEST(Collision, BoxesOverlapExactlyWhenTheirSeparationIsBelowTheSumOfHalfSizes) {
+  const CollisionShape a(Box{Vec3(0.2, 0.2, 0.2)});
+  const CollisionShape b(Box{Vec3(0.1, 0.1, 0.1)});
+  EXPECT_TRUE(intersects(a, make_pose(Vec3(0, 0, 0)), b, make_pose(Vec3(0.149, 0, 0))));
+  EXPECT_FALSE(intersects(a, make_pose(Vec3(0, 0, 0)), b, make_pose(Vec3(0.151, 0, 0))));
+  // Rotating the small box by 45 degrees brings its corner 0.0707 m out: contact at 0.17.
+  const Pose rotated = make_pose(Vec3(0.165, 0, 0), rot_z(kPi / 4));
+  EXPECT_TRUE(intersects(a, Pose::Identity(), b, rotated));
+  const Pose farther = make_pose(Vec3(0.175, 0, 0), rot_z(kPi / 4));
+  EXPECT_FALSE(intersects(a, Pose::Identity(), b, farther));
+}
+
+TEST(Collision, CylinderAgainstBoxUsesTheRoundSide) {
+  const CollisionShape cylinder(Cylinder{0.05, 0.2});
+  const CollisionShape box(Box{Vec3(0.1, 0.1, 0.1)});
+  // Box corner towards the cylinder axis at 45 degrees: the square corner would touch, the round
+  // side does not.
+  const double d = 0.05 / std::sqrt(2.0) + 0.05 + 0.01;
+  EXPECT_FALSE(intersects(cylinder, Pose::Identity(), box, make_pose(Vec3(d, d, 0))));
+  EXPECT_TRUE(intersects(cylinder, Pose::Identity(), box, make_pose(Vec3(0.095, 0, 0))));
+}
+
+TEST(Collision, FloorHalfSpaceCatchesShapesBelowItsHeight) {
+  const CollisionShape floor = CollisionShape::half_space_below(0.0);
+  const CollisionShape box(Box{Vec3(0.1, 0.1, 0.1)});
+  EXPECT_TRUE(intersects(box, make_pose(Vec3(0, 0, 0.049)), floor, Pose::Identity()));
+  EXPECT_FALSE(intersects(box, make_pose(Vec3(3, -2, 0.051)), floor, Pose::Identity()));
+  const CollisionBody body("block", {{Box{Vec3(0.1, 0.1, 0.1)}, make_pose(Vec3(0, 0, 0.2)), ""}});
+  EXPECT_FALSE(intersects(body, make_pose(Vec3(0, 0, 0)), floor, Pose::Identity()));
+  EXPECT_TRUE(intersects(body, make_pose(Vec3(0, 0, -0.16)), floor, Pose::Identity()));
+}
+
+TEST(Collision, MeshAgreesWithTheEquivalentBoxOnRandomPoses) {
+  const CollisionShape mesh(unit_cube_mesh());
+  const CollisionShape cube(Box{Vec3(1, 1, 1)});
+  const CollisionShape probe(Box{Vec3(0.3, 0.2, 0.1)});
+  Rng rng(11);
+  int hits = 0, disagreements = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose X = make_pose(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+                             rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    // Skip poses where the probe lies wholly inside the cube: a surface mesh reports no contact.
+    const Aabb probe_box = probe.local_aabb().transformed(X);
+    if ((probe_box.min.array() > -0.5).all() && (probe_box.max.array() < 0.5).all()) continue;
+    const bool with_box = intersects(cube, Pose::Identity(), probe, X);
+    const bool with_mesh = intersects(mesh, Pose::Identity(), probe, X);
+    hits += with_box;
+    disagreements += with_box != with_mesh;
+  }
+  EXPECT_GT(hits, 30);
+  EXPECT_EQ(disagreements, 0);
+}
+
+TEST(Collision, UnsupportedPairThrowsInsteadOfReportingNoContact) {
+  const CollisionShape floor_a = CollisionShape::half_space_below(0.0);
+  const CollisionShape floor_b = CollisionShape::half_space_below(1.0);
+  EXPECT_THROW(intersects(floor_a, Pose::Identity(), floor_b, Pose::Identity()), UnsupportedQuery);
+}
+
+TEST(Collision, DegenerateShapeIsRejected) {
+  EXPECT_THROW(CollisionShape(Box{Vec3(0.1, 0.0, 0.1)}), Error);
+  EXPECT_THROW(CollisionShape(Cylinder{0.0, 0.1}), Error);
+}
+
+TEST(Collision, BodyAabbRejectAgreesWithPrimitiveByPrimitiveFcl) {
+  // An L-shaped body: its AABB overlaps the probe in the notch, the primitives do not.
+  const CollisionBody ell("ell", {{Box{Vec3(0.4, 0.1, 0.1)}, make_pose(Vec3(0.2, 0.05, 0)), "bar"},
+                                  {Box{Vec3(0.1, 0.4, 0.1)}, make_pose(Vec3(0.05, 0.2, 0)), "post"}});
+  const CollisionBody probe("probe", {{Box{Vec3(0.05, 0.05, 0.05)}, Pose::Identity(), ""}});
+  EXPECT_FALSE(intersects(ell, Pose::Identity(), probe, make_pose(Vec3(0.3, 0.3, 0))));
+  EXPECT_TRUE(intersects(ell, Pose::Identity(), probe, make_pose(Vec3(0.3, 0.1, 0))));
+  Rng rng(5);
+  for (int i = 0; i < 500; ++i) {
+    const Pose X = make_pose(Vec3(rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.2)),
+                             rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    bool brute = false;
+    for (std::size_t k = 0; k < ell.shapes().size(); ++k) {
+      brute = brute || intersects(ell.shapes()[k], ell.primitives()[k].X_FS, probe.shapes()[0], X);
+    }
+    ASSERT_EQ(intersects(ell, Pose::Identity(), probe, X), brute) << "sample " << i;
+  }
+}
+
+}  // namespace
+}  // namespace tenon::geometry
