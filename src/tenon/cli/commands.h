@@ -1,0 +1,18 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace tenon::cli {
+
+// A subcommand: its CLI11 node and the action to run when it is chosen. The action returns the
+// process exit code; errors are thrown as tenon::Error and mapped to exit codes by main.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> action;
+};
+
+Command add_domains_command(CLI::App& app);
+
+}  // namespace tenon::cli

@@ -1,0 +1,126 @@
+#include <nlohmann/json.hpp>
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "tenon/cli/commands.h"
+#include "tenon/core/error.h"
+#include "tenon/core/stop.h"
+#include "tenon/domain/domain.h"
+#include "tenon/io/problem_yaml.h"
+
+namespace tenon::cli {
+namespace {
+
+struct DomainsOptions {
+  std::string problem_file;
+  bool json = false;
+  int threads = 0;
+};
+
+std::size_t distinct_grasps(const domain::Variable& variable) {
+  std::set<std::pair<int, int>> seen;
+  for (const auto& value : variable.values) seen.insert({value.part.value(), value.grasp.value()});
+  return seen.size();
+}
+
+nlohmann::json stats_json(const domain::DomainStats& stats) {
+  nlohmann::json obstacles = nlohmann::json::object();
+  for (const auto& [name, count] : stats.obstacles) obstacles[name] = count;
+  nlohmann::json parts = nlohmann::json::object();
+  for (const auto& [name, count] : stats.parts) parts[name] = count;
+  return {{"grasps", stats.grasps},
+          {"candidates", stats.candidates()},
+          {"accepted", stats.accepted},
+          {"rejected",
+           {{"out_of_reach", stats.unreachable_grasps},
+            {"self_collision", stats.self_collision},
+            {"floor", stats.floor},
+            {"obstacles", obstacles},
+            {"parts", parts},
+            {"held_assembly", stats.held_assembly}}}};
+}
+
+int run_domains(const DomainsOptions& options) {
+  Stopwatch load_clock;
+  const scene::Problem problem = io::load_problem(options.problem_file);
+  const double load_seconds = load_clock.seconds();
+  Stopwatch build_clock;
+  domain::DomainOptions domain_options;
+  domain_options.discretization = problem.discretization;
+  domain_options.threads = options.threads;
+  const domain::Domains domains = domain::build_domains(problem, domain_options);
+  const double build_seconds = build_clock.seconds();
+  const auto empty = domains.empty_variables();
+
+  if (options.json) {
+    nlohmann::json out;
+    out["problem"] = problem.name;
+    out["problem_file"] = options.problem_file;
+    out["load_seconds"] = load_seconds;
+    out["build_seconds"] = build_seconds;
+    out["total_values"] = domains.total_values();
+    nlohmann::json operations = nlohmann::json::array();
+    for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+      nlohmann::json variables = nlohmann::json::array();
+      for (const VariableId id : domains.of_operation[o]) {
+        const auto& variable = domains.variable(id);
+        nlohmann::json entry = stats_json(variable.stats);
+        entry["input"] = problem.assembly(variable.assembly).name;
+        entry["values"] = variable.values.size();
+        entry["grasps_represented"] = distinct_grasps(variable);
+        variables.push_back(entry);
+      }
+      operations.push_back({{"operation", problem.operations[o].name}, {"variables", variables}});
+    }
+    out["operations"] = operations;
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "problem " << problem.name << ": " << problem.operations.size() << " operations, "
+              << domains.variables.size() << " variables, " << domains.total_values()
+              << " values (built in " << std::fixed << std::setprecision(2) << build_seconds
+              << " s)\n";
+    for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+      std::cout << "operation " << problem.operations[o].name << "\n";
+      for (const VariableId id : domains.of_operation[o]) {
+        const auto& variable = domains.variable(id);
+        std::cout << "  input " << std::left << std::setw(16)
+                  << problem.assembly(variable.assembly).name << std::right << std::setw(7)
+                  << variable.values.size() << " values, " << std::setw(4)
+                  << distinct_grasps(variable) << " of " << variable.stats.grasps
+                  << " grasps represented; " << variable.stats.summary() << "\n";
+      }
+    }
+  }
+  if (!empty.empty()) {
+    for (const VariableId id : empty) {
+      const auto& variable = domains.variable(id);
+      std::cerr << "tenon: infeasible: operation " << problem.operation(variable.operation).name
+                << ", input " << problem.assembly(variable.assembly).name << ": "
+                << variable.stats.summary()
+                << ". Move the operation closer to where the robots can stand, clear the "
+                   "obstacles around it, or refine the discretization.\n";
+    }
+    return static_cast<int>(ExitCode::kInfeasible);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_domains_command(CLI::App& app) {
+  auto options = std::make_shared<DomainsOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "domains", "Build every variable's domain of grasping configurations and report its size, "
+                 "the grasps it represents and why candidates were rejected");
+  sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
+  sub->add_flag("--json", options->json, "print JSON instead of a table");
+  sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  return {sub, [options] { return run_domains(*options); }};
+}
+
+}  // namespace tenon::cli

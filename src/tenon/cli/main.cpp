@@ -1,0 +1,45 @@
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <vector>
+
+#include "tenon/cli/commands.h"
+#include "tenon/core/error.h"
+#include "tenon/core/version.h"
+
+int main(int argc, char** argv) {
+  using tenon::ExitCode;
+  CLI::App app{
+      "tenon: multi-robot grasp planning for sequential assembly.\n"
+      "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan."};
+  app.set_version_flag("--version", std::string("tenon ") + tenon::kVersion);
+  app.require_subcommand(1);
+
+  std::vector<tenon::cli::Command> commands;
+  commands.push_back(tenon::cli::add_domains_command(app));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    // CLI11 uses 0 for --help and --version; any real parse error is invalid input.
+    return code == 0 ? 0 : static_cast<int>(ExitCode::kInvalidInput);
+  }
+
+  try {
+    for (const auto& command : commands) {
+      if (command.app->parsed()) return command.action();
+    }
+    std::cerr << "tenon: no command given; see tenon --help\n";
+    return static_cast<int>(ExitCode::kInvalidInput);
+  } catch (const tenon::InputError& e) {
+    std::cerr << "tenon: error: " << e.what() << "\n";
+    return static_cast<int>(e.exit_code());
+  } catch (const tenon::Error& e) {
+    std::cerr << "tenon: error: " << e.what() << "\n";
+    return static_cast<int>(e.exit_code());
+  } catch (const std::exception& e) {
+    std::cerr << "tenon: internal error: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::kFailure);
+  }
+}

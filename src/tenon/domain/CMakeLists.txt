@@ -1,0 +1,3 @@
+tenon_module(domain
+  SOURCES domain.cpp robot_collision.cpp
+  DEPENDS tenon::scene)

@@ -1,0 +1,280 @@
+#include "tenon/domain/domain.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "tenon/geometry/collision.h"
+
+namespace tenon::domain {
+namespace {
+
+using geometry::Aabb;
+using geometry::CollisionBody;
+using geometry::CollisionShape;
+
+// The static surroundings of one operation, shared by its variables.
+struct OperationSurroundings {
+  std::vector<scene::PlacedPart> parts;
+  std::vector<Aabb> part_aabbs;
+};
+
+OperationSurroundings surroundings_of(const scene::Problem& problem, OperationId operation) {
+  OperationSurroundings result;
+  result.parts = scene::operation_parts(problem, operation);
+  for (const auto& placed : result.parts) {
+    result.part_aabbs.push_back(problem.part(placed.part).body.local_aabb().transformed(placed.X_WP));
+  }
+  return result;
+}
+
+enum class Verdict { kAccepted, kSelfCollision, kFloor, kObstacle, kPart, kHeldAssembly };
+
+struct Rejection {
+  Verdict verdict = Verdict::kAccepted;
+  std::size_t index = 0;  // obstacle or placed-part index
+};
+
+class VariableBuilder {
+ public:
+  VariableBuilder(const scene::Problem& problem, const OperationSurroundings& surroundings,
+                  const DomainOptions& options)
+      : problem_(problem),
+        model_(*problem.team.model),
+        surroundings_(surroundings),
+        options_(options),
+        floor_(CollisionShape::half_space_below(problem.floor_height)) {
+    for (const auto& obstacle : problem.obstacles) {
+      obstacle_aabbs_.push_back(obstacle.body.local_aabb().transformed(obstacle.X_WB));
+    }
+  }
+
+  void build(Variable& variable) {
+    const auto& operation = problem_.operation(variable.operation);
+    const auto& input = operation.inputs.at(static_cast<std::size_t>(variable.input));
+    const Pose X_WI = operation.X_WO * input.X_OI;
+    const double floor_height = problem_.floor_height;
+    const Pose X_FW = make_pose(Vec3(0, 0, -floor_height));  // floor frame F: z = 0 on the floor
+    const robot::BasePlacementResolution resolution{options_.discretization.base_distance_step,
+                                                     options_.discretization.base_yaw_step};
+    const std::size_t body_count = model_.bodies().size();
+
+    DomainStats& stats = variable.stats;
+    stats.obstacles.assign(problem_.obstacles.size(), {});
+    for (std::size_t i = 0; i < problem_.obstacles.size(); ++i) {
+      stats.obstacles[i].first = problem_.obstacles[i].name;
+    }
+    stats.parts.assign(surroundings_.parts.size(), {});
+    for (std::size_t i = 0; i < surroundings_.parts.size(); ++i) {
+      stats.parts[i].first = problem_.part(surroundings_.parts[i].part).name;
+    }
+
+    const auto grasps = scene::assembly_grasps(problem_, variable.assembly);
+    stats.grasps = grasps.size();
+    std::vector<Pose> X_WB;
+    std::vector<Aabb> boxes(body_count);
+    for (const auto& grasp : grasps) {
+      if (options_.stop && options_.stop->should_stop()) {
+        stopped_ = true;
+        break;
+      }
+      const Pose X_FG = X_FW * X_WI * grasp.X_AG;
+      const auto bases = model_.base_placements(X_FG, resolution);
+      if (bases.empty()) {
+        ++stats.unreachable_grasps;
+        continue;
+      }
+      for (const auto& base : bases) {
+        for (const auto& solution : model_.inverse_kinematics(X_FG, base)) {
+          ++stats.configurations;
+          robot::RobotConfiguration q{base, solution.arm, grasp.width};
+          world_body_poses(model_, q, floor_height, X_WB);
+          Aabb robot_box;
+          for (std::size_t b = 0; b < body_count; ++b) {
+            boxes[b] = model_.bodies()[b].geometry.local_aabb().transformed(X_WB[b]);
+            robot_box.extend(boxes[b]);
+          }
+          const Rejection rejection = check(variable.input, X_WB, boxes, robot_box);
+          switch (rejection.verdict) {
+            case Verdict::kAccepted: break;
+            case Verdict::kSelfCollision: ++stats.self_collision; continue;
+            case Verdict::kFloor: ++stats.floor; continue;
+            case Verdict::kObstacle: ++stats.obstacles[rejection.index].second; continue;
+            case Verdict::kPart: ++stats.parts[rejection.index].second; continue;
+            case Verdict::kHeldAssembly: ++stats.held_assembly; continue;
+          }
+          variable.values.push_back({q, grasp.part, grasp.grasp});
+          variable.X_WB.insert(variable.X_WB.end(), X_WB.begin(), X_WB.end());
+          variable.body_aabbs.insert(variable.body_aabbs.end(), boxes.begin(), boxes.end());
+          variable.robot_aabbs.push_back(robot_box);
+        }
+      }
+    }
+    stats.accepted = variable.values.size();
+  }
+
+  [[nodiscard]] bool stopped() const { return stopped_; }
+
+ private:
+  Rejection check(int input, const std::vector<Pose>& X_WB, const std::vector<Aabb>& boxes,
+                  const Aabb& robot_box) const {
+    const auto bodies = model_.bodies();
+    for (const auto& [i, j] : model_.self_collision_pairs()) {
+      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+      if (!boxes[a].overlaps(boxes[b])) continue;
+      if (geometry::intersects(bodies[a].geometry, X_WB[a], bodies[b].geometry, X_WB[b])) {
+        return {Verdict::kSelfCollision, 0};
+      }
+    }
+    // The base stands on the floor by construction; everything else must stay above it.
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies[b].role == robot::BodyRole::kBase) continue;
+      if (boxes[b].min.z() > problem_.floor_height) continue;
+      if (geometry::intersects(bodies[b].geometry, X_WB[b], floor_, Pose::Identity())) {
+        return {Verdict::kFloor, 0};
+      }
+    }
+    for (std::size_t o = 0; o < problem_.obstacles.size(); ++o) {
+      if (!robot_box.overlaps(obstacle_aabbs_[o])) continue;
+      const auto& obstacle = problem_.obstacles[o];
+      for (std::size_t b = 0; b < bodies.size(); ++b) {
+        if (!boxes[b].overlaps(obstacle_aabbs_[o])) continue;
+        if (geometry::intersects(bodies[b].geometry, X_WB[b], obstacle.body, obstacle.X_WB)) {
+          return {Verdict::kObstacle, o};
+        }
+      }
+    }
+    for (std::size_t p = 0; p < surroundings_.parts.size(); ++p) {
+      if (!robot_box.overlaps(surroundings_.part_aabbs[p])) continue;
+      const auto& placed = surroundings_.parts[p];
+      const bool held = placed.input == input;
+      const auto& part_body = problem_.part(placed.part).body;
+      for (std::size_t b = 0; b < bodies.size(); ++b) {
+        // The gripper's contact with the held assembly was settled when its grasps were made.
+        const auto role = bodies[b].role;
+        if (held && (role == robot::BodyRole::kPalm || role == robot::BodyRole::kFinger)) continue;
+        if (!boxes[b].overlaps(surroundings_.part_aabbs[p])) continue;
+        if (geometry::intersects(bodies[b].geometry, X_WB[b], part_body, placed.X_WP)) {
+          return held ? Rejection{Verdict::kHeldAssembly, p} : Rejection{Verdict::kPart, p};
+        }
+      }
+    }
+    return {};
+  }
+
+  const scene::Problem& problem_;
+  const robot::RobotModel& model_;
+  const OperationSurroundings& surroundings_;
+  const DomainOptions& options_;
+  CollisionShape floor_;
+  std::vector<Aabb> obstacle_aabbs_;
+  bool stopped_ = false;
+};
+
+}  // namespace
+
+void world_body_poses(const robot::RobotModel& model, const robot::RobotConfiguration& q,
+                      double floor_height, std::vector<Pose>& X_WB) {
+  model.body_poses(q, X_WB);
+  if (floor_height != 0.0) {
+    for (auto& X : X_WB) X.translation().z() += floor_height;
+  }
+}
+
+Pose world_gripper_pose(const robot::RobotModel& model, const robot::RobotConfiguration& q,
+                        double floor_height) {
+  Pose X_WG = model.gripper_pose(q);
+  X_WG.translation().z() += floor_height;
+  return X_WG;
+}
+
+std::string DomainStats::summary() const {
+  std::ostringstream out;
+  out << accepted << " of " << candidates() << " candidates";
+  std::vector<std::string> reasons;
+  auto add = [&](std::size_t count, const std::string& what) {
+    if (count > 0) reasons.push_back(std::to_string(count) + " " + what);
+  };
+  add(unreachable_grasps, "out of reach");
+  add(self_collision, "in self-collision");
+  add(floor, "collide with the floor");
+  for (const auto& [name, count] : obstacles) add(count, "collide with obstacle '" + name + "'");
+  for (const auto& [name, count] : parts) add(count, "collide with part '" + name + "'");
+  add(held_assembly, "collide with the held assembly");
+  for (std::size_t i = 0; i < reasons.size(); ++i) out << (i == 0 ? "; " : ", ") << reasons[i];
+  if (grasps == 0) out << "; the input has no usable grasp";
+  return out.str();
+}
+
+std::size_t Domains::total_values() const {
+  std::size_t total = 0;
+  for (const auto& v : variables) total += v.values.size();
+  return total;
+}
+
+std::vector<VariableId> Domains::empty_variables() const {
+  std::vector<VariableId> result;
+  for (const auto& v : variables) {
+    if (v.values.empty()) result.push_back(v.id);
+  }
+  return result;
+}
+
+Domains build_domains(const scene::Problem& problem, const DomainOptions& options) {
+  Domains domains;
+  domains.bodies_per_robot = problem.team.model->bodies().size();
+  domains.of_operation.resize(problem.operations.size());
+  for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+    const auto& operation = problem.operations[o];
+    for (std::size_t i = 0; i < operation.inputs.size(); ++i) {
+      Variable variable;
+      variable.id = VariableId(domains.variables.size());
+      variable.operation = OperationId(o);
+      variable.input = static_cast<int>(i);
+      variable.assembly = operation.inputs[i].assembly;
+      variable.name = operation.name + "/" + problem.assembly(variable.assembly).name;
+      domains.of_operation[o].push_back(variable.id);
+      domains.variables.push_back(std::move(variable));
+    }
+  }
+  std::vector<OperationSurroundings> surroundings;
+  surroundings.reserve(problem.operations.size());
+  for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+    surroundings.push_back(surroundings_of(problem, OperationId(o)));
+  }
+
+  // Each variable is built on its own, so the result does not depend on the schedule.
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stopped{false};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t k = next.fetch_add(1); k < domains.variables.size(); k = next.fetch_add(1)) {
+      try {
+        auto& variable = domains.variables[k];
+        VariableBuilder builder(problem, surroundings[variable.operation.index()], options);
+        builder.build(variable);
+        if (builder.stopped()) stopped = true;
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = domains.variables.size();
+      }
+    }
+  };
+  int threads = options.threads > 0 ? options.threads
+                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, domains.variables.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  domains.complete = !stopped;
+  return domains;
+}
+
+}  // namespace tenon::domain

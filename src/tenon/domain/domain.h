@@ -1,0 +1,92 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tenon/core/ids.h"
+#include "tenon/core/stop.h"
+#include "tenon/geometry/shape.h"
+#include "tenon/robot/robot_model.h"
+#include "tenon/scene/problem.h"
+
+namespace tenon::domain {
+
+// One value of a variable o x_a: a robot configuration grasping input a during operation o, with
+// the identity of the grasp it realizes (transfer constraints compare these).
+struct Value {
+  robot::RobotConfiguration q;
+  PartId part;    // the part of the input assembly the gripper holds
+  GraspId grasp;  // index into that part's grasps
+};
+
+// Why candidate configurations were rejected. A candidate is counted once, under the first check
+// it fails, in the order of the fields below.
+struct DomainStats {
+  std::size_t grasps = 0;              // grasps of the input assembly (after blocking by its parts)
+  std::size_t unreachable_grasps = 0;  // grasps no base pose reaches ("out of reach")
+  std::size_t configurations = 0;      // configurations from the base-placement family and IK
+  std::size_t self_collision = 0;
+  std::size_t floor = 0;
+  std::vector<std::pair<std::string, std::size_t>> obstacles;  // per obstacle, by name
+  std::vector<std::pair<std::string, std::size_t>> parts;      // other inputs' parts, by name
+  std::size_t held_assembly = 0;  // arm or base through the assembly it holds
+  std::size_t accepted = 0;
+
+  // Candidates = configurations + unreachable grasps (each counted as one candidate).
+  [[nodiscard]] std::size_t candidates() const { return configurations + unreachable_grasps; }
+  // "0 of 1840 candidates; 1240 out of reach, 600 collide with obstacle 'shelf'".
+  [[nodiscard]] std::string summary() const;
+};
+
+// V(o x_a): the domain of one variable.
+struct Variable {
+  VariableId id;
+  OperationId operation;
+  int input = -1;       // index into the operation's inputs
+  AssemblyId assembly;  // the input assembly a
+  std::string name;     // "operation/assembly", for messages
+  std::vector<Value> values;
+  DomainStats stats;
+  // Cached robot geometry of every value, for the robot-robot collision query: body poses in the
+  // world (values.size() x bodies, row-major), per-body world AABBs, and one AABB per value.
+  std::vector<Pose> X_WB;
+  std::vector<geometry::Aabb> body_aabbs;
+  std::vector<geometry::Aabb> robot_aabbs;
+};
+
+struct DomainOptions {
+  scene::Discretization discretization;  // usually the problem's
+  int threads = 0;                       // 0: one per hardware core
+  StopConditionPtr stop;                 // may be null
+};
+
+// All variables of a problem, in operation order then input order.
+struct Domains {
+  std::vector<Variable> variables;
+  std::vector<std::vector<VariableId>> of_operation;  // indexed by OperationId
+  std::size_t bodies_per_robot = 0;
+  bool complete = true;  // false if building stopped early
+
+  [[nodiscard]] const Variable& variable(VariableId id) const { return variables.at(id.index()); }
+  [[nodiscard]] std::size_t total_values() const;
+  // Variables with an empty domain.
+  [[nodiscard]] std::vector<VariableId> empty_variables() const;
+};
+
+// Builds every domain: for each grasp of the input, the gripper's world pose at the operation, base
+// poses sampled from the reaching family, IK for each, keeping configurations inside joint limits
+// and free of self-collision and of collision with obstacles, the floor and every part of the
+// operation (the held assembly may touch only the gripper). Deterministic; variables are built in
+// parallel.
+Domains build_domains(const scene::Problem& problem, const DomainOptions& options);
+
+// World poses of a robot's bodies for a configuration, on a floor at the given height.
+void world_body_poses(const robot::RobotModel& model, const robot::RobotConfiguration& q,
+                      double floor_height, std::vector<Pose>& X_WB);
+// The world gripper pose for a configuration, on a floor at the given height.
+Pose world_gripper_pose(const robot::RobotModel& model, const robot::RobotConfiguration& q,
+                        double floor_height);
+
+}  // namespace tenon::domain
