@@ -1,0 +1,3 @@
+tenon_module(csp
+  SOURCES model.cpp assignment.cpp search.cpp backtracking.cpp min_conflicts.cpp enumerate.cpp
+  DEPENDS tenon::core)

@@ -1,0 +1,25 @@
+#pragma once
+
+#include "tenon/core/random.h"
+#include "tenon/csp/model.h"
+#include "tenon/csp/search.h"
+
+namespace tenon::csp {
+
+// Complete backtracking search with forward checking.
+//
+// Variables are chosen by minimum remaining values (ties: more constraints to other free
+// variables, then lower id); after each assignment the live values of the free neighbours are
+// pruned, by label for imposed soft constraints (through the model's label index, no oracle
+// calls) and then by the hard constraints' oracles. Values are tried in spec.value_order; the Rng
+// is used only to shuffle. Returns kSolved, kInfeasible (proven) or kStopped (stop condition, or
+// kBudget once spec.node_budget values have been tried). Same spec and seed, same outcome.
+SearchOutcome backtracking(const Model& model, const SearchSpec& spec, Rng& rng);
+
+// Complete local search (the variant of Proposition 4.2): backtracking over the neighbourhood
+// spec.free with every other variable fixed, trying each free variable's given value first so
+// that a solution close to the given one is found first. If the given values already satisfy
+// everything, they come back after one node per free variable.
+SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng);
+
+}  // namespace tenon::csp

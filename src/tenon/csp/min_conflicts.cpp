@@ -1,0 +1,258 @@
+#include "tenon/csp/min_conflicts.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "tenon/csp/search_problem.h"
+
+namespace tenon::csp {
+namespace {
+
+constexpr std::int32_t kNotFree = -1;
+
+// A constraint between a free variable and a present one (free or fixed).
+struct Link {
+  VariableId first;  // free
+  VariableId second;
+  HardConstraintId hard;
+  SoftConstraintId soft;
+};
+
+// A link seen from one of its free ends.
+struct Incidence {
+  std::size_t link;
+  VariableId other;
+  HardConstraintId hard;
+  SoftConstraintId soft;
+};
+
+class MinConflicts {
+ public:
+  MinConflicts(const Model& model, const SearchSpec& spec, Rng& rng)
+      : model_(model),
+        spec_(spec),
+        rng_(rng),
+        problem_(detail::make_search_problem(model, spec)),
+        poller_(spec.stop),
+        current_(problem_.given) {
+    const std::size_t n_free = problem_.free.size();
+    dense_.assign(model.num_variables(), kNotFree);
+    for (std::size_t k = 0; k < n_free; ++k) dense_[problem_.free[k].index()] = static_cast<std::int32_t>(k);
+    incidences_.resize(n_free);
+    for (std::size_t k = 0; k < n_free; ++k) {
+      const VariableId x = problem_.free[k];
+      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
+        // A link between two free variables appears in both arc lists; keep it once.
+        if (dense_[arc.other.index()] != kNotFree && arc.other < x) continue;
+        links_.push_back({x, arc.other, arc.hard, arc.soft});
+      }
+    }
+    for (std::size_t i = 0; i < links_.size(); ++i) {
+      const Link& link = links_[i];
+      incidences_[dense_index(link.first)].push_back({i, link.second, link.hard, link.soft});
+      if (dense_[link.second.index()] != kNotFree) {
+        incidences_[dense_index(link.second)].push_back({i, link.first, link.hard, link.soft});
+      }
+    }
+    // Label comparisons are free and oracle calls are not: count the cheap conflicts first so
+    // that a value already worse than the best is dropped before any oracle call.
+    for (auto& list : incidences_) {
+      std::stable_partition(list.begin(), list.end(),
+                            [](const Incidence& i) { return i.soft.valid(); });
+    }
+    conflicts_.assign(n_free, 0);
+    conflicted_position_.assign(n_free, kNotFree);
+  }
+
+  SearchOutcome run() {
+    if (poller_.poll()) return finish(SearchStatus::kStopped, poller_.reason(), problem_.given);
+    if (!detail::fixed_part_consistent(problem_, stats_)) {
+      return finish(SearchStatus::kInfeasible, StopReason::kNone, problem_.given);
+    }
+    for (VariableId x : problem_.free) {
+      if (model_.domain_size(x) == 0) {
+        return finish(SearchStatus::kInfeasible, StopReason::kNone, problem_.given);
+      }
+    }
+    if (problem_.free.empty()) return finish(SearchStatus::kSolved, StopReason::kNone, current_);
+    if (spec_.node_budget && *spec_.node_budget == 0) {
+      return finish(SearchStatus::kStopped, StopReason::kBudget, problem_.given);
+    }
+    if (!initialize()) return finish(SearchStatus::kStopped, poller_.reason(), problem_.given);
+
+    Assignment best = current_;
+    std::size_t best_violated = violated_count_;
+    while (!conflicted_.empty()) {
+      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget) {
+        return finish(SearchStatus::kStopped, StopReason::kBudget, std::move(best));
+      }
+      ++stats_.nodes;
+      if (poller_.tick()) return finish(SearchStatus::kStopped, poller_.reason(), std::move(best));
+      const std::size_t k = conflicted_[rng_.index(conflicted_.size())];
+      if (!repair(k)) return finish(SearchStatus::kStopped, poller_.reason(), std::move(best));
+      if (violated_count_ < best_violated) {
+        best_violated = violated_count_;
+        best = current_;
+      }
+    }
+    return finish(SearchStatus::kSolved, StopReason::kNone, current_);
+  }
+
+ private:
+  std::size_t dense_index(VariableId x) const {
+    return static_cast<std::size_t>(dense_[x.index()]);
+  }
+
+  // Gives values to the free variables that came without one, then records every link's state.
+  bool initialize() {
+    for (std::size_t k = 0; k < problem_.free.size(); ++k) {
+      if (current_.assigned(problem_.free[k])) continue;
+      if (!choose_value(k)) return false;
+      current_.assign(problem_.free[k], chosen_);
+    }
+    violated_.assign(links_.size(), 0);
+    for (std::size_t i = 0; i < links_.size(); ++i) {
+      const Link& link = links_[i];
+      bool ok = false;
+      if (!evaluate(link.first, current_.value(link.first), link.second, link.hard, link.soft, ok)) {
+        return false;
+      }
+      if (!ok) set_violated(i, true);
+    }
+    return true;
+  }
+
+  // One min-conflicts step on free variable k.
+  bool repair(std::size_t k) {
+    if (!choose_value(k)) return false;
+    const VariableId x = problem_.free[k];
+    current_.assign(x, chosen_);
+    const auto& incidences = incidences_[k];
+    for (std::size_t i = 0; i < incidences.size(); ++i) {
+      const bool now_violated = chosen_status_[i] == 0;
+      if ((violated_[incidences[i].link] != 0) != now_violated) {
+        set_violated(incidences[i].link, now_violated);
+      }
+    }
+    return true;
+  }
+
+  // Sets chosen_ to a value of free variable k with the fewest conflicts with the present,
+  // assigned variables (random among ties) and chosen_status_ to its incidences' states.
+  bool choose_value(std::size_t k) {
+    const VariableId x = problem_.free[k];
+    const auto& incidences = incidences_[k];
+    scratch_status_.assign(incidences.size(), 1);
+    chosen_status_.assign(incidences.size(), 1);
+    std::size_t best = std::numeric_limits<std::size_t>::max();
+    std::uint64_t ties = 0;
+    const std::size_t size = model_.domain_size(x);
+    for (std::size_t value = 0; value < size; ++value) {
+      const ValueId v(value);
+      std::size_t count = 0;
+      bool complete = true;
+      for (std::size_t i = 0; i < incidences.size(); ++i) {
+        const Incidence& incidence = incidences[i];
+        bool ok = true;
+        if (current_.assigned(incidence.other) &&
+            !evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) {
+          return false;
+        }
+        scratch_status_[i] = ok ? 1 : 0;
+        if (!ok && ++count > best) {
+          complete = false;
+          break;
+        }
+      }
+      if (!complete) continue;
+      if (count < best) {
+        best = count;
+        ties = 1;
+      } else if (++ties, rng_.below(ties) != 0) {
+        continue;
+      }
+      chosen_ = v;
+      chosen_status_ = scratch_status_;
+    }
+    return true;
+  }
+
+  // Whether the constraint holds for value v of free variable x next to its other end's current
+  // value; returns false when the stop condition fires.
+  bool evaluate(VariableId x, ValueId v, VariableId other, HardConstraintId hard,
+                SoftConstraintId soft, bool& ok) {
+    const ValueId w = current_.value(other);
+    if (soft.valid()) {
+      ok = model_.labels_match(soft, x, v, w);
+      return true;
+    }
+    ++stats_.oracle_checks;
+    ok = model_.consistent(hard, x, v, w);
+    return !poller_.tick();
+  }
+
+  void set_violated(std::size_t link_index, bool violated) {
+    violated_[link_index] = violated ? 1 : 0;
+    if (violated) {
+      ++violated_count_;
+    } else {
+      --violated_count_;
+    }
+    const Link& link = links_[link_index];
+    adjust_conflicts(link.first, violated);
+    if (dense_[link.second.index()] != kNotFree) adjust_conflicts(link.second, violated);
+  }
+
+  // Keeps conflicted_ (a sparse set of free indices) equal to the free variables in conflict.
+  void adjust_conflicts(VariableId x, bool more) {
+    const std::size_t k = dense_index(x);
+    if (more) {
+      if (conflicts_[k]++ == 0) {
+        conflicted_position_[k] = static_cast<std::int32_t>(conflicted_.size());
+        conflicted_.push_back(k);
+      }
+      return;
+    }
+    if (--conflicts_[k] == 0) {
+      const auto at = static_cast<std::size_t>(conflicted_position_[k]);
+      const std::size_t last = conflicted_.back();
+      conflicted_[at] = last;
+      conflicted_position_[last] = static_cast<std::int32_t>(at);
+      conflicted_.pop_back();
+      conflicted_position_[k] = kNotFree;
+    }
+  }
+
+  SearchOutcome finish(SearchStatus status, StopReason reason, Assignment assignment) {
+    return detail::make_outcome(status, reason, std::move(assignment), stats_);
+  }
+
+  const Model& model_;
+  const SearchSpec& spec_;
+  Rng& rng_;
+  detail::SearchProblem problem_;
+  detail::StopPoller poller_;
+  SearchStats stats_;
+  Assignment current_;
+  std::vector<std::int32_t> dense_;
+  std::vector<Link> links_;
+  std::vector<std::vector<Incidence>> incidences_;
+  std::vector<char> violated_;
+  std::size_t violated_count_ = 0;
+  std::vector<std::size_t> conflicts_;
+  std::vector<std::size_t> conflicted_;
+  std::vector<std::int32_t> conflicted_position_;
+  ValueId chosen_;
+  std::vector<char> scratch_status_;
+  std::vector<char> chosen_status_;
+};
+
+}  // namespace
+
+SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng) {
+  return MinConflicts(model, spec, rng).run();
+}
+
+}  // namespace tenon::csp

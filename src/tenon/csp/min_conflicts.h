@@ -1,0 +1,21 @@
+#pragma once
+
+#include "tenon/core/random.h"
+#include "tenon/csp/model.h"
+#include "tenon/csp/search.h"
+
+namespace tenon::csp {
+
+// Min-conflicts repair (Minton et al.), the paper's local search.
+//
+// Starts from the values given to the free variables; a free variable given no value first gets
+// one with the fewest conflicts with the values present so far. Each step then picks a conflicted
+// free variable uniformly at random and gives it a value with the fewest conflicts (hard
+// constraints and imposed soft constraints to present variables), ties broken at random. Returns
+// kSolved when nothing is in conflict, kInfeasible when a free variable has an empty domain or the
+// fixed variables already break a constraint among themselves, and kStopped otherwise: kBudget
+// after spec.node_budget steps, or the stop condition's reason. Incomplete: kStopped proves
+// nothing. Same spec and seed, same outcome.
+SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng);
+
+}  // namespace tenon::csp

@@ -1,0 +1,115 @@
+#include "tenon/csp/search.h"
+
+#include <sstream>
+
+#include "tenon/core/error.h"
+#include "tenon/csp/search_problem.h"
+
+namespace tenon::csp {
+
+std::string_view to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::kSolved: return "solved";
+    case SearchStatus::kInfeasible: return "infeasible";
+    case SearchStatus::kStopped: return "stopped";
+  }
+  return "unknown";
+}
+
+namespace detail {
+
+SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
+  SearchProblem problem;
+  problem.model = &model;
+  const std::size_t n = model.num_variables();
+  problem.given = spec.given.size() == 0 ? Assignment(n) : spec.given;
+  check_fits(model, problem.given);
+
+  problem.is_free.assign(n, 0);
+  for (VariableId x : spec.free) {
+    if (!x.valid() || x.index() >= n) {
+      std::ostringstream message;
+      message << "search: expected free variables in [0, " << n << "); got " << x;
+      throw Error(message.str());
+    }
+    if (problem.is_free[x.index()] != 0) {
+      std::ostringstream message;
+      message << "search: expected each free variable once; got " << x << " twice";
+      throw Error(message.str());
+    }
+    problem.is_free[x.index()] = 1;
+    problem.free.push_back(x);
+  }
+
+  std::vector<char> seen_imposed(model.num_soft_constraints(), 0);
+  for (SoftConstraintId c : spec.imposed) {
+    if (!c.valid() || c.index() >= model.num_soft_constraints()) {
+      std::ostringstream message;
+      message << "search: expected imposed soft constraints in [0, "
+              << model.num_soft_constraints() << "); got " << c;
+      throw Error(message.str());
+    }
+    // Imposing a constraint twice means the same as once; keep it once so counts stay honest.
+    if (seen_imposed[c.index()] != 0) continue;
+    seen_imposed[c.index()] = 1;
+    problem.imposed.push_back(c);
+  }
+
+  problem.arcs.resize(n);
+  for (VariableId x : problem.free) {
+    for (const Neighbour& neighbour : model.neighbours(x)) {
+      if (problem.present(neighbour.variable)) {
+        problem.arcs[x.index()].push_back({neighbour.variable, neighbour.constraint, {}});
+      }
+    }
+  }
+  for (SoftConstraintId c : problem.imposed) {
+    const SoftConstraint& constraint = model.soft_constraint(c);
+    if (!problem.present(constraint.first) || !problem.present(constraint.second)) continue;
+    if (problem.is_free[constraint.first.index()] != 0) {
+      problem.arcs[constraint.first.index()].push_back({constraint.second, {}, c});
+    }
+    if (problem.is_free[constraint.second.index()] != 0) {
+      problem.arcs[constraint.second.index()].push_back({constraint.first, {}, c});
+    }
+  }
+  return problem;
+}
+
+bool fixed_part_consistent(const SearchProblem& problem, SearchStats& stats) {
+  const Model& model = *problem.model;
+  const auto fixed_and_given = [&](VariableId x) {
+    return problem.is_free[x.index()] == 0 && problem.given.assigned(x);
+  };
+  for (SoftConstraintId c : problem.imposed) {
+    const SoftConstraint& constraint = model.soft_constraint(c);
+    if (fixed_and_given(constraint.first) && fixed_and_given(constraint.second) &&
+        !soft_satisfied(model, problem.given, c)) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < model.num_hard_constraints(); ++i) {
+    const HardConstraintId c(i);
+    const HardConstraint& constraint = model.hard_constraint(c);
+    if (!fixed_and_given(constraint.first) || !fixed_and_given(constraint.second)) continue;
+    ++stats.oracle_checks;
+    if (!model.consistent(c, constraint.first, problem.given.value(constraint.first),
+                          problem.given.value(constraint.second))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
+                           const SearchStats& stats) {
+  SearchOutcome outcome;
+  outcome.status = status;
+  outcome.stop_reason = status == SearchStatus::kStopped ? reason : StopReason::kCompleted;
+  outcome.assignment = std::move(assignment);
+  outcome.stats = stats;
+  return outcome;
+}
+
+}  // namespace detail
+}  // namespace tenon::csp

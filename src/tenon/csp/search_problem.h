@@ -1,0 +1,67 @@
+#pragma once
+
+// Shared by the solvers; not part of the public interface.
+
+#include <cstdint>
+#include <vector>
+
+#include "tenon/core/stop.h"
+#include "tenon/csp/search.h"
+
+namespace tenon::csp::detail {
+
+// A constraint seen from one of its free ends; exactly one of hard and soft is valid.
+struct Arc {
+  VariableId other;
+  HardConstraintId hard;
+  SoftConstraintId soft;
+};
+
+// The part of a model one solver call works on: the free variables and, for each of them, the
+// arcs to present variables (free, or fixed with a given value).
+struct SearchProblem {
+  const Model* model = nullptr;
+  std::vector<VariableId> free;
+  std::vector<char> is_free;  // per model variable
+  Assignment given;           // resized to the model; fixed variables hold their values
+  std::vector<std::vector<Arc>> arcs;  // per model variable; empty for non-free ones
+  std::vector<SoftConstraintId> imposed;
+
+  [[nodiscard]] bool present(VariableId x) const {
+    return is_free[x.index()] != 0 || given.assigned(x);
+  }
+};
+
+// Validates the spec (throws Error on misuse) and builds the problem.
+SearchProblem make_search_problem(const Model& model, const SearchSpec& spec);
+
+// Polls a stop condition once every kInterval ticks, so hot loops can tick on every unit of work.
+class StopPoller {
+ public:
+  static constexpr std::uint32_t kInterval = 64;
+
+  explicit StopPoller(const StopConditionPtr& stop) : stop_(stop.get()) {}
+  bool tick() {
+    if (++ticks_ < kInterval) return false;
+    ticks_ = 0;
+    return poll();
+  }
+  bool poll() {
+    if (stop_ != nullptr && reason_ == StopReason::kNone) reason_ = stop_->check();
+    return reason_ != StopReason::kNone;
+  }
+  [[nodiscard]] StopReason reason() const { return reason_; }
+
+ private:
+  const StopCondition* stop_;
+  std::uint32_t ticks_ = 0;
+  StopReason reason_ = StopReason::kNone;
+};
+
+// Whether the constraints between fixed variables hold; counts the oracle calls.
+bool fixed_part_consistent(const SearchProblem& problem, SearchStats& stats);
+
+SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
+                           const SearchStats& stats);
+
+}  // namespace tenon::csp::detail

@@ -1,0 +1,3 @@
+tenon_test(csp
+  SOURCES test_model.cpp test_solvers.cpp test_stopping.cpp
+  DEPENDS tenon::csp)

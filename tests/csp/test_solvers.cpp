@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "random_csp.h"
+#include "tenon/core/error.h"
+#include "tenon/csp/backtracking.h"
+#include "tenon/csp/enumerate.h"
+#include "tenon/csp/min_conflicts.h"
+
+namespace tenon::csp {
+namespace {
+
+using testing::make_random_csp;
+using testing::RandomCsp;
+
+using Solver = std::function<SearchOutcome(const Model&, const SearchSpec&, Rng&)>;
+
+struct NamedSolver {
+  std::string name;
+  Solver solve;
+  ValueOrder order;
+};
+
+std::vector<NamedSolver> complete_solvers() {
+  return {{"backtracking", backtracking, ValueOrder::kDomain},
+          {"backtracking shuffled", backtracking, ValueOrder::kShuffled},
+          {"complete_local_search", complete_local_search, ValueOrder::kDomain},
+          {"complete_local_search shuffled", complete_local_search, ValueOrder::kShuffled}};
+}
+
+constexpr int kRandomInstances = 600;
+
+TEST(BruteForce, EnumeratorAgreesWithTheTablesOnRandomCsps) {
+  for (int seed = 0; seed < kRandomInstances; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    const auto csp = make_random_csp(rng);
+    const auto solutions = enumerate_solutions(csp->model, csp->spec);
+    ASSERT_EQ(solutions.size(), csp->count_solutions());
+    for (const Assignment& solution : solutions) {
+      ASSERT_TRUE(csp->solves(solution));
+      ASSERT_TRUE(check_assignment(csp->model, solution, csp->spec.imposed).none());
+    }
+    if (!solutions.empty()) {
+      EXPECT_EQ(enumerate_solutions(csp->model, csp->spec, 1).size(), 1u);
+    }
+  }
+}
+
+TEST(BruteForce, RefusesProblemsTooLargeToEnumerate) {
+  Model model;
+  SearchSpec spec;
+  for (int i = 0; i < 8; ++i) spec.free.push_back(model.add_variable(10));
+  EXPECT_THROW(enumerate_solutions(model, spec), Error);
+}
+
+TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
+  int satisfiable = 0;
+  int infeasible = 0;
+  for (const NamedSolver& solver : complete_solvers()) {
+    for (int seed = 0; seed < kRandomInstances; ++seed) {
+      SCOPED_TRACE(solver.name + ", seed " + std::to_string(seed));
+      Rng rng(static_cast<std::uint64_t>(seed));
+      auto csp = make_random_csp(rng);
+      csp->spec.value_order = solver.order;
+      const std::size_t count = csp->count_solutions();
+      const std::uint64_t calls_before = csp->oracle->calls();
+      const SearchOutcome outcome = solver.solve(csp->model, csp->spec, rng);
+      EXPECT_EQ(outcome.stats.oracle_checks, csp->oracle->calls() - calls_before);
+      if (count > 0) {
+        ++satisfiable;
+        ASSERT_EQ(outcome.status, SearchStatus::kSolved);
+        EXPECT_EQ(outcome.stop_reason, StopReason::kCompleted);
+        ASSERT_TRUE(csp->solves(outcome.assignment));
+        ASSERT_TRUE(check_assignment(csp->model, outcome.assignment, csp->spec.imposed).none());
+      } else {
+        ++infeasible;
+        ASSERT_EQ(outcome.status, SearchStatus::kInfeasible);
+        EXPECT_EQ(outcome.assignment, csp->spec.given);
+      }
+    }
+  }
+  // The generator must produce both kinds in earnest, or the comparison proves little.
+  EXPECT_GT(satisfiable, kRandomInstances);
+  EXPECT_GT(infeasible, kRandomInstances / 2);
+}
+
+TEST(CompleteSolvers, FindTheFirstSolutionInValueOrder) {
+  // With several free variables the variable order decides which solution comes first; with one
+  // free variable and domain order it must be the lowest consistent value, whatever was given.
+  for (int seed = 0; seed < 200; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    auto csp = make_random_csp(rng);
+    if (csp->spec.free.size() != 1) continue;
+    const auto solutions = enumerate_solutions(csp->model, csp->spec, 1);
+    const SearchOutcome outcome = backtracking(csp->model, csp->spec, rng);
+    if (solutions.empty()) {
+      EXPECT_EQ(outcome.status, SearchStatus::kInfeasible);
+    } else {
+      ASSERT_TRUE(outcome.solved());
+      EXPECT_EQ(outcome.assignment, solutions[0]);
+    }
+  }
+}
+
+TEST(CompleteLocalSearch, ReturnsTheGivenValuesWhenTheyAlreadySolve) {
+  int checked = 0;
+  for (int seed = 0; seed < 300; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    auto csp = make_random_csp(rng);
+    const auto solutions = enumerate_solutions(csp->model, csp->spec);
+    if (solutions.empty()) continue;
+    // A solution other than the one backtracking would reach first, when there is one.
+    csp->spec.given = solutions.back();
+    csp->spec.value_order = ValueOrder::kShuffled;
+    const SearchOutcome outcome = complete_local_search(csp->model, csp->spec, rng);
+    ASSERT_TRUE(outcome.solved());
+    EXPECT_EQ(outcome.assignment, solutions.back());
+    EXPECT_EQ(outcome.stats.nodes, csp->spec.free.size());
+    EXPECT_EQ(outcome.stats.backtracks, 0u);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(MinConflicts, NeverReturnsAnInvalidSolutionAndSolvesMostSatisfiableInstances) {
+  int satisfiable = 0;
+  int solved = 0;
+  for (int seed = 0; seed < kRandomInstances; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    auto csp = make_random_csp(rng);
+    csp->spec.node_budget = 500;
+    const std::size_t count = csp->count_solutions();
+    const std::uint64_t calls_before = csp->oracle->calls();
+    const SearchOutcome outcome = min_conflicts(csp->model, csp->spec, rng);
+    EXPECT_EQ(outcome.stats.oracle_checks, csp->oracle->calls() - calls_before);
+    EXPECT_LE(outcome.stats.nodes, 500u);
+    if (count > 0) ++satisfiable;
+    switch (outcome.status) {
+      case SearchStatus::kSolved:
+        ++solved;
+        ASSERT_GT(count, 0u);
+        ASSERT_TRUE(csp->solves(outcome.assignment));
+        ASSERT_TRUE(check_assignment(csp->model, outcome.assignment, csp->spec.imposed).none());
+        break;
+      case SearchStatus::kInfeasible:
+        ASSERT_EQ(count, 0u);
+        break;
+      case SearchStatus::kStopped:
+        EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+        EXPECT_EQ(outcome.stats.nodes, 500u);
+        // The best assignment met keeps the fixed variables.
+        for (std::size_t x = 0; x < csp->domain.size(); ++x) {
+          if (csp->is_free[x] == 0) {
+            EXPECT_EQ(outcome.assignment.value(VariableId(x)), csp->spec.given.value(VariableId(x)));
+          }
+        }
+        break;
+    }
+  }
+  EXPECT_GE(solved, satisfiable * 8 / 10) << solved << " of " << satisfiable << " solved";
+}
+
+}  // namespace
+}  // namespace tenon::csp
