@@ -1,0 +1,1 @@
+tenon_benchmark(robot SOURCES bench_robot.cpp DEPENDS tenon::robot)

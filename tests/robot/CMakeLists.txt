@@ -1,0 +1,1 @@
+tenon_test(robot SOURCES test_youbot.cpp DEPENDS tenon::robot)
