@@ -1,0 +1,235 @@
+// Algorithm 1 of the paper: the all-regrasps plan from each operation alone, then an anytime
+// local search that imposes more and more transfer constraints in growing neighbourhoods.
+
+#include <algorithm>
+#include <set>
+
+#include "tenon/csp/backtracking.h"
+#include "tenon/csp/min_conflicts.h"
+#include "tenon/planners/combinations.h"
+#include "tenon/planners/planner.h"
+
+namespace tenon::planners {
+namespace {
+
+// A transfer constraint chosen for imposition: slot index and candidate index.
+struct Choice {
+  std::size_t slot = 0;
+  std::size_t candidate = 0;
+  auto operator<=>(const Choice&) const = default;
+};
+
+class AnytimePlanner final : public Planner {
+ public:
+  std::string_view name() const override { return "anytime"; }
+  bool is_anytime() const override { return true; }
+  bool proves_optimality(const PlannerOptions& options) const override {
+    return options.local_search == LocalSearch::kComplete;
+  }
+
+ protected:
+  void run(Run& run) override {
+    if (!solve_operations_alone(run)) return;
+    while (true) {
+      const auto holding = holding_choices(run);
+      const std::size_t n = holding.size() + 1;
+      if (n > run.csp.slots().size()) return;  // no regrasp left
+      const SearchResult found = solve_transfer_constraints(run, holding, n);
+      if (found == SearchResult::kStopped) return;
+      if (found == SearchResult::kExhausted) {
+        // Every n-combination failed even with the whole graph free: with a complete local
+        // search that proves no plan has fewer regrasps (Proposition 4.2).
+        run.result.optimal = run.options.local_search == LocalSearch::kComplete;
+        return;
+      }
+    }
+  }
+
+ private:
+  enum class SearchResult { kImproved, kExhausted, kStopped };
+
+  // Lines 1-3: each operation's component by backtracking with MRV and forward checking.
+  static bool solve_operations_alone(Run& run) {
+    const auto& model = run.csp.model();
+    csp::Assignment plan(model.num_variables());
+    const auto& problem = run.csp.problem();
+    for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+      csp::SearchSpec spec;
+      spec.free = run.csp.operation_variables(OperationId(o));
+      spec.stop = run.stop();
+      spec.value_order = csp::ValueOrder::kShuffled;
+      const auto outcome = csp::backtracking(model, spec, run.rng);
+      ++run.result.solver_calls;
+      if (outcome.status == csp::SearchStatus::kInfeasible) {
+        run.result.status = PlannerResult::Status::kInfeasible;
+        run.result.infeasible_reason =
+            "operation " + problem.operations[o].name + ": no collision-free assignment of its " +
+            std::to_string(spec.free.size()) + " robots exists at this resolution";
+        return false;
+      }
+      if (outcome.status == csp::SearchStatus::kStopped) {
+        run.result.stopped_by = outcome.stop_reason;
+        return false;
+      }
+      for (VariableId x : spec.free) plan.assign(x, outcome.assignment.value(x));
+      run.progress(0);
+    }
+    run.offer(plan, 0);
+    return true;
+  }
+
+  // The transfers that hold in the best plan, one candidate per slot.
+  static std::vector<Choice> holding_choices(const Run& run) {
+    std::vector<Choice> holding;
+    const auto via = run.csp.transfers(*run.best());
+    for (std::size_t s = 0; s < via.size(); ++s) {
+      if (via[s] >= 0) holding.push_back({s, static_cast<std::size_t>(via[s])});
+    }
+    return holding;
+  }
+
+  // Neighbourhoods from small to the whole graph: the constrained variables; their operations;
+  // those and the operations adjacent to them; everything. Levels equal to the previous are left out.
+  static std::vector<std::vector<VariableId>> neighbourhoods(const Run& run,
+                                                             const std::vector<Choice>& choices) {
+    const auto& csp = run.csp;
+    const auto& domains = csp.domains();
+    std::set<VariableId> ends;
+    std::set<std::size_t> operations;
+    for (const auto& choice : choices) {
+      const auto& slot = csp.slots()[choice.slot];
+      const auto& candidate = slot.candidates[choice.candidate];
+      ends.insert(candidate.producer_variable);
+      ends.insert(slot.consumer_variable);
+      operations.insert(slot.pair.producer.index());
+      operations.insert(slot.pair.consumer.index());
+    }
+    std::set<std::size_t> adjacent = operations;
+    for (const auto& pair : csp.problem().sequential_pairs) {
+      if (operations.count(pair.producer.index())) adjacent.insert(pair.consumer.index());
+      if (operations.count(pair.consumer.index())) adjacent.insert(pair.producer.index());
+    }
+    auto variables_of = [&](const std::set<std::size_t>& ops) {
+      std::vector<VariableId> result;
+      for (std::size_t o : ops) {
+        const auto& vars = domains.of_operation[o];
+        result.insert(result.end(), vars.begin(), vars.end());
+      }
+      std::sort(result.begin(), result.end());
+      return result;
+    };
+    std::vector<VariableId> all;
+    for (const auto& v : domains.variables) all.push_back(v.id);
+
+    std::vector<std::vector<VariableId>> levels;
+    for (auto level : {std::vector<VariableId>(ends.begin(), ends.end()), variables_of(operations),
+                       variables_of(adjacent), all}) {
+      if (levels.empty() || levels.back() != level) levels.push_back(std::move(level));
+    }
+    return levels;
+  }
+
+  // SOLVECSPLOCAL(T, h, seed): local search from the best plan with the neighbourhood free.
+  static std::optional<csp::Assignment> solve_local(Run& run, const std::vector<Choice>& choices,
+                                                    const std::vector<VariableId>& free,
+                                                    bool& stopped) {
+    const auto& csp = run.csp;
+    csp::SearchSpec spec;
+    spec.free = free;
+    spec.given = *run.best();
+    spec.stop = run.stop();
+    for (const auto& choice : choices) {
+      spec.imposed.push_back(csp.slots()[choice.slot].candidates[choice.candidate].constraint);
+    }
+    csp::SearchOutcome outcome;
+    if (run.options.local_search == LocalSearch::kMinConflicts) {
+      spec.node_budget = run.options.min_conflicts_steps_per_variable * free.size();
+      outcome = csp::min_conflicts(csp.model(), spec, run.rng);
+    } else {
+      outcome = csp::complete_local_search(csp.model(), spec, run.rng);
+    }
+    ++run.result.solver_calls;
+    if (outcome.solved()) return outcome.assignment;
+    if (outcome.status == csp::SearchStatus::kStopped && outcome.stop_reason != StopReason::kBudget) {
+      stopped = true;
+      run.result.stopped_by = outcome.stop_reason;
+    }
+    return std::nullopt;
+  }
+
+  // Tries one combination in every neighbourhood; true when it improved the plan.
+  static bool try_combination(Run& run, const std::vector<Choice>& choices, std::size_t level,
+                              bool& stopped) {
+    const auto levels = neighbourhoods(run, choices);
+    if (level >= levels.size()) return false;
+    auto solution = solve_local(run, choices, levels[level], stopped);
+    if (!solution) return false;
+    run.offer(*solution, static_cast<int>(choices.size()));
+    return true;
+  }
+
+  static std::size_t max_levels() { return 4; }
+
+  // SOLVETRANSFERCONSTRAINTS(n, best): combinations that extend the transfers already holding
+  // come first, then all n-combinations; within each group the neighbourhood grows.
+  SearchResult solve_transfer_constraints(Run& run, const std::vector<Choice>& holding,
+                                          std::size_t n) {
+    const auto& slots = run.csp.slots();
+    std::set<std::size_t> held_slots;
+    for (const auto& c : holding) held_slots.insert(c.slot);
+    bool stopped = false;
+
+    // Prioritized: the holding transfers plus one more.
+    for (std::size_t level = 0; level < max_levels(); ++level) {
+      for (std::size_t s = 0; s < slots.size(); ++s) {
+        if (held_slots.count(s)) continue;
+        for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) {
+          if (stopped_now(run, stopped)) return SearchResult::kStopped;
+          auto choices = holding;
+          choices.push_back({s, c});
+          std::sort(choices.begin(), choices.end());
+          run.progress(static_cast<int>(n));
+          if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
+          if (stopped) return SearchResult::kStopped;
+        }
+      }
+    }
+    // All other n-combinations.
+    for (std::size_t level = 0; level < max_levels(); ++level) {
+      for (SubsetCursor subsets(slots.size(), n); subsets.valid(); subsets.advance()) {
+        std::vector<std::size_t> radices;
+        for (std::size_t s : subsets.subset()) radices.push_back(slots[s].candidates.size());
+        for (ProductCursor product(radices); product.valid(); product.advance()) {
+          if (stopped_now(run, stopped)) return SearchResult::kStopped;
+          std::vector<Choice> choices;
+          for (std::size_t i = 0; i < n; ++i) {
+            choices.push_back({subsets.subset()[i], product.digits()[i]});
+          }
+          if (extends(choices, holding)) continue;  // tried above
+          run.progress(static_cast<int>(n));
+          if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
+          if (stopped) return SearchResult::kStopped;
+        }
+      }
+    }
+    return SearchResult::kExhausted;
+  }
+
+  static bool extends(const std::vector<Choice>& choices, const std::vector<Choice>& holding) {
+    return std::includes(choices.begin(), choices.end(), holding.begin(), holding.end());
+  }
+
+  static bool stopped_now(Run& run, bool& stopped) {
+    const StopReason reason = run.stop_reason();
+    if (reason == StopReason::kNone) return false;
+    run.result.stopped_by = reason;
+    stopped = true;
+    return true;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_anytime_planner() { return std::make_unique<AnytimePlanner>(); }
+
+}  // namespace tenon::planners

@@ -1,0 +1,86 @@
+#include "tenon/planners/planner.h"
+
+#include <utility>
+
+#include "tenon/core/error.h"
+
+namespace tenon::planners {
+
+std::string_view to_string(LocalSearch local_search) {
+  return local_search == LocalSearch::kMinConflicts ? "min-conflicts" : "complete";
+}
+
+StopConditionPtr stop_on_target(std::shared_ptr<const PlannerProgress> progress, int regrasps) {
+  return stop_when([progress = std::move(progress), regrasps] {
+    return progress->has_plan() && progress->best_regrasps() <= regrasps ? StopReason::kTarget
+                                                                        : StopReason::kNone;
+  });
+}
+
+StopConditionPtr stop_on_regrasp_cost(std::shared_ptr<const PlannerProgress> progress,
+                                      double seconds_per_regrasp) {
+  return stop_when([progress = std::move(progress), seconds_per_regrasp] {
+    if (!progress->has_plan()) return StopReason::kNone;
+    const double idle = progress->seconds() - progress->last_improvement_seconds();
+    const double remaining_cost = progress->best_regrasps() * seconds_per_regrasp;
+    return idle > remaining_cost ? StopReason::kRegraspCost : StopReason::kNone;
+  });
+}
+
+Planner::Run::Run(GraspCsp& csp_in, const PlannerOptions& options_in, StopConditionPtr stop,
+                  PlannerObserver* observer, std::shared_ptr<PlannerProgress> progress)
+    : csp(csp_in),
+      options(options_in),
+      rng(options_in.seed),
+      stop_(stop ? std::move(stop) : stop_never()),
+      observer_(observer),
+      progress_(std::move(progress)) {
+  result.potential_transfers = csp.potential_transfers();
+}
+
+bool Planner::Run::offer(const csp::Assignment& assignment, int transfers_imposed) {
+  const int regrasps = csp.regrasps(assignment);
+  if (result.best && regrasps >= result.regrasps) return false;
+  result.best = assignment;
+  result.regrasps = regrasps;
+  result.status = PlannerResult::Status::kPlanFound;
+  const TracePoint point{seconds(), regrasps, transfers_imposed};
+  result.trace.push_back(point);
+  if (progress_) progress_->record_best(regrasps, progress_->seconds());
+  if (observer_) observer_->on_new_best(point, assignment);
+  return true;
+}
+
+void Planner::Run::progress(int transfers_imposed) {
+  if (observer_) observer_->on_progress(result.regrasps, transfers_imposed, seconds());
+}
+
+PlannerResult Planner::solve(GraspCsp& csp, const PlannerOptions& options,
+                             const StopConditionPtr& stop, PlannerObserver* observer,
+                             std::shared_ptr<PlannerProgress> progress) {
+  if (!progress) progress = std::make_shared<PlannerProgress>();
+  progress->start();
+  Run state(csp, options, stop, observer, progress);
+  run(state);
+  PlannerResult result = std::move(state.result);
+  result.seconds = state.seconds();
+  if (result.stopped_by == StopReason::kNone) result.stopped_by = StopReason::kCompleted;
+  if (result.best) {
+    result.transfer_via = csp.transfers(*result.best);
+    result.transfers = csp.transfer_count(*result.best);
+    result.regrasps = result.potential_transfers - result.transfers;
+    if (result.regrasps == 0) result.optimal = true;  // nothing can be better than no regrasp
+  }
+  return result;
+}
+
+std::unique_ptr<Planner> make_planner(std::string_view name) {
+  if (name == "anytime") return make_anytime_planner();
+  if (name == "naive") return make_naive_planner();
+  throw Error("unknown planner '" + std::string(name) + "': choose anytime or naive",
+              ExitCode::kInvalidInput);
+}
+
+std::vector<std::string> planner_names() { return {"anytime", "naive"}; }
+
+}  // namespace tenon::planners
