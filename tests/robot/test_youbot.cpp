@@ -317,7 +317,8 @@ Target random_target(const RobotModel& robot, Rng& rng, bool vertical) {
   if (vertical) {
     for (;;) {
       q = random_joints(robot, rng);
-      q[3] = wrap_angle(kPi - (q[1] - kJ2) - (q[2] + kJ3)) + kJ4;
+      const double pitch = rng.uniform() < 0.8 ? kPi : 0.0;  // mostly top-down, some straight up
+      q[3] = wrap_angle(pitch - (q[1] - kJ2) - (q[2] + kJ3)) + kJ4;
       if (robot.within_limits(q, 0.0)) break;
     }
   }
@@ -396,6 +397,7 @@ TEST(YouBotCollision, NamedPosesAreFreeAndFoldingIntoTheBaseCollides) {
   const double open = robot->gripper().max_opening;
   EXPECT_FALSE(robot->self_collides({base, from_net(0, 0, 0, 0, 0), open}));
   EXPECT_FALSE(robot->self_collides({base, joints(0.0101, 0.0101, -0.0157, 0.0221, 0.1106), 0}));
+  EXPECT_FALSE(robot->self_collides({base, joints(0, 0, 0, 0, 0), 0}));
   EXPECT_FALSE(robot->self_collides({base, from_net(0, kPi / 2, 0, 0, 0), open}));
   EXPECT_FALSE(robot->self_collides({base, from_net(kPi / 2, kPi / 2, 0, 0, kPi / 2), open}));
   // Upper arm forward, forearm bent down and back, gripper pointing into the chassis top.
