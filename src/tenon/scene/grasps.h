@@ -33,4 +33,21 @@ std::string check_explicit_grasp(const Grasp& grasp, const geometry::CollisionBo
                                  const robot::GripperGeometry& gripper,
                                  const GraspGenerationOptions& options);
 
+// What the fingers find when they close at X_PG: the closing width and the primitive they close
+// on, or why the grasp cannot be executed (`problem` non-empty; see check_explicit_grasp).
+struct GraspMeasurement {
+  std::string problem;  // empty when the gripper can close on the part
+  double width = 0.0;   // m between the part's extreme points along G's y inside the finger pads
+  int primitive = -1;   // first primitive of the part between the finger pads
+};
+GraspMeasurement measure_grasp(const Pose& X_PG, const geometry::CollisionBody& part_body,
+                               const robot::GripperGeometry& gripper,
+                               const GraspGenerationOptions& options);
+
+// The gripper as tested for a grasp of the given width, in G: both fingers opened to
+// width + 2 * clearance and the palm moved `clearance` toward the fingertips, so that a gripper
+// that does not touch the part keeps the clearance on every side it approaches with.
+geometry::CollisionBody clearance_gripper_body(const robot::GripperGeometry& gripper, double width,
+                                               double clearance);
+
 }  // namespace tenon::scene

@@ -1,0 +1,354 @@
+#include "tenon/scene/grasps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <type_traits>
+
+namespace tenon::scene {
+namespace {
+
+using geometry::Box;
+using geometry::CollisionBody;
+using geometry::Cylinder;
+using geometry::Primitive;
+
+// Off-centre closing beyond this leaves one finger short of the part.
+constexpr double kCentringTolerance = 0.002;  // m
+// Bisection on the closing width stops when the bracket is this narrow.
+constexpr double kWidthResolution = 1e-6;     // m
+// Sampled palm positions keep this much beyond the clearance, so the clearance test never hinges
+// on an exact touch, which the collision library may call either way.
+constexpr double kPalmSamplingMargin = 1e-4;  // m
+
+std::string metres(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g m", value);
+  return text;
+}
+
+// The finger pads' extent in G: along x (across the pad) and along z (approach).
+struct PadWindow {
+  double center_x = 0.0;
+  double half_x = 0.0;
+  double base_z = 0.0;  // palm side
+  double tip_z = 0.0;
+};
+
+PadWindow pad_window(const robot::GripperGeometry& gripper) {
+  return {.center_x = gripper.finger_center_x,
+          .half_x = 0.5 * gripper.finger_size.x(),
+          .base_z = gripper.finger_center_z - 0.5 * gripper.finger_size.z(),
+          .tip_z = gripper.finger_center_z + 0.5 * gripper.finger_size.z()};
+}
+
+// The palm's foremost point along the approach axis, or -infinity without a palm.
+double palm_front_z(const robot::GripperGeometry& gripper) {
+  double front = -std::numeric_limits<double>::infinity();
+  for (const Primitive& primitive : gripper.palm) {
+    const geometry::Aabb box = geometry::local_aabb(primitive.shape).transformed(primitive.X_FS);
+    if (!box.empty()) front = std::max(front, box.max.z());
+  }
+  return front;
+}
+
+// Positions along a face of the given length at which a pad of half width `half_pad` lies on the
+// face (centred when the face is narrower than the pad): a grid of spacing `step` centred on the
+// face, so results are symmetric and deterministic.
+std::vector<double> positions_along_face(double length, double half_pad, double step) {
+  const double free_length = length - 2.0 * std::min(half_pad, 0.5 * length);
+  const int intervals = static_cast<int>(std::floor(free_length / step + 1e-9));
+  std::vector<double> positions;
+  positions.reserve(static_cast<std::size_t>(intervals) + 1);
+  for (int m = 0; m <= intervals; ++m) positions.push_back((m - 0.5 * intervals) * step);
+  return positions;
+}
+
+// A few approach depths between the shallowest and deepest allowed, deepest first: deeper grasps
+// are firmer, shallower ones leave room for neighbouring parts.
+std::vector<double> depth_samples(double deepest, double shallowest, double step) {
+  const double range = shallowest - deepest;
+  if (range < -1e-12) return {};
+  if (range < 1e-9) return {deepest};
+  if (range < 2.0 * step) return {deepest, shallowest};
+  return {deepest, 0.5 * (deepest + shallowest), shallowest};
+}
+
+struct Context {
+  const CollisionBody& part_body;
+  const robot::GripperGeometry& gripper;
+  const GraspGenerationOptions& options;
+  PadWindow pad;
+  double palm_front = 0.0;
+  std::vector<Grasp>& out;
+};
+
+// The allowed range of the z (in G) of the face's near edge for a flat face of extent `depth`
+// along the approach: the pad overlaps it by min_finger_overlap at least, and the palm stays
+// clear. Returned as {deepest, shallowest} near-edge z; deepest > shallowest when infeasible.
+std::pair<double, double> flat_face_entry_range(const Context& c, double depth) {
+  const double overlap = c.options.min_finger_overlap;
+  if (depth < overlap || c.pad.tip_z - c.pad.base_z < overlap) return {1.0, 0.0};
+  const double shallowest = c.pad.tip_z - overlap;
+  double deepest = c.pad.base_z + overlap - depth;
+  // The palm bound comes from its bounding box; when that box reaches past the pads it says
+  // nothing reliable, and the collision test alone decides.
+  const double palm_limit = c.palm_front + c.options.clearance + kPalmSamplingMargin;
+  if (palm_limit <= shallowest) deepest = std::max(deepest, palm_limit);
+  return {deepest, shallowest};
+}
+
+// The same for a round face of radius r, as z (in G) of the line where the fingers touch it: that
+// line lies on the pads, the pads reach past it by min(min_finger_overlap, r), the palm stays clear.
+std::pair<double, double> round_face_contact_range(const Context& c, double radius) {
+  const double shallowest = c.pad.tip_z - std::min(c.options.min_finger_overlap, radius);
+  double deepest = c.pad.base_z;
+  const double palm_limit = c.palm_front + c.options.clearance + kPalmSamplingMargin + radius;
+  if (palm_limit <= shallowest) deepest = std::max(deepest, palm_limit);
+  return {deepest, shallowest};
+}
+
+Mat3 frame_from_axes(const Vec3& y_closing, const Vec3& z_approach) {
+  Mat3 R;
+  R.col(0) = y_closing.cross(z_approach);
+  R.col(1) = y_closing;
+  R.col(2) = z_approach;
+  return R;
+}
+
+// Keeps the candidate when the gripper, opened by the clearance, touches no primitive of the part.
+void keep_if_clear(const Context& c, const CollisionBody& gripper_body, const Pose& X_PG,
+                   double width, int primitive) {
+  if (geometry::intersects(gripper_body, X_PG, c.part_body, Pose::Identity())) return;
+  c.out.push_back({.X_PG = X_PG, .width = width, .primitive = primitive, .explicit_grasp = false});
+}
+
+void box_grasps(const Context& c, const Box& box, const Pose& X_PS, int primitive) {
+  const Vec3& size = box.size;
+  for (int i = 0; i < 3; ++i) {  // closing axis
+    const double width = size[i];
+    if (width > c.gripper.max_opening) continue;
+    const CollisionBody gripper_body =
+        clearance_gripper_body(c.gripper, width, c.options.clearance);
+    for (int j = 0; j < 3; ++j) {  // approach axis
+      if (j == i) continue;
+      const int k = 3 - i - j;  // along the face, across the approach
+      const auto [deepest, shallowest] = flat_face_entry_range(c, size[j]);
+      const std::vector<double> entries = depth_samples(deepest, shallowest, c.options.step);
+      const std::vector<double> along =
+          positions_along_face(size[k], c.pad.half_x, c.options.step);
+      for (const double approach_sign : {1.0, -1.0}) {
+        for (const double closing_sign : {1.0, -1.0}) {  // G and G * Rz(pi)
+          const Vec3 y_closing = closing_sign * Vec3::Unit(i);
+          const Vec3 z_approach = approach_sign * Vec3::Unit(j);
+          const Mat3 R_SG = frame_from_axes(y_closing, z_approach);
+          const double x_along_k = R_SG.col(0)[k];
+          for (const double pad_center : along) {
+            for (const double entry_z : entries) {
+              // The face's near edge, -size_j/2 along the approach in S, lies at entry_z in G.
+              Vec3 p_SG = (-0.5 * size[j] - entry_z) * z_approach;
+              p_SG[k] = pad_center - c.pad.center_x * x_along_k;
+              keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), width, primitive);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+int angle_count(double radius, double step) {
+  const int by_arc = static_cast<int>(std::ceil(2.0 * kPi * radius / step));
+  return std::max(8, 4 * ((by_arc + 3) / 4));  // a multiple of 4 keeps the axes themselves
+}
+
+void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_PS, int primitive) {
+  const double r = cylinder.radius;
+  const int angles = angle_count(r, c.options.step);
+  const auto [deepest, shallowest] = round_face_contact_range(c, r);
+  const std::vector<double> contacts = depth_samples(deepest, shallowest, c.options.step);
+  const Vec3 axis = Vec3::UnitZ();
+
+  // Across the diameter: the fingers close on the curved side, approach toward the axis.
+  if (2.0 * r <= c.gripper.max_opening) {
+    const CollisionBody gripper_body = clearance_gripper_body(c.gripper, 2.0 * r,
+                                                              c.options.clearance);
+    const std::vector<double> along =
+        positions_along_face(cylinder.length, c.pad.half_x, c.options.step);
+    for (int a = 0; a < angles; ++a) {
+      const double theta = 2.0 * kPi * a / angles;
+      const Vec3 radial(std::cos(theta), std::sin(theta), 0.0);
+      const Vec3 z_approach = -radial;
+      for (const double closing_sign : {1.0, -1.0}) {
+        const Vec3 y_closing = closing_sign * axis.cross(radial);
+        const Mat3 R_SG = frame_from_axes(y_closing, z_approach);
+        const double x_along_axis = R_SG.col(0).dot(axis);
+        for (const double pad_center : along) {
+          for (const double contact_z : contacts) {
+            // The axis, where both fingers touch the widest chord, lies at contact_z in G.
+            Vec3 p_SG = -contact_z * z_approach;
+            p_SG += (pad_center - c.pad.center_x * x_along_axis) * axis;
+            keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), 2.0 * r, primitive);
+          }
+        }
+      }
+    }
+  }
+
+  // Across the length: the fingers close on the two end discs, approach perpendicular to the axis.
+  if (cylinder.length <= c.gripper.max_opening) {
+    const CollisionBody gripper_body = clearance_gripper_body(c.gripper, cylinder.length,
+                                                              c.options.clearance);
+    for (int a = 0; a < angles; ++a) {
+      const double theta = 2.0 * kPi * a / angles;
+      const Vec3 radial(std::cos(theta), std::sin(theta), 0.0);
+      const Vec3 z_approach = -radial;
+      for (const double closing_sign : {1.0, -1.0}) {
+        const Vec3 y_closing = closing_sign * axis;
+        const Mat3 R_SG = frame_from_axes(y_closing, z_approach);
+        for (const double contact_z : contacts) {
+          // The pads straddle the discs' centre line; the line through both disc centres lies at
+          // contact_z in G.
+          const Vec3 p_SG = -contact_z * z_approach - c.pad.center_x * R_SG.col(0);
+          keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), cylinder.length,
+                        primitive);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+CollisionBody clearance_gripper_body(const robot::GripperGeometry& gripper, double width,
+                                     double clearance) {
+  std::vector<Primitive> primitives = gripper.fingers(width + 2.0 * clearance);
+  const Pose X_GPalmShift = make_pose(Vec3(0.0, 0.0, clearance));
+  for (Primitive palm : gripper.palm) {
+    palm.X_FS = X_GPalmShift * palm.X_FS;
+    primitives.push_back(std::move(palm));
+  }
+  return CollisionBody("gripper", std::move(primitives));
+}
+
+std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
+                                   const geometry::CollisionBody& part_body,
+                                   const robot::GripperGeometry& gripper,
+                                   const GraspGenerationOptions& options) {
+  if (!(options.step > 0.0)) {
+    throw Error("generate_grasps: step must be positive, got " + metres(options.step));
+  }
+  std::vector<Grasp> grasps;
+  Context context{.part_body = part_body,
+                  .gripper = gripper,
+                  .options = options,
+                  .pad = pad_window(gripper),
+                  .palm_front = palm_front_z(gripper),
+                  .out = grasps};
+  for (std::size_t index = 0; index < part.primitives.size(); ++index) {
+    const Primitive& primitive = part.primitives[index];
+    const int primitive_index = static_cast<int>(index);
+    std::visit(
+        [&](const auto& shape) {
+          using T = std::decay_t<decltype(shape)>;
+          if constexpr (std::is_same_v<T, Box>) {
+            box_grasps(context, shape, primitive.X_FS, primitive_index);
+          } else if constexpr (std::is_same_v<T, Cylinder>) {
+            cylinder_grasps(context, shape, primitive.X_FS, primitive_index);
+          }
+          // Meshes get no generated grasps: their faces are not known to be parallel.
+        },
+        primitive.shape);
+  }
+  return grasps;
+}
+
+GraspMeasurement measure_grasp(const Pose& X_PG, const geometry::CollisionBody& part_body,
+                               const robot::GripperGeometry& gripper,
+                               const GraspGenerationOptions& options) {
+  const PadWindow pad = pad_window(gripper);
+  const double half_open = 0.5 * gripper.max_opening;
+  // The slab y in [y_low, y_high] of G, as wide and as long as the finger pads.
+  const auto slab = [&](double y_low, double y_high) {
+    const Box box{Vec3(2.0 * pad.half_x, y_high - y_low, pad.tip_z - pad.base_z)};
+    const Pose X_GSlab =
+        make_pose(Vec3(pad.center_x, 0.5 * (y_low + y_high), 0.5 * (pad.base_z + pad.tip_z)));
+    return std::make_pair(geometry::CollisionShape(box), X_PG * X_GSlab);
+  };
+  const auto slab_touches_part = [&](double y_low, double y_high) {
+    if (y_high - y_low <= 0.0) return false;
+    const auto [shape, X_PSlab] = slab(y_low, y_high);
+    return geometry::intersects(part_body, Pose::Identity(), shape, X_PSlab);
+  };
+
+  GraspMeasurement result;
+  if (!slab_touches_part(-half_open, half_open)) {
+    result.problem = "nothing lies between the fingers: the part does not reach the finger pads "
+                     "(opened to " + metres(gripper.max_opening) + ")";
+    return result;
+  }
+  const CollisionBody open_fingers("fingers", gripper.fingers(gripper.max_opening));
+  if (geometry::intersects(open_fingers, X_PG, part_body, Pose::Identity())) {
+    result.problem = "the part is wider than the gripper opens: the fingers, fully open at " +
+                     metres(gripper.max_opening) + ", still touch it";
+    return result;
+  }
+
+  // The part's extreme y inside the pad window, from both sides.
+  double inside = -half_open, outside = half_open;
+  while (outside - inside > kWidthResolution) {
+    const double middle = 0.5 * (inside + outside);
+    (slab_touches_part(middle, half_open) ? inside : outside) = middle;
+  }
+  const double y_max = 0.5 * (inside + outside);
+  inside = half_open;
+  outside = -half_open;
+  while (inside - outside > kWidthResolution) {
+    const double middle = 0.5 * (inside + outside);
+    (slab_touches_part(-half_open, middle) ? inside : outside) = middle;
+  }
+  const double y_min = 0.5 * (inside + outside);
+
+  const double offset = 0.5 * (y_max + y_min);
+  if (std::abs(offset) > kCentringTolerance) {
+    result.problem = "the part is not centred between the fingers: along the closing axis it spans "
+                     "y = " + metres(y_min) + " to " + metres(y_max) + " in the grasp frame, " +
+                     metres(std::abs(offset)) + " off centre (tolerance " +
+                     metres(kCentringTolerance) + "), so the " + (offset > 0 ? "-y" : "+y") +
+                     " finger would not touch it";
+    return result;
+  }
+
+  const CollisionBody palm("palm", [&] {
+    std::vector<Primitive> shifted = gripper.palm;
+    for (Primitive& primitive : shifted) {
+      primitive.X_FS = make_pose(Vec3(0.0, 0.0, options.clearance)) * primitive.X_FS;
+    }
+    return shifted;
+  }());
+  if (!palm.empty() && geometry::intersects(palm, X_PG, part_body, Pose::Identity())) {
+    result.problem = "the palm penetrates the part (it must stay " + metres(options.clearance) +
+                     " clear along the approach); move the grasp out along -z of the grasp frame";
+    return result;
+  }
+
+  result.width = y_max - y_min;
+  const auto [between, X_PSlab] = slab(-half_open, half_open);
+  for (std::size_t index = 0; index < part_body.shapes().size(); ++index) {
+    if (geometry::intersects(part_body.shapes()[index], part_body.primitives()[index].X_FS, between,
+                             X_PSlab)) {
+      result.primitive = static_cast<int>(index);
+      break;
+    }
+  }
+  return result;
+}
+
+std::string check_explicit_grasp(const Grasp& grasp, const geometry::CollisionBody& part_body,
+                                 const robot::GripperGeometry& gripper,
+                                 const GraspGenerationOptions& options) {
+  return measure_grasp(grasp.X_PG, part_body, gripper, options).problem;
+}
+
+}  // namespace tenon::scene
