@@ -50,6 +50,10 @@ struct RandomCspShape {
   int max_variables = 7;
   int min_domain = 1;
   int max_domain = 6;
+  double min_density = 0.2;  // chance that two variables share a hard constraint
+  double max_density = 0.9;
+  double min_tightness = 0.05;  // chance that a pair of values is forbidden
+  double max_tightness = 0.6;
 };
 
 struct RandomCsp {
@@ -157,8 +161,8 @@ inline std::unique_ptr<RandomCsp> make_random_csp(Rng& rng, RandomCspShape shape
     csp->labels.push_back(labels);
     csp->model.add_variable(std::move(labels));
   }
-  const double density = rng.uniform(0.2, 0.9);
-  const double tightness = rng.uniform(0.05, 0.6);
+  const double density = rng.uniform(shape.min_density, shape.max_density);
+  const double tightness = rng.uniform(shape.min_tightness, shape.max_tightness);
   for (std::size_t x = 0; x < n; ++x) {
     for (std::size_t y = x + 1; y < n; ++y) {
       if (rng.uniform() >= density) continue;

@@ -127,43 +127,98 @@ TEST(CompleteLocalSearch, ReturnsTheGivenValuesWhenTheyAlreadySolve) {
   EXPECT_GT(checked, 100);
 }
 
+// Checks one min-conflicts outcome against the brute-force count; returns whether it solved.
+bool check_min_conflicts_outcome(const RandomCsp& csp, const SearchOutcome& outcome,
+                                 std::size_t count, std::uint64_t budget) {
+  EXPECT_LE(outcome.stats.nodes, budget);
+  switch (outcome.status) {
+    case SearchStatus::kSolved:
+      EXPECT_GT(count, 0u);
+      EXPECT_TRUE(csp.solves(outcome.assignment));
+      EXPECT_TRUE(check_assignment(csp.model, outcome.assignment, csp.spec.imposed).none());
+      return true;
+    case SearchStatus::kInfeasible:
+      EXPECT_EQ(count, 0u);
+      return false;
+    case SearchStatus::kStopped:
+      EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+      EXPECT_EQ(outcome.stats.nodes, budget);
+      // The best assignment met keeps the fixed variables.
+      for (std::size_t x = 0; x < csp.domain.size(); ++x) {
+        if (csp.is_free[x] == 0) {
+          EXPECT_EQ(outcome.assignment.value(VariableId(x)), csp.spec.given.value(VariableId(x)));
+        }
+      }
+      return false;
+  }
+  return false;
+}
+
 TEST(MinConflicts, NeverReturnsAnInvalidSolutionAndSolvesMostSatisfiableInstances) {
+  constexpr std::uint64_t kBudget = 500;
+  for (const double random_walk : {0.0, 0.1}) {
+    int satisfiable = 0;
+    int solved = 0;
+    for (int seed = 0; seed < kRandomInstances; ++seed) {
+      SCOPED_TRACE("random walk " + std::to_string(random_walk) + ", seed " + std::to_string(seed));
+      Rng rng(static_cast<std::uint64_t>(seed));
+      auto csp = make_random_csp(rng);
+      csp->spec.node_budget = kBudget;
+      const std::size_t count = csp->count_solutions();
+      const std::uint64_t calls_before = csp->oracle->calls();
+      const SearchOutcome outcome =
+          min_conflicts(csp->model, csp->spec, rng, {.random_walk = random_walk});
+      EXPECT_EQ(outcome.stats.oracle_checks, csp->oracle->calls() - calls_before);
+      if (count > 0) ++satisfiable;
+      if (check_min_conflicts_outcome(*csp, outcome, count, kBudget)) ++solved;
+    }
+    EXPECT_GE(solved, satisfiable * 9 / 10) << solved << " of " << satisfiable << " solved";
+  }
+}
+
+// Larger instances, too big to enumerate: backtracking says which are satisfiable.
+TEST(MinConflicts, RandomWalkLeavesLocalMinimaOnMidSizeInstances) {
+  constexpr std::uint64_t kBudget = 5000;
   int satisfiable = 0;
-  int solved = 0;
-  for (int seed = 0; seed < kRandomInstances; ++seed) {
+  int solved_plain = 0;
+  int solved_walk = 0;
+  for (int seed = 0; seed < 100; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     Rng rng(static_cast<std::uint64_t>(seed));
-    auto csp = make_random_csp(rng);
-    csp->spec.node_budget = 500;
-    const std::size_t count = csp->count_solutions();
-    const std::uint64_t calls_before = csp->oracle->calls();
-    const SearchOutcome outcome = min_conflicts(csp->model, csp->spec, rng);
-    EXPECT_EQ(outcome.stats.oracle_checks, csp->oracle->calls() - calls_before);
-    EXPECT_LE(outcome.stats.nodes, 500u);
-    if (count > 0) ++satisfiable;
-    switch (outcome.status) {
-      case SearchStatus::kSolved:
-        ++solved;
-        ASSERT_GT(count, 0u);
-        ASSERT_TRUE(csp->solves(outcome.assignment));
-        ASSERT_TRUE(check_assignment(csp->model, outcome.assignment, csp->spec.imposed).none());
-        break;
-      case SearchStatus::kInfeasible:
-        ASSERT_EQ(count, 0u);
-        break;
-      case SearchStatus::kStopped:
-        EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
-        EXPECT_EQ(outcome.stats.nodes, 500u);
-        // The best assignment met keeps the fixed variables.
-        for (std::size_t x = 0; x < csp->domain.size(); ++x) {
-          if (csp->is_free[x] == 0) {
-            EXPECT_EQ(outcome.assignment.value(VariableId(x)), csp->spec.given.value(VariableId(x)));
-          }
-        }
-        break;
+    auto csp = make_random_csp(rng, {.min_variables = 15,
+                                     .max_variables = 25,
+                                     .min_domain = 4,
+                                     .max_domain = 8,
+                                     .min_density = 0.2,
+                                     .max_density = 0.4,
+                                     .min_tightness = 0.1,
+                                     .max_tightness = 0.3});
+    Rng solver_rng(static_cast<std::uint64_t>(seed));
+    if (!backtracking(csp->model, csp->spec, solver_rng).solved()) continue;
+    ++satisfiable;
+    csp->spec.node_budget = kBudget;
+    for (const double random_walk : {0.0, 0.05}) {
+      Rng walk_rng(static_cast<std::uint64_t>(seed));
+      const SearchOutcome outcome =
+          min_conflicts(csp->model, csp->spec, walk_rng, {.random_walk = random_walk});
+      if (outcome.solved()) {
+        EXPECT_TRUE(csp->solves(outcome.assignment));
+        ++(random_walk > 0.0 ? solved_walk : solved_plain);
+      }
     }
   }
-  EXPECT_GE(solved, satisfiable * 8 / 10) << solved << " of " << satisfiable << " solved";
+  EXPECT_GT(satisfiable, 10);
+  EXPECT_GE(solved_walk, satisfiable * 9 / 10) << solved_walk << " of " << satisfiable;
+  EXPECT_GE(solved_walk, solved_plain) << "plain min-conflicts solved " << solved_plain;
+}
+
+TEST(MinConflicts, RejectsARandomWalkProbabilityOutsideZeroToOne) {
+  Model model;
+  SearchSpec spec;
+  spec.free.push_back(model.add_variable(2));
+  Rng rng(0);
+  EXPECT_THROW(min_conflicts(model, spec, rng, {.random_walk = 1.5}), Error);
+  EXPECT_THROW(min_conflicts(model, spec, rng, {.random_walk = -0.1}), Error);
 }
 
 }  // namespace

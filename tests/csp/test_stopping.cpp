@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -15,13 +16,19 @@
 namespace tenon::csp {
 namespace {
 
-using Solver = SearchOutcome (*)(const Model&, const SearchSpec&, Rng&);
+using Solver = std::function<SearchOutcome(const Model&, const SearchSpec&, Rng&)>;
 
 const std::vector<std::pair<std::string, Solver>>& all_solvers() {
   static const std::vector<std::pair<std::string, Solver>> solvers = {
       {"backtracking", backtracking},
       {"complete_local_search", complete_local_search},
-      {"min_conflicts", min_conflicts}};
+      {"min_conflicts",
+       [](const Model& model, const SearchSpec& spec, Rng& rng) {
+         return min_conflicts(model, spec, rng);
+       }},
+      {"min_conflicts with random walk", [](const Model& model, const SearchSpec& spec, Rng& rng) {
+         return min_conflicts(model, spec, rng, {.random_walk = 0.1});
+       }}};
   return solvers;
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "tenon/core/error.h"
 #include "tenon/csp/search_problem.h"
 
 namespace tenon::csp {
@@ -30,9 +32,10 @@ struct Incidence {
 
 class MinConflicts {
  public:
-  MinConflicts(const Model& model, const SearchSpec& spec, Rng& rng)
+  MinConflicts(const Model& model, const SearchSpec& spec, Rng& rng, MinConflictsOptions options)
       : model_(model),
         spec_(spec),
+        options_(options),
         rng_(rng),
         problem_(detail::make_search_problem(model, spec)),
         poller_(spec.stop),
@@ -139,34 +142,48 @@ class MinConflicts {
     return true;
   }
 
-  // Sets chosen_ to a value of free variable k with the fewest conflicts with the present,
-  // assigned variables (random among ties) and chosen_status_ to its incidences' states.
-  bool choose_value(std::size_t k) {
+  enum class Scan { kCounted, kOverLimit, kStopped };
+
+  // Counts the conflicts of value v of free variable k with the present, assigned variables into
+  // `count` and their states into scratch_status_, giving up once the count exceeds `limit`.
+  Scan count_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
     const VariableId x = problem_.free[k];
     const auto& incidences = incidences_[k];
     scratch_status_.assign(incidences.size(), 1);
-    chosen_status_.assign(incidences.size(), 1);
+    count = 0;
+    for (std::size_t i = 0; i < incidences.size(); ++i) {
+      const Incidence& incidence = incidences[i];
+      if (!current_.assigned(incidence.other)) continue;
+      bool ok = true;
+      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) return Scan::kStopped;
+      scratch_status_[i] = ok ? 1 : 0;
+      if (!ok && ++count > limit) return Scan::kOverLimit;
+    }
+    return Scan::kCounted;
+  }
+
+  // Sets chosen_ to a value of free variable k with the fewest conflicts with the present,
+  // assigned variables (random among ties), or with probability options_.random_walk to a random
+  // value, and chosen_status_ to its incidences' states.
+  bool choose_value(std::size_t k) {
+    const std::size_t size = model_.domain_size(problem_.free[k]);
+    std::size_t count = 0;
+    if (options_.random_walk > 0.0 && rng_.uniform() < options_.random_walk) {
+      chosen_ = ValueId(rng_.index(size));
+      if (count_conflicts(k, chosen_, std::numeric_limits<std::size_t>::max(), count) ==
+          Scan::kStopped) {
+        return false;
+      }
+      chosen_status_ = scratch_status_;
+      return true;
+    }
     std::size_t best = std::numeric_limits<std::size_t>::max();
     std::uint64_t ties = 0;
-    const std::size_t size = model_.domain_size(x);
     for (std::size_t value = 0; value < size; ++value) {
       const ValueId v(value);
-      std::size_t count = 0;
-      bool complete = true;
-      for (std::size_t i = 0; i < incidences.size(); ++i) {
-        const Incidence& incidence = incidences[i];
-        bool ok = true;
-        if (current_.assigned(incidence.other) &&
-            !evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) {
-          return false;
-        }
-        scratch_status_[i] = ok ? 1 : 0;
-        if (!ok && ++count > best) {
-          complete = false;
-          break;
-        }
-      }
-      if (!complete) continue;
+      const Scan scan = count_conflicts(k, v, best, count);
+      if (scan == Scan::kStopped) return false;
+      if (scan == Scan::kOverLimit) continue;
       if (count < best) {
         best = count;
         ties = 1;
@@ -231,6 +248,7 @@ class MinConflicts {
 
   const Model& model_;
   const SearchSpec& spec_;
+  MinConflictsOptions options_;
   Rng& rng_;
   detail::SearchProblem problem_;
   detail::StopPoller poller_;
@@ -251,8 +269,13 @@ class MinConflicts {
 
 }  // namespace
 
-SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng) {
-  return MinConflicts(model, spec, rng).run();
+SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng,
+                            MinConflictsOptions options) {
+  if (!(options.random_walk >= 0.0 && options.random_walk <= 1.0)) {
+    throw Error("min_conflicts: expected random_walk in [0, 1]; got " +
+                std::to_string(options.random_walk));
+  }
+  return MinConflicts(model, spec, rng, options).run();
 }
 
 }  // namespace tenon::csp

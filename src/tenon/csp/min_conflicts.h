@@ -6,6 +6,13 @@
 
 namespace tenon::csp {
 
+struct MinConflictsOptions {
+  // Probability that a step gives the variable a uniformly random value instead of a
+  // fewest-conflicts one. 0 is the plain algorithm (the paper's); a few percent lets it leave
+  // local minima in which it otherwise stays until the budget runs out.
+  double random_walk = 0.0;
+};
+
 // Min-conflicts repair (Minton et al.), the paper's local search.
 //
 // Starts from the values given to the free variables; a free variable given no value first gets
@@ -16,6 +23,7 @@ namespace tenon::csp {
 // fixed variables already break a constraint among themselves, and kStopped otherwise: kBudget
 // after spec.node_budget steps, or the stop condition's reason. Incomplete: kStopped proves
 // nothing. Same spec and seed, same outcome.
-SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng);
+SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng,
+                            MinConflictsOptions options = {});
 
 }  // namespace tenon::csp

@@ -1,0 +1,1 @@
+tenon_benchmark(csp SOURCES bench_csp.cpp DEPENDS tenon::csp)
