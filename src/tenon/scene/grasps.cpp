@@ -65,14 +65,14 @@ std::vector<double> positions_along_face(double length, double half_pad, double 
   return positions;
 }
 
-// A few approach depths between the shallowest and deepest allowed, deepest first: deeper grasps
-// are firmer, shallower ones leave room for neighbouring parts.
+// The approach depths sampled: the deepest allowed (firmest) and, when it differs by a step or
+// more, the shallowest (leaves most room for neighbouring parts). Depth matters far less than the
+// position along the face, and every sample multiplies the configurations planned later.
 std::vector<double> depth_samples(double deepest, double shallowest, double step) {
   const double range = shallowest - deepest;
   if (range < -1e-12) return {};
-  if (range < 1e-9) return {deepest};
-  if (range < 2.0 * step) return {deepest, shallowest};
-  return {deepest, 0.5 * (deepest + shallowest), shallowest};
+  if (range < step) return {deepest};
+  return {deepest, shallowest};
 }
 
 struct Context {

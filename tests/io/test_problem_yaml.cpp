@@ -1,0 +1,436 @@
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "tenon/core/error.h"
+#include "tenon/io/problem_yaml.h"
+#include "tenon/scene/grasps.h"
+
+namespace tenon::io {
+namespace {
+
+const std::string kData = std::string(TENON_SOURCE_DIR) + "/tests/data/";
+
+bool near(const Pose& a, const Pose& b) { return a.isApprox(b, 1e-9); }
+
+class FrameAssembly : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { problem_ = new scene::Problem(load_problem(kData + "frame_assembly.yaml")); }
+  static void TearDownTestSuite() { delete problem_; }
+  static const scene::Problem& problem() { return *problem_; }
+  static OperationId op(const std::string& name) { return problem().find_operation(name).value(); }
+  static AssemblyId assembly(const std::string& name) {
+    return problem().find_assembly(name).value();
+  }
+
+ private:
+  static scene::Problem* problem_;
+};
+scene::Problem* FrameAssembly::problem_ = nullptr;
+
+TEST_F(FrameAssembly, LoadsTheHeaderFields) {
+  const scene::Problem& p = problem();
+  EXPECT_EQ(p.name, "frame");
+  EXPECT_EQ(p.source_file, kData + "frame_assembly.yaml");
+  EXPECT_EQ(p.team.model_name, "youbot");
+  EXPECT_EQ(p.team.count, 3);
+  ASSERT_NE(p.team.model, nullptr);
+  EXPECT_DOUBLE_EQ(p.team.model->gripper().max_opening, 0.023);
+  EXPECT_DOUBLE_EQ(p.floor_height, 0.0);
+  EXPECT_DOUBLE_EQ(p.discretization.base_distance_step, 0.02);
+  EXPECT_NEAR(p.discretization.base_yaw_step, 10.0 * kPi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(p.discretization.grasp_step, 0.01);
+}
+
+TEST_F(FrameAssembly, CountsPartsAssembliesOperationsAndObstacles) {
+  const scene::Problem& p = problem();
+  ASSERT_EQ(p.parts.size(), 4u);
+  EXPECT_EQ(p.assemblies.size(), 6u);  // one per part, one per assembly operation
+  EXPECT_EQ(p.operations.size(), 4u);
+  ASSERT_EQ(p.obstacles.size(), 1u);
+  EXPECT_EQ(p.obstacles[0].name, "shelf");
+  EXPECT_TRUE(near(p.obstacles[0].X_WB, make_pose(Vec3(1.0, 0, 0.3))));
+  EXPECT_EQ(p.parts[1].shape.primitives.size(), 3u);
+  EXPECT_EQ(p.parts[1].shape.primitives[2].name, "rail");
+  for (std::size_t a = 0; a < 4; ++a) {
+    EXPECT_EQ(p.assemblies[a].simple_part, PartId(a));
+    EXPECT_EQ(p.assemblies[a].name, p.parts[a].name);
+  }
+  EXPECT_EQ(p.assembly(assembly("frame_done")).parts.size(), 4u);
+  EXPECT_FALSE(p.assembly(assembly("frame_done")).simple_part.has_value());
+}
+
+TEST_F(FrameAssembly, OrdersOperationsSoInputsComeFirst) {
+  const scene::Problem& p = problem();
+  std::vector<std::string> names;
+  for (const scene::Operation& o : p.operations) names.push_back(o.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"pick_panel", "pick_side", "attach_side",
+                                             "insert_dowel"}));
+  EXPECT_EQ(p.operation(op("attach_side")).where.line, 33);
+}
+
+TEST_F(FrameAssembly, PickOperationsHoldThePartsOwnAssembly) {
+  const scene::Problem& p = problem();
+  const scene::Operation& pick = p.operation(op("pick_side"));
+  ASSERT_EQ(pick.inputs.size(), 1u);
+  EXPECT_EQ(pick.inputs[0].assembly, assembly("side"));
+  EXPECT_EQ(pick.output, assembly("side"));
+  EXPECT_TRUE(near(pick.X_WO, make_pose(Vec3(1, 1, 0.2), rot_z(kPi / 2))));
+  EXPECT_EQ(p.assembly(assembly("side")).producer, op("pick_side"));
+  EXPECT_EQ(p.assembly(assembly("side")).consumer, op("attach_side"));
+  EXPECT_FALSE(p.assembly(assembly("dowel")).producer.valid());
+  EXPECT_EQ(p.assembly(assembly("dowel")).consumer, op("insert_dowel"));
+  EXPECT_FALSE(p.assembly(assembly("frame_done")).consumer.valid());
+}
+
+TEST_F(FrameAssembly, FillsSequentialPairs) {
+  const scene::Problem& p = problem();
+  ASSERT_EQ(p.sequential_pairs.size(), 3u);
+  const auto has_pair = [&](const std::string& producer, const std::string& consumer, int input) {
+    for (const scene::SequentialPair& pair : p.sequential_pairs) {
+      if (pair.producer == op(producer) && pair.consumer == op(consumer) &&
+          pair.consumer_input == input) {
+        return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(has_pair("pick_panel", "attach_side", 0));
+  EXPECT_TRUE(has_pair("pick_side", "attach_side", 1));
+  EXPECT_TRUE(has_pair("attach_side", "insert_dowel", 0));
+}
+
+TEST_F(FrameAssembly, ComposesPosesThroughAssemblies) {
+  const scene::Problem& p = problem();
+  const Pose X_W_attach = make_pose(Vec3(0.5, 0.5, 0.3), rot_z(kPi / 2));
+  EXPECT_TRUE(near(p.operation(op("attach_side")).X_WO, X_W_attach));
+
+  const auto attach_parts = scene::operation_parts(p, op("attach_side"));
+  ASSERT_EQ(attach_parts.size(), 2u);
+  EXPECT_EQ(attach_parts[1].part, p.find_part("side").value());
+  EXPECT_TRUE(near(attach_parts[1].X_WP, make_pose(Vec3(0.5 - 0.016, 0.5, 0.3), rot_z(kPi / 2))));
+
+  const auto insert_parts = scene::operation_parts(p, op("insert_dowel"));
+  ASSERT_EQ(insert_parts.size(), 4u);
+  // The side keeps its pose in panel_side, which sits at the insert operation's origin.
+  EXPECT_TRUE(near(insert_parts[1].X_WP, make_pose(Vec3(0.5, 0.516, 0.4))));
+  // The dowel's cylinder is turned 90 degrees about y inside the part.
+  EXPECT_TRUE(near(p.parts[2].shape.primitives[0].X_FS, make_pose(Vec3::Zero(), rot_y(kPi / 2))));
+  EXPECT_EQ(insert_parts[2].input, 1);
+  EXPECT_TRUE(near(insert_parts[2].X_WP, make_pose(Vec3(0.5, 0.5, 0.55))));
+}
+
+TEST_F(FrameAssembly, GeneratesGraspsAndKeepsExplicitOnes) {
+  const scene::Problem& p = problem();
+  for (std::size_t part = 0; part < 3; ++part) {
+    EXPECT_FALSE(p.parts[part].grasps.empty()) << p.parts[part].name;
+    for (const scene::Grasp& grasp : p.parts[part].grasps) EXPECT_FALSE(grasp.explicit_grasp);
+  }
+  const scene::Part& block = p.parts[3];
+  ASSERT_EQ(block.grasps.size(), 1u);
+  EXPECT_TRUE(block.grasps[0].explicit_grasp);
+  EXPECT_NEAR(block.grasps[0].width, 0.015, 1e-5);
+  EXPECT_EQ(block.grasps[0].primitive, 0);
+  EXPECT_TRUE(near(block.grasps[0].X_PG, make_pose(Vec3(0, 0, 0.02), rot_x(kPi))));
+}
+
+TEST_F(FrameAssembly, AssembledPartsBlockSomeOfEachOthersGrasps) {
+  const scene::Problem& p = problem();
+  const std::size_t alone = p.parts[0].grasps.size() + p.parts[1].grasps.size();
+  const std::size_t together = scene::assembly_grasps(p, assembly("panel_side")).size();
+  EXPECT_GT(together, 0u);
+  EXPECT_LT(together, alone);
+}
+
+TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
+  const auto text = [](const std::string& step) {
+    return "tenon: 1\nrobots: {count: 1}\ndiscretization: {grasp_step: " + step +
+           "}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
+           "operations:\n  - {name: pick_bar, pick: bar}\n";
+  };
+  const auto coarse = load_problem_from_string(text("0.02"), "coarse.yaml");
+  const auto fine = load_problem_from_string(text("0.005"), "fine.yaml");
+  EXPECT_LT(coarse.parts[0].grasps.size(), fine.parts[0].grasps.size());
+  EXPECT_EQ(coarse.name, "coarse");  // the file stem when no name is given
+}
+
+TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
+  const auto load_pose = [](const std::string& pose) {
+    const std::string text =
+        "tenon: 1\nrobots: {count: 1}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, "
+        "0.02]}]}\noperations:\n  - {name: pick_bar, pick: bar, pose: " + pose + "}\n";
+    return load_problem_from_string(text, "pose.yaml").operations[0].X_WO;
+  };
+  const double s = std::sqrt(0.5);
+  const Pose from_quaternion = load_pose("{xyz: [1, 2, 3], quaternion: [" + std::to_string(s) +
+                                         ", 0, 0, " + std::to_string(s) + "]}");
+  const Pose from_degrees = load_pose("{xyz: [1, 2, 3], rpy_deg: [0, 0, 90]}");
+  const Pose from_radians = load_pose("{xyz: [1, 2, 3], rpy: [0, 0, 1.5707963267948966]}");
+  EXPECT_TRUE(from_quaternion.isApprox(from_degrees, 1e-6));
+  EXPECT_TRUE(from_radians.isApprox(from_degrees, 1e-12));
+  EXPECT_TRUE(load_pose("{}").isApprox(Pose::Identity(), 0.0));
+}
+
+// ---- Bad input: one test per case. Each names the file, the line and the offending thing.
+
+// A small valid problem, line by line; cases below change one line.
+std::vector<std::string> base_lines() {
+  return {
+      "tenon: 1",                                                   // 1
+      "robots: {model: youbot, count: 2}",                          // 2
+      "parts:",                                                     // 3
+      "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 4
+      "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 5
+      "operations:",                                                // 6
+      "  - {name: pick_bar, pick: bar}",                            // 7
+      "  - name: join",                                             // 8
+      "    output: frame",                                          // 9
+      "    inputs:",                                                // 10
+      "      - {assembly: bar}",                                    // 11
+      "      - {assembly: rod, pose: {xyz: [0, 0.1, 0]}}",          // 12
+  };
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+std::string with_line(int line, const std::string& replacement) {
+  auto lines = base_lines();
+  lines.at(static_cast<std::size_t>(line - 1)) = replacement;
+  return join_lines(lines);
+}
+
+std::string with_appended(const std::vector<std::string>& extra) {
+  auto lines = base_lines();
+  lines.insert(lines.end(), extra.begin(), extra.end());
+  return join_lines(lines);
+}
+
+void expect_input_error(const std::string& text, int line, const std::vector<std::string>& words) {
+  try {
+    (void)load_problem_from_string(text, "bad.yaml");
+    ADD_FAILURE() << "loaded without error:\n" << text;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.where().file, "bad.yaml");
+    EXPECT_EQ(e.where().line, line) << what;
+    EXPECT_EQ(what.rfind("bad.yaml:" + std::to_string(line) + ":", 0), 0u) << what;
+    for (const std::string& word : words) {
+      EXPECT_NE(what.find(word), std::string::npos) << "'" << word << "' missing from: " << what;
+    }
+  }
+}
+
+TEST(BadProblem, BaseProblemLoads) {
+  const scene::Problem p = load_problem_from_string(join_lines(base_lines()), "good.yaml");
+  EXPECT_EQ(p.operations.size(), 2u);
+  EXPECT_EQ(p.sequential_pairs.size(), 1u);
+}
+
+TEST(BadProblem, UnknownPart) {
+  expect_input_error(with_line(7, "  - {name: pick_bar, pick: bar_typo}"), 7,
+                     {"unknown part 'bar_typo'", "pick_bar", "bar, rod"});
+}
+
+TEST(BadProblem, UnknownAssembly) {
+  expect_input_error(with_line(11, "      - {assembly: seat}"), 11,
+                     {"unknown assembly 'seat'", "join", "bar, rod"});
+}
+
+TEST(BadProblem, AssemblyUsedByTwoOperations) {
+  expect_input_error(with_appended({"  - name: join_again", "    output: frame2", "    inputs:",
+                                    "      - {assembly: rod}"}),
+                     16, {"'rod'", "join_again", "already an input of operation 'join'"});
+}
+
+TEST(BadProblem, PickDoesNotCountAsAUseButTwoPicksAreRefused) {
+  expect_input_error(with_appended({"  - {name: pick_bar_again, pick: bar}"}), 13,
+                     {"'bar' is picked twice", "pick_bar"});
+}
+
+TEST(BadProblem, AssemblyUsedBeforeItIsProducedInACycle) {
+  expect_input_error(with_appended({"  - name: first", "    output: x", "    inputs:",
+                                    "      - {assembly: y}",
+                                    "  - name: second", "    output: y", "    inputs:",
+                                    "      - {assembly: x}"}),
+                     13, {"cycle", "'first' needs the output of 'second'",
+                          "which needs the output of 'first'"});
+}
+
+TEST(BadProblem, OperationConsumingItsOwnOutput) {
+  expect_input_error(with_appended({"  - name: selfish", "    output: loop", "    inputs:",
+                                    "      - {assembly: loop}"}),
+                     13, {"cycle", "'selfish' needs the output of 'selfish'"});
+}
+
+TEST(BadProblem, MoreInputsThanRobots) {
+  expect_input_error(with_line(2, "robots: {model: youbot, count: 1}"), 11,
+                     {"'join'", "2 inputs", "only 1 robots"});
+}
+
+TEST(BadProblem, OperationWithoutInputs) {
+  expect_input_error(with_appended({"  - {name: empty, output: nothing, inputs: []}"}), 13,
+                     {"inputs of operation 'empty'", "at least one"});
+}
+
+TEST(BadProblem, NonPositiveBoxSize) {
+  expect_input_error(with_line(5, "  - {name: rod, shapes: [{box: [0.3, 0.0, 0.02]}]}"), 5,
+                     {"box size", "part 'rod'", "must be positive"});
+}
+
+TEST(BadProblem, NonPositiveCylinderRadius) {
+  expect_input_error(
+      with_line(5, "  - {name: rod, shapes: [{cylinder: {radius: -0.01, length: 0.2}}]}"), 5,
+      {"cylinder radius", "part 'rod'", "must be positive", "-0.01"});
+}
+
+TEST(BadProblem, NonPositiveRobotCount) {
+  expect_input_error(with_line(2, "robots: {model: youbot, count: 0}"), 2,
+                     {"robot count", "positive whole number", "0"});
+}
+
+TEST(BadProblem, NonPositiveGraspStep) {
+  expect_input_error(with_line(1, "tenon: 1\ndiscretization: {grasp_step: -0.01}"), 2,
+                     {"grasp_step", "must be positive"});
+}
+
+TEST(BadProblem, NonPositiveMeshScale) {
+  expect_input_error(
+      with_line(5, "  - {name: rod, shapes: [{mesh: {file: block_15mm.stl, scale: 0}}]}"), 5,
+      {"mesh scale", "part 'rod'", "must be positive"});
+}
+
+TEST(BadProblem, NonUnitQuaternion) {
+  expect_input_error(with_line(7, "  - {name: pick_bar, pick: bar, pose: {quaternion: [1, 0, 0.1, 0]}}"),
+                     7, {"quaternion of pose of operation 'pick_bar'", "norm", "unit quaternion"});
+}
+
+TEST(BadProblem, TwoRotationsInOnePose) {
+  expect_input_error(
+      with_line(7, "  - {name: pick_bar, pick: bar, pose: {rpy: [0, 0, 1], rpy_deg: [0, 0, 1]}}"),
+      7, {"pose of operation 'pick_bar'", "more than one rotation"});
+}
+
+TEST(BadProblem, ExplicitGraspTheGripperCannotClose) {
+  // From above on the bar, but 0.2 m too high: nothing between the fingers.
+  expect_input_error(
+      with_line(5, "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
+                   "[0, 0, 0.2], rpy_deg: [180, 0, 0]}}]}"),
+      5, {"grasp 1 of part 'rod' cannot be executed", "nothing lies between the fingers"});
+}
+
+TEST(BadProblem, ExplicitGraspWiderThanTheGripper) {
+  expect_input_error(
+      with_line(5, "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
+                   "[0, 0, 0.005], rpy_deg: [180, 0, 90]}}]}"),
+      5, {"grasp 1 of part 'rod' cannot be executed", "wider than the gripper opens"});
+}
+
+TEST(BadProblem, DuplicatePartName) {
+  expect_input_error(with_line(5, "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}"), 5,
+                     {"duplicate part name 'bar'", "bad.yaml:4"});
+}
+
+TEST(BadProblem, DuplicateOperationName) {
+  expect_input_error(with_line(8, "  - name: pick_bar"), 8,
+                     {"duplicate operation name 'pick_bar'", "bad.yaml:7"});
+}
+
+TEST(BadProblem, DuplicateObstacleName) {
+  expect_input_error(with_appended({"obstacles:", "  - {name: wall, shapes: [{box: [1, 1, 1]}]}",
+                                    "  - {name: wall, shapes: [{box: [1, 1, 1]}]}"}),
+                     15, {"duplicate obstacle name 'wall'", "bad.yaml:14"});
+}
+
+TEST(BadProblem, OutputNamedLikeAPart) {
+  expect_input_error(with_line(9, "    output: rod"), 9,
+                     {"duplicate assembly name 'rod'", "as part 'rod'"});
+}
+
+TEST(BadProblem, TwoOperationsWithTheSameOutput) {
+  expect_input_error(with_appended({"  - name: join_more", "    output: frame", "    inputs:",
+                                    "      - {assembly: bar}"}),
+                     14, {"duplicate assembly name 'frame'", "the output of operation 'join'"});
+}
+
+TEST(BadProblem, TextWhereANumberBelongs) {
+  expect_input_error(with_line(4, "  - {name: bar, shapes: [{box: [0.3, wide, 0.02]}]}"), 4,
+                     {"expected a number", "box size of shape 1 of part 'bar'", "'wide'"});
+}
+
+TEST(BadProblem, QuotedNumberIsText) {
+  expect_input_error(with_line(2, "robots: {model: youbot, count: \"2\"}"), 2,
+                     {"expected a whole number for robot count", "'2'"});
+}
+
+TEST(BadProblem, ListWhereAMapBelongs) {
+  expect_input_error(with_line(2, "robots: [youbot, 2]"), 2, {"expected a map for robots",
+                                                                "a list"});
+}
+
+TEST(BadProblem, UnknownKeyListsTheAllowedOnes) {
+  expect_input_error(with_line(4, "  - {name: bar, shpaes: [{box: [0.3, 0.02, 0.02]}]}"), 4,
+                     {"unknown key 'shpaes' in part 1", "allowed keys: name, shapes, grasps"});
+}
+
+TEST(BadProblem, MissingRequiredField) {
+  expect_input_error(with_line(2, "robots: {model: youbot}"), 2,
+                     {"missing required field 'count' in robots"});
+}
+
+TEST(BadProblem, MissingFormatVersion) {
+  expect_input_error(with_line(1, "name: unversioned"), 1,
+                     {"missing required field 'tenon'"});
+}
+
+TEST(BadProblem, UnsupportedFormatVersion) {
+  expect_input_error(with_line(1, "tenon: 7"), 1, {"unsupported format version 7"});
+}
+
+TEST(BadProblem, PartWithNoGrasps) {
+  expect_input_error(with_line(5, "  - {name: rod, shapes: [{box: [0.1, 0.1, 0.1]}]}"), 5,
+                     {"part 'rod' has no grasps", "explicit grasps"});
+}
+
+TEST(BadProblem, UnknownRobotModel) {
+  expect_input_error(with_line(2, "robots: {model: pr2, count: 2}"), 2,
+                     {"unknown robot model 'pr2'", "known models: youbot"});
+}
+
+TEST(BadProblem, MeshFileMissing) {
+  expect_input_error(with_line(5, "  - {name: rod, shapes: [{mesh: {file: missing_seat.stl}}]}"),
+                     5, {"mesh file 'missing_seat.stl'", "part 'rod'", "not found"});
+}
+
+TEST(BadProblem, YamlSyntaxError) {
+  expect_input_error(with_line(4, "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]"), 5,
+                     {"YAML syntax error"});
+}
+
+TEST(BadProblem, MissingProblemFile) {
+  try {
+    (void)load_problem(kData + "no_such_problem.yaml");
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_NE(std::string(e.what()).find("no_such_problem.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadProblem, MeshFromAFileResolvesRelativeToIt) {
+  // The same mesh reference loads from the data folder and fails from elsewhere.
+  const std::string part =
+      "  - {name: rod, shapes: [{mesh: {file: block_15mm.stl, scale: 0.001}}], grasps: [{pose: "
+      "{xyz: [0, 0, 0.02], rpy_deg: [180, 0, 0]}}]}";
+  const std::string text = with_line(5, part);
+  EXPECT_NO_THROW((void)load_problem_from_string(text, kData + "inline.yaml"));
+  expect_input_error(text, 5, {"mesh file 'block_15mm.stl'", "not found"});
+}
+
+}  // namespace
+}  // namespace tenon::io
