@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libassimp-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
 

@@ -14,5 +14,7 @@ struct Command {
 };
 
 Command add_domains_command(CLI::App& app);
+Command add_plan_command(CLI::App& app);
+Command add_validate_command(CLI::App& app);
 
 }  // namespace tenon::cli

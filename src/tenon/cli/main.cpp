@@ -11,12 +11,15 @@ int main(int argc, char** argv) {
   using tenon::ExitCode;
   CLI::App app{
       "tenon: multi-robot grasp planning for sequential assembly.\n"
-      "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan."};
+      "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan,\n"
+      "5 stopped before any plan was found."};
   app.set_version_flag("--version", std::string("tenon ") + tenon::kVersion);
   app.require_subcommand(1);
 
   std::vector<tenon::cli::Command> commands;
   commands.push_back(tenon::cli::add_domains_command(app));
+  commands.push_back(tenon::cli::add_plan_command(app));
+  commands.push_back(tenon::cli::add_validate_command(app));
 
   try {
     app.parse(argc, argv);

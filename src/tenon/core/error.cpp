@@ -1,14 +1,17 @@
 #include "tenon/core/error.h"
 
+#include <sstream>
+
 namespace tenon {
 
 std::string SourceLocation::str() const {
-  std::string text = file.empty() ? std::string("<input>") : file;
+  std::ostringstream text;
+  text << (file.empty() ? "<input>" : file);
   if (line > 0) {
-    text += ":" + std::to_string(line);
-    if (column > 0) text += ":" + std::to_string(column);
+    text << ':' << line;
+    if (column > 0) text << ':' << column;
   }
-  return text;
+  return text.str();
 }
 
 InputError::InputError(SourceLocation where, const std::string& message)

@@ -12,7 +12,7 @@ enum class ExitCode : int {
   kInvalidInput = 2,  // a problem file, plan file or option that makes no sense
   kInfeasible = 3,    // a variable has an empty domain, or an operation has no solution
   kInvalidPlan = 4,   // `tenon validate` found violations
-  kInterrupted = 130, // interrupted before any plan existed
+  kNoPlan = 5,        // stopped (time limit, Ctrl-C) before any plan existed
 };
 
 // Where in an input file something was found. line and column are 1-based; 0 means unknown.

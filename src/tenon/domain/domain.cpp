@@ -31,6 +31,15 @@ OperationSurroundings surroundings_of(const scene::Problem& problem, OperationId
   return result;
 }
 
+// Every k-th member so that at most `limit` remain, spread over the whole family.
+std::vector<PlanarPose> thin_out(std::vector<PlanarPose> poses, std::size_t limit) {
+  if (limit == 0 || poses.size() <= limit) return poses;
+  std::vector<PlanarPose> kept;
+  kept.reserve(limit);
+  for (std::size_t i = 0; i < limit; ++i) kept.push_back(poses[i * poses.size() / limit]);
+  return kept;
+}
+
 enum class Verdict { kAccepted, kSelfCollision, kFloor, kObstacle, kPart, kHeldAssembly };
 
 struct Rejection {
@@ -82,7 +91,8 @@ class VariableBuilder {
         break;
       }
       const Pose X_FG = X_FW * X_WI * grasp.X_AG;
-      const auto bases = model_.base_placements(X_FG, resolution);
+      const auto bases = thin_out(model_.base_placements(X_FG, resolution),
+                                  options_.max_base_poses_per_grasp);
       if (bases.empty()) {
         ++stats.unreachable_grasps;
         continue;

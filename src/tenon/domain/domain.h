@@ -59,6 +59,10 @@ struct Variable {
 struct DomainOptions {
   scene::Discretization discretization;  // usually the problem's
   int threads = 0;                       // 0: one per hardware core
+  // Base poses tried per grasp at most, taken evenly from the sampled family in its order. A
+  // top-down grasp's family has three parameters and tens of thousands of members at the default
+  // steps; this keeps every grasp's share of the domain comparable. 0: no limit.
+  std::size_t max_base_poses_per_grasp = 400;
   StopConditionPtr stop;                 // may be null
 };
 

@@ -144,7 +144,8 @@ class AnytimePlanner final : public Planner {
     csp::SearchOutcome outcome;
     if (run.options.local_search == LocalSearch::kMinConflicts) {
       spec.node_budget = run.options.min_conflicts_steps_per_variable * free.size();
-      outcome = csp::min_conflicts(csp.model(), spec, run.rng);
+      outcome = csp::min_conflicts(csp.model(), spec, run.rng,
+                                   {.random_walk = run.options.min_conflicts_random_walk});
     } else {
       outcome = csp::complete_local_search(csp.model(), spec, run.rng);
     }

@@ -26,6 +26,8 @@ struct PlannerOptions {
   LocalSearch local_search = LocalSearch::kMinConflicts;
   // Repair steps allowed per min-conflicts call, per free variable of its neighbourhood.
   std::uint64_t min_conflicts_steps_per_variable = 50;
+  // Probability of a random-walk step in min-conflicts; 0 is the paper's plain algorithm.
+  double min_conflicts_random_walk = 0.0;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.

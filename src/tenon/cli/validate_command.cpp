@@ -1,0 +1,51 @@
+#include <iostream>
+#include <memory>
+
+#include "tenon/cli/commands.h"
+#include "tenon/core/error.h"
+#include "tenon/io/plan_file.h"
+#include "tenon/io/problem_yaml.h"
+#include "tenon/validate/validate.h"
+
+namespace tenon::cli {
+namespace {
+
+struct ValidateOptions {
+  std::string problem_file;
+  std::string plan_file;
+};
+
+int run_validate(const ValidateOptions& options) {
+  const scene::Problem problem = io::load_problem(options.problem_file);
+  const io::PlanDocument plan = io::read_plan_file(options.plan_file);
+  const auto report = validate::validate_plan(problem, plan);
+  if (report.valid()) {
+    std::cout << "valid: " << plan.operations.size() << " operations, "
+              << report.configurations_checked << " configurations and "
+              << report.transfers_checked << " transfers checked; " << plan.regrasps
+              << " regrasps\n";
+    return 0;
+  }
+  std::cout << "invalid: " << report.violations.size() << " violations\n";
+  for (const auto& v : report.violations) {
+    std::cout << "  [" << v.kind << "]";
+    if (!v.operation.empty()) std::cout << " operation " << v.operation;
+    if (!v.input.empty()) std::cout << ", input " << v.input;
+    std::cout << ": " << v.message << "\n";
+  }
+  return static_cast<int>(ExitCode::kInvalidPlan);
+}
+
+}  // namespace
+
+Command add_validate_command(CLI::App& app) {
+  auto options = std::make_shared<ValidateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "validate", "Check a plan against its problem from first principles (exit 4 with every "
+                  "violation listed when it is not valid)");
+  sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
+  sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
+  return {sub, [options] { return run_validate(*options); }};
+}
+
+}  // namespace tenon::cli

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tenon/core/math.h"
+#include "tenon/planners/planner.h"
+#include "tenon/robot/robot_model.h"
+#include "tenon/scene/problem.h"
+
+namespace tenon::io {
+
+// A plan as written to and read from a plan file (docs/plan-format.md). It refers to the problem
+// by names only, so that the validator can check it against the problem file alone.
+struct PlannedInput {
+  std::string assembly;            // the input assembly held
+  robot::RobotConfiguration q;     // base pose, arm joints, gripper opening
+  std::string part;                // the part the gripper holds
+  int grasp_index = -1;            // index into that part's grasps
+  Pose X_PG = Pose::Identity();    // the grasp: gripper frame in the part frame
+};
+
+struct PlannedOperation {
+  std::string name;
+  std::vector<PlannedInput> inputs;  // in the operation's input order
+};
+
+// A pair of sequential operations: a transfer (the robot holding `via_input` of the producer keeps
+// its grasp into the consumer) or a regrasp.
+struct PlannedPair {
+  std::string producer;
+  std::string consumer;
+  std::string assembly;   // what moves from producer to consumer
+  bool transfer = false;
+  std::string via_input;  // producer input whose grasp is kept (transfer only)
+};
+
+struct PlanDocument {
+  int format_version = 1;
+  std::string problem_file;
+  std::string problem_name;
+  std::string problem_sha256;
+  std::string planner;
+  std::uint64_t seed = 0;
+  std::map<std::string, std::string> options;  // every planner option, as given
+  std::vector<PlannedOperation> operations;
+  std::vector<PlannedPair> pairs;
+  int regrasps = 0;
+  int transfers = 0;
+  int potential_transfers = 0;
+  bool optimal = false;
+  std::string stopped_by;  // completed, time_limit, interrupt, regrasp_cost, target
+  std::vector<planners::TracePoint> trace;
+  double seconds = 0.0;
+};
+
+// The document for a planner's best plan (result.best must be set).
+PlanDocument make_plan_document(const planners::GraspCsp& csp, const planners::PlannerResult& result,
+                                const std::string& planner, std::uint64_t seed,
+                                std::map<std::string, std::string> options);
+
+std::string to_json(const PlanDocument& plan);
+// Parses a plan file; throws InputError naming the file and the entry at fault.
+PlanDocument read_plan_file(const std::string& path);
+PlanDocument parse_plan(const std::string& text, const std::string& name);
+
+// Writes a file atomically: to a temporary beside it, then renamed over the target, so an
+// interrupted write never leaves a half-written file.
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+// SHA-256 of a file's bytes, as lowercase hex.
+std::string sha256_of_file(const std::string& path);
+
+}  // namespace tenon::io

@@ -1,0 +1,3 @@
+tenon_module(validate
+  SOURCES validate.cpp
+  DEPENDS tenon::io)

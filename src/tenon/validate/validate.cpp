@@ -1,0 +1,311 @@
+#include "tenon/validate/validate.h"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "tenon/geometry/collision.h"
+
+namespace tenon::validate {
+namespace {
+
+using geometry::intersects;
+
+// World poses of one robot's bodies, computed here from the model so that nothing cached by the
+// planner is trusted.
+struct PlacedRobot {
+  std::string input;
+  const io::PlannedInput* planned = nullptr;
+  std::vector<Pose> X_WB;
+};
+
+std::string format_pose_error(const Pose& expected, const Pose& actual) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "gripper is " << translation_distance(expected, actual) << " m and "
+      << rotation_distance(expected, actual) << " rad away from the grasp pose (expected at ["
+      << expected.translation().transpose() << "], forward kinematics gives ["
+      << actual.translation().transpose() << "])";
+  return out.str();
+}
+
+class Validator {
+ public:
+  Validator(const scene::Problem& problem, const io::PlanDocument& plan,
+            const ValidationOptions& options)
+      : problem_(problem),
+        plan_(plan),
+        options_(options),
+        model_(*problem.team.model),
+        floor_(geometry::CollisionShape::half_space_below(problem.floor_height)) {}
+
+  ValidationReport run() {
+    check_problem_identity();
+    if (plan_.operations.size() != problem_.operations.size()) {
+      add("structure", "", "", "the plan has " + std::to_string(plan_.operations.size()) +
+                                   " operations, the problem " +
+                                   std::to_string(problem_.operations.size()));
+    }
+    for (std::size_t o = 0; o < problem_.operations.size() && o < plan_.operations.size(); ++o) {
+      check_operation(OperationId(o), plan_.operations[o]);
+    }
+    check_transfers();
+    return std::move(report_);
+  }
+
+ private:
+  void add(std::string kind, std::string operation, std::string input, std::string message) {
+    report_.violations.push_back(
+        {std::move(kind), std::move(operation), std::move(input), std::move(message)});
+  }
+
+  void check_problem_identity() {
+    if (plan_.problem_name != problem_.name) {
+      add("structure", "", "", "the plan is for problem '" + plan_.problem_name +
+                                   "', not '" + problem_.name + "'");
+    }
+    if (!plan_.problem_sha256.empty() && !problem_.source_file.empty() &&
+        std::filesystem::exists(problem_.source_file)) {
+      const std::string actual = io::sha256_of_file(problem_.source_file);
+      if (actual != plan_.problem_sha256) {
+        add("problem_hash", "", "",
+            "the problem file has changed since the plan was made (sha256 " + actual +
+                ", the plan records " + plan_.problem_sha256 + "): plan again");
+      }
+    }
+  }
+
+  void check_operation(OperationId id, const io::PlannedOperation& planned) {
+    const auto& operation = problem_.operation(id);
+    const std::string& name = operation.name;
+    if (planned.name != name) {
+      add("structure", planned.name, "", "operation " + std::to_string(id.value() + 1) +
+                                             " of the problem is '" + name + "'");
+      return;
+    }
+    if (planned.inputs.size() != operation.inputs.size()) {
+      add("structure", name, "", "the plan holds " + std::to_string(planned.inputs.size()) +
+                                     " inputs, the operation has " +
+                                     std::to_string(operation.inputs.size()));
+      return;
+    }
+    const auto parts = scene::operation_parts(problem_, id);
+    std::vector<PlacedRobot> robots;
+    for (std::size_t i = 0; i < operation.inputs.size(); ++i) {
+      const auto& input = operation.inputs[i];
+      const auto& assembly = problem_.assembly(input.assembly);
+      const auto& held = planned.inputs[i];
+      if (held.assembly != assembly.name) {
+        add("structure", name, held.assembly, "input " + std::to_string(i + 1) + " is '" +
+                                                  assembly.name + "', not '" + held.assembly + "'");
+        continue;
+      }
+      ++report_.configurations_checked;
+      PlacedRobot robot{assembly.name, &held, {}};
+      model_.body_poses(held.q, robot.X_WB);
+      for (auto& X : robot.X_WB) X.translation().z() += problem_.floor_height;
+      check_grasp(name, id, static_cast<int>(i), held);
+      check_environment(name, static_cast<int>(i), robot, parts);
+      robots.push_back(std::move(robot));
+    }
+    const auto bodies = model_.bodies();
+    for (std::size_t a = 0; a < robots.size(); ++a) {
+      for (std::size_t b = a + 1; b < robots.size(); ++b) {
+        bool hit = false;
+        for (std::size_t i = 0; i < bodies.size() && !hit; ++i) {
+          for (std::size_t j = 0; j < bodies.size() && !hit; ++j) {
+            if (intersects(bodies[i].geometry, robots[a].X_WB[i], bodies[j].geometry,
+                           robots[b].X_WB[j])) {
+              add("robot_robot", name, robots[a].input,
+                  "the robot holding '" + robots[a].input + "' (" + bodies[i].name +
+                      ") collides with the robot holding '" + robots[b].input + "' (" +
+                      bodies[j].name + ")");
+              hit = true;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  void check_grasp(const std::string& operation_name, OperationId id, int input_index,
+                   const io::PlannedInput& held) {
+    const auto& operation = problem_.operation(id);
+    const auto& input = operation.inputs[static_cast<std::size_t>(input_index)];
+    const auto& assembly = problem_.assembly(input.assembly);
+    const auto part_id = problem_.find_part(held.part);
+    const scene::PartPlacement* placement = nullptr;
+    if (part_id) {
+      for (const auto& p : assembly.parts) {
+        if (p.part == *part_id) placement = &p;
+      }
+    }
+    if (!placement) {
+      add("grasp", operation_name, assembly.name,
+          "the grasped part '" + held.part + "' is not a part of '" + assembly.name + "'");
+      return;
+    }
+    const auto& part = problem_.part(*part_id);
+    if (held.grasp_index < 0 || static_cast<std::size_t>(held.grasp_index) >= part.grasps.size()) {
+      add("grasp", operation_name, assembly.name,
+          "grasp index " + std::to_string(held.grasp_index) + " does not exist: part '" +
+              part.name + "' has " + std::to_string(part.grasps.size()) + " grasps");
+      return;
+    }
+    const auto& grasp = part.grasps[static_cast<std::size_t>(held.grasp_index)];
+    if (translation_distance(grasp.X_PG, held.X_PG) > options_.position_tolerance ||
+        rotation_distance(grasp.X_PG, held.X_PG) > options_.angle_tolerance) {
+      add("grasp", operation_name, assembly.name,
+          "the recorded grasp pose differs from grasp " + std::to_string(held.grasp_index) +
+              " of part '" + part.name + "'");
+    }
+    if (held.q.arm.size != model_.num_arm_joints()) {
+      add("joint_limits", operation_name, assembly.name,
+          "the configuration has " + std::to_string(held.q.arm.size) + " joint values, the " +
+              std::string(model_.name()) + " has " + std::to_string(model_.num_arm_joints()));
+      return;
+    }
+    const auto limits = model_.joint_limits();
+    for (int j = 0; j < held.q.arm.size; ++j) {
+      const auto& limit = limits[static_cast<std::size_t>(j)];
+      const double value = held.q.arm[j];
+      if (value < limit.lower - options_.joint_tolerance ||
+          value > limit.upper + options_.joint_tolerance) {
+        std::ostringstream out;
+        out.precision(9);
+        out << limit.name << " = " << value << " rad is outside [" << limit.lower << ", "
+            << limit.upper << "]";
+        add("joint_limits", operation_name, assembly.name, out.str());
+      }
+    }
+    if (held.q.gripper_opening < 0 ||
+        held.q.gripper_opening > model_.gripper().max_opening + options_.position_tolerance) {
+      add("grasp", operation_name, assembly.name, "gripper opening outside what the gripper does");
+    }
+    const Pose X_WG_expected = operation.X_WO * input.X_OI * placement->X_AP * grasp.X_PG;
+    Pose X_WG_actual = model_.gripper_pose(held.q);
+    X_WG_actual.translation().z() += problem_.floor_height;
+    if (translation_distance(X_WG_expected, X_WG_actual) > options_.position_tolerance ||
+        rotation_distance(X_WG_expected, X_WG_actual) > options_.angle_tolerance) {
+      add("gripper_pose", operation_name, assembly.name,
+          format_pose_error(X_WG_expected, X_WG_actual));
+    }
+  }
+
+  void check_environment(const std::string& operation_name, int input_index,
+                         const PlacedRobot& robot, const std::vector<scene::PlacedPart>& parts) {
+    const auto bodies = model_.bodies();
+    for (const auto& [i, j] : model_.self_collision_pairs()) {
+      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+      if (intersects(bodies[a].geometry, robot.X_WB[a], bodies[b].geometry, robot.X_WB[b])) {
+        add("self_collision", operation_name, robot.input,
+            bodies[a].name + " collides with " + bodies[b].name);
+      }
+    }
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies[b].role != robot::BodyRole::kBase &&
+          intersects(bodies[b].geometry, robot.X_WB[b], floor_, Pose::Identity())) {
+        add("floor", operation_name, robot.input, bodies[b].name + " reaches into the floor");
+      }
+      for (const auto& obstacle : problem_.obstacles) {
+        if (intersects(bodies[b].geometry, robot.X_WB[b], obstacle.body, obstacle.X_WB)) {
+          add("obstacle", operation_name, robot.input,
+              bodies[b].name + " collides with obstacle '" + obstacle.name + "'");
+        }
+      }
+      const auto role = bodies[b].role;
+      const bool gripper = role == robot::BodyRole::kPalm || role == robot::BodyRole::kFinger;
+      for (const auto& placed : parts) {
+        if (placed.input == input_index && gripper) continue;
+        if (intersects(bodies[b].geometry, robot.X_WB[b], problem_.part(placed.part).body,
+                       placed.X_WP)) {
+          add("part", operation_name, robot.input,
+              bodies[b].name + " collides with part '" + problem_.part(placed.part).name + "'" +
+                  (placed.input == input_index ? " of the assembly it holds" : ""));
+        }
+      }
+    }
+  }
+
+  const io::PlannedInput* find_input(const std::string& operation, const std::string& assembly) const {
+    for (const auto& planned : plan_.operations) {
+      if (planned.name != operation) continue;
+      for (const auto& input : planned.inputs) {
+        if (input.assembly == assembly) return &input;
+      }
+    }
+    return nullptr;
+  }
+
+  void check_transfers() {
+    int claimed = 0;
+    std::map<std::pair<std::string, std::string>, const io::PlannedPair*> by_names;
+    for (const auto& pair : plan_.pairs) by_names[{pair.producer, pair.consumer}] = &pair;
+    for (const auto& pair : problem_.sequential_pairs) {
+      const auto& producer = problem_.operation(pair.producer);
+      const auto& consumer = problem_.operation(pair.consumer);
+      const std::string moved =
+          problem_.assembly(consumer.inputs.at(static_cast<std::size_t>(pair.consumer_input)).assembly).name;
+      auto it = by_names.find({producer.name, consumer.name});
+      if (it == by_names.end()) {
+        add("transfer", consumer.name, moved,
+            "the plan does not say whether '" + moved + "' is transferred or regrasped from '" +
+                producer.name + "'");
+        continue;
+      }
+      const auto& planned = *it->second;
+      if (!planned.transfer) continue;
+      ++claimed;
+      ++report_.transfers_checked;
+      const auto* kept = find_input(producer.name, planned.via_input);
+      const auto* taken = find_input(consumer.name, moved);
+      if (!kept) {
+        add("transfer", producer.name, planned.via_input,
+            "the transfer is claimed via '" + planned.via_input + "', which is not an input of '" +
+                producer.name + "'");
+        continue;
+      }
+      if (!taken) continue;  // reported as a structure violation
+      if (kept->part != taken->part || kept->grasp_index != taken->grasp_index ||
+          translation_distance(kept->X_PG, taken->X_PG) > options_.position_tolerance ||
+          rotation_distance(kept->X_PG, taken->X_PG) > options_.angle_tolerance) {
+        add("transfer", consumer.name, moved,
+            "claimed transfer from '" + producer.name + "' via '" + planned.via_input +
+                "' changes the grasp: part '" + kept->part + "' grasp " +
+                std::to_string(kept->grasp_index) + " becomes part '" + taken->part + "' grasp " +
+                std::to_string(taken->grasp_index));
+      }
+    }
+    const int potential = static_cast<int>(problem_.sequential_pairs.size());
+    if (plan_.potential_transfers != potential) {
+      add("count", "", "", "potential_transfers is " + std::to_string(plan_.potential_transfers) +
+                               ", the problem has " + std::to_string(potential));
+    }
+    if (plan_.transfers != claimed) {
+      add("count", "", "", "transfers is " + std::to_string(plan_.transfers) + ", the plan claims " +
+                               std::to_string(claimed));
+    }
+    if (plan_.regrasps != potential - claimed) {
+      add("count", "", "", "regrasps is " + std::to_string(plan_.regrasps) + ", but " +
+                               std::to_string(potential) + " potential transfers with " +
+                               std::to_string(claimed) + " transfers leave " +
+                               std::to_string(potential - claimed));
+    }
+  }
+
+  const scene::Problem& problem_;
+  const io::PlanDocument& plan_;
+  const ValidationOptions& options_;
+  const robot::RobotModel& model_;
+  geometry::CollisionShape floor_;
+  ValidationReport report_;
+};
+
+}  // namespace
+
+ValidationReport validate_plan(const scene::Problem& problem, const io::PlanDocument& plan,
+                               const ValidationOptions& options) {
+  return Validator(problem, plan, options).run();
+}
+
+}  // namespace tenon::validate
