@@ -26,18 +26,6 @@ target_compile_options(tenon_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-de
 # A module: one static library whose headers live under src/tenon/<module>/.
 function(tenon_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
-  # DEVELOPMENT-ONLY: tolerate sources not yet written (removed once every module exists).
-  set(present)
-  foreach(src ${ARG_SOURCES})
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-      list(APPEND present ${src})
-    endif()
-  endforeach()
-  if(NOT present)
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/empty_${name}.cpp "")
-    set(present ${CMAKE_CURRENT_BINARY_DIR}/empty_${name}.cpp)
-  endif()
-  set(ARG_SOURCES ${present})
   add_library(tenon_${name} STATIC ${ARG_SOURCES})
   add_library(tenon::${name} ALIAS tenon_${name})
   target_include_directories(tenon_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)

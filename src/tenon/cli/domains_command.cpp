@@ -21,10 +21,44 @@ struct DomainsOptions {
   int threads = 0;
 };
 
-std::size_t distinct_grasps(const domain::Variable& variable) {
-  std::set<std::pair<int, int>> seen;
+using GraspSet = std::set<std::pair<int, int>>;
+
+GraspSet grasps_of(const domain::Variable& variable) {
+  GraspSet seen;
   for (const auto& value : variable.values) seen.insert({value.part.value(), value.grasp.value()});
-  return seen.size();
+  return seen;
+}
+
+std::size_t distinct_grasps(const domain::Variable& variable) { return grasps_of(variable).size(); }
+
+// For a sequential pair: how many grasp identities the consumer's variable shares with each input
+// variable of the producer. A transfer needs at least one (a necessary, not sufficient, condition).
+struct SharedGrasps {
+  const scene::SequentialPair* pair = nullptr;
+  std::vector<std::pair<std::string, std::size_t>> by_producer_input;
+  [[nodiscard]] std::size_t total() const {
+    std::size_t sum = 0;
+    for (const auto& [name, count] : by_producer_input) sum += count;
+    return sum;
+  }
+};
+
+std::vector<SharedGrasps> shared_grasps(const scene::Problem& problem, const domain::Domains& domains) {
+  std::vector<SharedGrasps> result;
+  for (const auto& pair : problem.sequential_pairs) {
+    SharedGrasps entry;
+    entry.pair = &pair;
+    const auto consumer = grasps_of(domains.variable(
+        domains.of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
+    for (const VariableId x : domains.of_operation[pair.producer.index()]) {
+      const auto& variable = domains.variable(x);
+      std::size_t shared = 0;
+      for (const auto& grasp : grasps_of(variable)) shared += consumer.count(grasp);
+      entry.by_producer_input.emplace_back(problem.assembly(variable.assembly).name, shared);
+    }
+    result.push_back(std::move(entry));
+  }
+  return result;
 }
 
 nlohmann::json stats_json(const domain::DomainStats& stats) {
@@ -77,6 +111,15 @@ int run_domains(const DomainsOptions& options) {
       operations.push_back({{"operation", problem.operations[o].name}, {"variables", variables}});
     }
     out["operations"] = operations;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const auto& entry : shared_grasps(problem, domains)) {
+      nlohmann::json by_input = nlohmann::json::object();
+      for (const auto& [name, count] : entry.by_producer_input) by_input[name] = count;
+      pairs.push_back({{"producer", problem.operation(entry.pair->producer).name},
+                       {"consumer", problem.operation(entry.pair->consumer).name},
+                       {"shared_grasps", by_input}});
+    }
+    out["sequential_pairs"] = pairs;
     std::cout << out.dump(2) << "\n";
   } else {
     std::cout << "problem " << problem.name << ": " << problem.operations.size() << " operations, "
@@ -93,6 +136,15 @@ int run_domains(const DomainsOptions& options) {
                   << distinct_grasps(variable) << " of " << variable.stats.grasps
                   << " grasps represented; " << variable.stats.summary() << "\n";
       }
+    }
+    std::cout << "sequential pairs (grasps the consumer shares with each producer input; a "
+                 "transfer needs one)\n";
+    for (const auto& entry : shared_grasps(problem, domains)) {
+      std::cout << "  " << problem.operation(entry.pair->producer).name << " -> "
+                << problem.operation(entry.pair->consumer).name << ":";
+      for (const auto& [name, count] : entry.by_producer_input) std::cout << " " << name << " " << count;
+      if (entry.total() == 0) std::cout << "  (no transfer possible: a regrasp is needed)";
+      std::cout << "\n";
     }
   }
   if (!empty.empty()) {

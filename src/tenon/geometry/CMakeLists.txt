@@ -1,8 +1,4 @@
-set(geometry_sources shape.cpp collision.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh.cpp)
-  list(APPEND geometry_sources mesh.cpp)
-endif()
 tenon_module(geometry
-  SOURCES ${geometry_sources}
+  SOURCES shape.cpp collision.cpp mesh.cpp
   DEPENDS tenon::core
   PRIVATE_DEPENDS fcl assimp::assimp)

@@ -16,15 +16,16 @@ namespace tenon::io {
 namespace {
 
 using nlohmann::json;
+using ordered = nlohmann::ordered_json;
 
-json pose_json(const Pose& X) {
+ordered pose_json(const Pose& X) {
   const Quat q(X.linear());
   const Vec3 t = X.translation();
   return {{"xyz", {t.x(), t.y(), t.z()}}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
-json configuration_json(const robot::RobotConfiguration& q) {
-  json joints = json::array();
+ordered configuration_json(const robot::RobotConfiguration& q) {
+  ordered joints = ordered::array();
   for (int i = 0; i < q.arm.size; ++i) joints.push_back(q.arm[i]);
   return {{"base", {{"x", q.base.x}, {"y", q.base.y}, {"yaw", q.base.yaw}}},
           {"joints", joints},
@@ -160,11 +161,11 @@ PlanDocument make_plan_document(const planners::GraspCsp& csp, const planners::P
 }
 
 std::string to_json(const PlanDocument& plan) {
-  json options = json::object();
+  ordered options = ordered::object();
   for (const auto& [key, value] : plan.options) options[key] = value;
-  json operations = json::array();
+  ordered operations = ordered::array();
   for (const auto& operation : plan.operations) {
-    json inputs = json::array();
+    ordered inputs = ordered::array();
     for (const auto& input : operation.inputs) {
       inputs.push_back({{"assembly", input.assembly},
                         {"configuration", configuration_json(input.q)},
@@ -174,22 +175,22 @@ std::string to_json(const PlanDocument& plan) {
     }
     operations.push_back({{"name", operation.name}, {"inputs", inputs}});
   }
-  json pairs = json::array();
+  ordered pairs = ordered::array();
   for (const auto& pair : plan.pairs) {
-    json entry = {{"producer", pair.producer},
+    ordered entry = {{"producer", pair.producer},
                   {"consumer", pair.consumer},
                   {"assembly", pair.assembly},
                   {"kind", pair.transfer ? "transfer" : "regrasp"}};
     if (pair.transfer) entry["via_input"] = pair.via_input;
     pairs.push_back(entry);
   }
-  json trace = json::array();
+  ordered trace = ordered::array();
   for (const auto& point : plan.trace) {
     trace.push_back({{"t", point.seconds},
                      {"regrasps", point.regrasps},
                      {"transfers_imposed", point.transfers_imposed}});
   }
-  const json document = {
+  const ordered document = {
       {"format", "tenon-plan"},
       {"version", plan.format_version},
       {"problem", {{"file", plan.problem_file}, {"name", plan.problem_name}, {"sha256", plan.problem_sha256}}},

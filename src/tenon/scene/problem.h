@@ -77,9 +77,9 @@ struct SequentialPair {
 
 // Sampling resolution of the grasping-configuration domains.
 struct Discretization {
-  double base_distance_step = 0.02;          // m, along the reach line
-  double base_yaw_step = 10.0 * kPi / 180;   // rad
-  double grasp_step = 0.01;                  // m, between generated grasp positions on a face
+  double base_distance_step = 0.04;          // m, along the reach line
+  double base_yaw_step = 20.0 * kPi / 180;   // rad
+  double grasp_step = 0.02;                  // m, between generated grasp positions on a face
 };
 
 struct RobotTeam {
