@@ -2,3 +2,8 @@ add_executable(tenon main.cpp domains_command.cpp plan_command.cpp validate_comm
 target_link_libraries(tenon PRIVATE tenon::validate tenon::io tenon::domain CLI11::CLI11
   nlohmann_json::nlohmann_json tenon_warnings)
 set_target_properties(tenon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The README's library example, built so that it stays true.
+add_executable(example_plan_chair ${PROJECT_SOURCE_DIR}/examples/plan_chair.cpp)
+target_link_libraries(example_plan_chair PRIVATE tenon::planners tenon::io tenon_warnings)
+set_target_properties(example_plan_chair PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
