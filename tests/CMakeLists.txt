@@ -1,5 +1,3 @@
-include(GoogleTest)
-
 # One test program per module: tenon_test(<module> SOURCES ... DEPENDS ...).
 function(tenon_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
@@ -8,7 +6,10 @@ function(tenon_test name)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(test_${name} PRIVATE
     TENON_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TENON_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # One ctest entry per program, so that expensive shared fixtures (the chair's domains) are built
+  # once per program rather than once per test case.
+  add_test(NAME ${name} COMMAND test_${name} --gtest_color=no)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1500)
 endfunction()
 
 file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
