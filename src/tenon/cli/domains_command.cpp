@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/domain_report.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -88,7 +89,6 @@ int run_domains(const DomainsOptions& options) {
   domain_options.threads = options.threads;
   const domain::Domains domains = domain::build_domains(problem, domain_options);
   const double build_seconds = build_clock.seconds();
-  const auto empty = domains.empty_variables();
 
   if (options.json) {
     nlohmann::json out;
@@ -147,18 +147,7 @@ int run_domains(const DomainsOptions& options) {
       std::cout << "\n";
     }
   }
-  if (!empty.empty()) {
-    for (const VariableId id : empty) {
-      const auto& variable = domains.variable(id);
-      std::cerr << "tenon: infeasible: operation " << problem.operation(variable.operation).name
-                << ", input " << problem.assembly(variable.assembly).name << ": "
-                << variable.stats.summary()
-                << ". Move the operation closer to where the robots can stand, clear the "
-                   "obstacles around it, or refine the discretization.\n";
-    }
-    return static_cast<int>(ExitCode::kInfeasible);
-  }
-  return 0;
+  return report_empty_domains(problem, domains) ? static_cast<int>(ExitCode::kInfeasible) : 0;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/domain_report.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -128,13 +129,7 @@ int run_plan(const PlanOptions& options) {
     std::cerr << "tenon: interrupted while building domains; no plan written\n";
     return static_cast<int>(ExitCode::kNoPlan);
   }
-  for (const VariableId id : domains.empty_variables()) {
-    const auto& variable = domains.variable(id);
-    std::cerr << "tenon: infeasible: operation " << problem.operation(variable.operation).name
-              << ", input " << problem.assembly(variable.assembly).name << ": "
-              << variable.stats.summary() << "\n";
-  }
-  if (!domains.empty_variables().empty()) return static_cast<int>(ExitCode::kInfeasible);
+  if (report_empty_domains(problem, domains)) return static_cast<int>(ExitCode::kInfeasible);
   if (!options.quiet) {
     std::cerr << "tenon: " << domains.total_values() << " configurations in "
               << domains.variables.size() << " variables (" << std::fixed << std::setprecision(1)
@@ -204,7 +199,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--planner", options->planner, "anytime (Algorithm 1) or naive (the baseline)")
       ->check(CLI::IsMember({"anytime", "naive"}))
       ->capture_default_str();
-  sub->add_option("--time-limit", options->time_limit, "seconds of planning at most")
+  sub->add_option("--time-limit", options->time_limit, "seconds of planning at most (building the domains comes first and is not counted)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--seed", options->seed, "seed of every random choice")->capture_default_str();
