@@ -13,8 +13,14 @@ struct Command {
   std::function<int()> action;
 };
 
+// Option checks with plain messages ("must be a positive number").
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 Command add_domains_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
 
 }  // namespace tenon::cli

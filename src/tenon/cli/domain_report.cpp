@@ -1,6 +1,10 @@
 #include "tenon/cli/domain_report.h"
 
+#include "tenon/cli/commands.h"
+
+#include <cmath>
 #include <iostream>
+#include <string>
 
 namespace tenon::cli {
 
@@ -16,5 +20,32 @@ bool report_empty_domains(const scene::Problem& problem, const domain::Domains& 
   }
   return !empty.empty();
 }
+
+namespace {
+
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double value = 0.0;
+        std::size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !std::isfinite(value)) return "'" + text + "' is not a number";
+        if (value < 0.0 || (!allow_zero && value == 0.0)) {
+          return "must be " + std::string(allow_zero ? "zero or more" : "more than zero") +
+                 ", not " + text;
+        }
+        return {};
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0");
+}
+
+}  // namespace
+
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
 
 }  // namespace tenon::cli

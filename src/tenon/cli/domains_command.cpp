@@ -160,7 +160,7 @@ Command add_domains_command(CLI::App& app) {
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_flag("--json", options->json, "print JSON instead of a table");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   return {sub, [options] { return run_domains(*options); }};
 }
 

@@ -35,6 +35,10 @@ struct PlanOptions {
   int threads = 0;
 };
 
+std::string count(int n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 // Raised by SIGINT; the planners poll it through a stop condition.
 std::shared_ptr<StopFlag> g_interrupt;  // NOLINT: a signal handler can reach nothing else
 
@@ -54,8 +58,8 @@ class ProgressLine final : public planners::PlannerObserver {
       draw(point.transfers_imposed, point.seconds, true);
     } else {
       std::cerr << "tenon: " << std::fixed << std::setprecision(2) << point.seconds
-                << " s: new best plan with " << point.regrasps << " regrasps ("
-                << point.transfers_imposed << " transfers imposed)\n";
+                << " s: new best plan with " << count(point.regrasps, "regrasp") << " ("
+                << count(point.transfers_imposed, "transfer") << " imposed)\n";
     }
   }
 
@@ -79,7 +83,7 @@ class ProgressLine final : public planners::PlannerObserver {
 
  private:
   std::string describe_best() const {
-    return best_ < 0 ? std::string("no plan yet") : std::to_string(best_) + " regrasps";
+    return best_ < 0 ? std::string("no plan yet") : count(best_, "regrasp");
   }
   void draw(int imposed, double seconds, bool force) {
     if (!force && seconds - last_draw_ < 0.1) return;
@@ -178,8 +182,8 @@ int run_plan(const PlanOptions& options) {
     io::write_file_atomically(options.out, json);
   }
   if (!options.quiet) {
-    std::cerr << "tenon: " << result.regrasps << " regrasps, " << result.transfers << " of "
-              << result.potential_transfers << " transfers" << (result.optimal ? " (optimal)" : "")
+    std::cerr << "tenon: " << count(result.regrasps, "regrasp") << ", " << result.transfers
+              << " of " << count(result.potential_transfers, "transfer") << (result.optimal ? " (optimal)" : "")
               << "; stopped by " << to_string(result.stopped_by) << " after " << std::fixed
               << std::setprecision(2) << result.seconds << " s";
     if (!options.out.empty() && options.out != "-") std::cerr << "; plan written to " << options.out;
@@ -200,23 +204,25 @@ Command add_plan_command(CLI::App& app) {
       ->check(CLI::IsMember({"anytime", "naive"}))
       ->capture_default_str();
   sub->add_option("--time-limit", options->time_limit, "seconds of planning at most (building the domains comes first and is not counted)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
-  sub->add_option("--seed", options->seed, "seed of every random choice")->capture_default_str();
+  sub->add_option("--seed", options->seed, "seed of every random choice")
+      ->check(non_negative_number())
+      ->capture_default_str();
   sub->add_option("--regrasp-cost", options->regrasp_cost,
                   "seconds one regrasp takes to execute: stop when time without improvement "
                   "exceeds the cost of the remaining regrasps")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--target-regrasps", options->target_regrasps,
                   "stop once a plan has at most this many regrasps")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--local-search", options->local_search,
                   "anytime's local search: min-conflicts (the paper's) or complete (optimal)")
       ->check(CLI::IsMember({"min-conflicts", "complete"}))
       ->capture_default_str();
   sub->add_option("--min-conflicts-steps", options->min_conflicts_steps,
                   "min-conflicts repair steps per free variable of a neighbourhood")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--min-conflicts-walk", options->min_conflicts_walk,
                   "probability of a random-walk step in min-conflicts (0: the paper's plain "
@@ -226,7 +232,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   return {sub, [options] { return run_plan(*options); }};
 }
 
