@@ -1,0 +1,3 @@
+tenon_test(planners
+  SOURCES test_conformance.cpp test_exactness.cpp test_chair.cpp
+  DEPENDS tenon::planners tenon::io tenon::validate)

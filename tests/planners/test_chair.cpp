@@ -1,0 +1,137 @@
+// The chair of examples/chair.yaml: its known structure (one sequential pair with no shared grasp,
+// so at least one regrasp), the anytime planner reaching that minimum, and the naive baseline
+// agreeing where it finishes.
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "planners/small_problems.h"
+#include "tenon/io/plan_file.h"
+#include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/planner.h"
+#include "tenon/validate/validate.h"
+
+namespace tenon::planners {
+namespace {
+
+const std::string kChair = std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml";
+
+const tenon::testing::LoadedProblem& chair() { return tenon::testing::loaded(kChair); }
+
+using GraspSet = std::set<std::pair<int, int>>;
+
+GraspSet grasps_of(const domain::Variable& variable) {
+  GraspSet seen;
+  for (const auto& value : variable.values) seen.insert({value.part.value(), value.grasp.value()});
+  return seen;
+}
+
+// Sequential pairs whose consumer input shares no grasp identity with any producer input: each
+// needs a regrasp in every plan.
+std::vector<std::string> pairs_without_shared_grasps() {
+  const auto& p = chair();
+  std::vector<std::string> names;
+  for (const auto& pair : p.problem.sequential_pairs) {
+    const GraspSet consumed = grasps_of(p.domains.variable(
+        p.domains.of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
+    std::size_t shared = 0;
+    for (VariableId x : p.domains.of_operation[pair.producer.index()]) {
+      for (const auto& grasp : grasps_of(p.domains.variable(x))) shared += consumed.count(grasp);
+    }
+    if (shared == 0) {
+      names.push_back(p.problem.operation(pair.producer).name + " -> " +
+                      p.problem.operation(pair.consumer).name);
+    }
+  }
+  return names;
+}
+
+std::string describe(const std::vector<validate::Violation>& violations) {
+  std::ostringstream out;
+  for (const auto& v : violations) out << "[" << v.kind << "] " << v.operation << " " << v.input << ": " << v.message << "\n";
+  return out.str();
+}
+
+TEST(Chair, ExactlyOnePairSharesNoGraspSoOneRegraspIsTheLowerBound) {
+  const auto& p = chair();
+  ASSERT_TRUE(p.domains.empty_variables().empty());
+  EXPECT_EQ(p.problem.operations.size(), 11u);
+  EXPECT_EQ(p.problem.sequential_pairs.size(), 10u);
+  EXPECT_EQ(pairs_without_shared_grasps(), std::vector<std::string>{"pick_side_a -> attach_back"});
+}
+
+TEST(Chair, AnytimeReachesAtMostTwoRegraspsAndThePlanValidates) {
+  const auto& p = chair();
+  GraspCsp csp(p.problem, p.domains);
+  auto progress = std::make_shared<PlannerProgress>();
+  const std::uint64_t seed = 1;
+  SCOPED_TRACE("tenon plan " + kChair + " --target-regrasps 1 --seed " + std::to_string(seed));
+  // Target: one regrasp, the minimum; the time limit is only a safety net.
+  const auto result = make_planner("anytime")->solve(
+      csp, {.seed = seed}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr, progress);
+  ASSERT_TRUE(result.best.has_value());
+  std::cout << "[ figures  ] chair anytime (min-conflicts): " << result.regrasps << " regrasps after "
+            << result.seconds << " s, stopped by " << to_string(result.stopped_by) << ", "
+            << result.trace.size() << " trace points, " << result.solver_calls << " solver calls\n";
+  EXPECT_LE(result.regrasps, 2);
+  EXPECT_GE(result.regrasps, 1);  // the lower bound of the structure test
+  EXPECT_NE(result.stopped_by, StopReason::kTimeLimit) << "the safety net fired";
+  if (result.stopped_by == StopReason::kTarget) {
+    EXPECT_EQ(result.regrasps, 1);
+  }
+  const auto document = io::make_plan_document(csp, result, "anytime", seed, {});
+  const auto report = validate::validate_plan(p.problem, document);
+  EXPECT_TRUE(report.valid()) << describe(report.violations);
+  EXPECT_EQ(report.configurations_checked, 18);
+  EXPECT_EQ(report.transfers_checked, result.transfers);
+}
+
+// The minimum is one regrasp: the structure gives the lower bound and anytime reaches it. (Anytime
+// with the complete local search does not finish on the chair within minutes, so it is not the
+// reference here.) Naive agrees where it finishes: within its budget it either returns a plan
+// with that minimum, proved optimal, or reports that it has none.
+TEST(Chair, NaiveAgreesWithTheMinimumWhereItFinishes) {
+  const auto& p = chair();
+  ASSERT_EQ(pairs_without_shared_grasps().size(), 1u);  // lower bound: one regrasp
+  int minimum = -1;
+  {
+    GraspCsp csp(p.problem, p.domains);
+    auto progress = std::make_shared<PlannerProgress>();
+    const auto result = make_planner("anytime")->solve(
+        csp, {.seed = 2}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr, progress);
+    ASSERT_TRUE(result.best.has_value());
+    ASSERT_EQ(result.regrasps, 1) << "anytime (seed 2) did not reach the lower bound";
+    EXPECT_TRUE(validate::validate_plan(p.problem, io::make_plan_document(csp, result, "anytime", 2, {})).valid());
+    minimum = result.regrasps;
+  }
+  GraspCsp csp(p.problem, p.domains);
+  const double budget = 10.0;  // seconds for the naive baseline
+  const auto naive = make_planner("naive")->solve(csp, {.seed = 1}, stop_after(budget));
+  std::cout << "[ figures  ] chair naive within " << budget << " s: "
+            << (naive.best ? "finished with " + std::to_string(naive.regrasps) + " regrasps"
+                           : std::string("no plan"))
+            << ", stopped by " << to_string(naive.stopped_by) << " after " << naive.seconds << " s, "
+            << naive.solver_calls << " backtracking calls\n";
+  ::testing::Test::RecordProperty("naive_outcome", naive.best ? "finished" : "budget");
+  if (naive.stopped_by == StopReason::kCompleted) {
+    ASSERT_TRUE(naive.best.has_value());
+    EXPECT_TRUE(naive.optimal);
+    EXPECT_EQ(naive.regrasps, minimum);
+    const auto report = validate::validate_plan(p.problem, io::make_plan_document(csp, naive, "naive", 1, {}));
+    EXPECT_TRUE(report.valid()) << describe(report.violations);
+  } else {
+    EXPECT_EQ(naive.stopped_by, StopReason::kTimeLimit);
+    EXPECT_EQ(naive.status, PlannerResult::Status::kNoPlan);
+    EXPECT_FALSE(naive.best.has_value());
+    EXPECT_FALSE(naive.optimal);
+  }
+}
+
+}  // namespace
+}  // namespace tenon::planners
