@@ -127,7 +127,17 @@ int run_plan(const PlanOptions& options) {
   domain_options.discretization = problem.discretization;
   domain_options.threads = options.threads;
   domain_options.stop = interrupt;
-  if (!options.quiet) std::cerr << "tenon: building domains of " << problem.operations.size() << " operations\n";
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (!options.quiet) {
+    std::cerr << "tenon: building the domains of " << problem.operations.size() << " operations"
+              << (terminal ? "" : "\n") << std::flush;
+    domain_options.progress = [terminal](std::size_t done, std::size_t total) {
+      if (terminal) {
+        std::cerr << "\r\033[Ktenon: building domains: " << done << " of " << total
+                  << " variables" << (done == total ? "\n" : "") << std::flush;
+      }
+    };
+  }
   const domain::Domains domains = domain::build_domains(problem, domain_options);
   if (!domains.complete) {
     std::cerr << "tenon: interrupted while building domains; no plan written\n";

@@ -261,6 +261,8 @@ Domains build_domains(const scene::Problem& problem, const DomainOptions& option
   std::atomic<bool> stopped{false};
   std::mutex failure_mutex;
   std::exception_ptr failure;
+  std::mutex progress_mutex;
+  std::size_t built = 0;
   auto worker = [&] {
     for (std::size_t k = next.fetch_add(1); k < domains.variables.size(); k = next.fetch_add(1)) {
       try {
@@ -268,6 +270,10 @@ Domains build_domains(const scene::Problem& problem, const DomainOptions& option
         VariableBuilder builder(problem, surroundings[variable.operation.index()], options);
         builder.build(variable);
         if (builder.stopped()) stopped = true;
+        if (options.progress) {
+          const std::lock_guard lock(progress_mutex);
+          options.progress(++built, domains.variables.size());
+        }
       } catch (...) {
         const std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,6 +65,9 @@ struct DomainOptions {
   // steps; this keeps every grasp's share of the domain comparable. 0: no limit.
   std::size_t max_base_poses_per_grasp = 400;
   StopConditionPtr stop;                 // may be null
+  // Told after each variable is built (variables built so far, all variables); called from the
+  // building threads, one call at a time. May be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
 };
 
 // All variables of a problem, in operation order then input order.
