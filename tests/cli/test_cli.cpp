@@ -1,0 +1,281 @@
+// The real `tenon` executable: Ctrl-C during planning keeps the best plan, Ctrl-C before any plan
+// writes nothing, and bad input, missing files and infeasible problems give the documented exit
+// codes and messages.
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "cli/run_tenon.h"
+#include "tenon/io/plan_file.h"
+
+namespace tenon::cli {
+namespace {
+
+using tenon::testing::command_line;
+using tenon::testing::run_tenon;
+using tenon::testing::slurp;
+using tenon::testing::TempFolder;
+
+const std::string kSource = TENON_SOURCE_DIR;
+const std::string kChair = kSource + "/examples/chair.yaml";
+const std::string kSmallPair = kSource + "/tests/data/small_pair.yaml";
+
+// `tenon args...` with standard error on a pipe read line by line; SIGINT is sent once a line
+// contains `trigger`. Returns the exit code and everything written to standard error.
+struct InterruptedRun {
+  int exit_code = -1;
+  bool triggered = false;
+  std::string err;
+};
+
+InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::string& trigger) {
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
+  posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
+  std::vector<std::string> argv_strings{tenon::testing::tenon_executable()};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fds[1]);
+  if (spawned != 0) throw std::runtime_error("cannot start tenon");
+
+  InterruptedRun result;
+  std::string pending;
+  char buffer[4096];
+  while (true) {
+    const ssize_t n = read(pipe_fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // the child closed standard error: it has ended
+    result.err.append(buffer, static_cast<std::size_t>(n));
+    pending.append(buffer, static_cast<std::size_t>(n));
+    std::size_t end;
+    while ((end = pending.find('\n')) != std::string::npos) {
+      const std::string line = pending.substr(0, end);
+      pending.erase(0, end + 1);
+      if (!result.triggered && line.find(trigger) != std::string::npos) {
+        result.triggered = true;
+        kill(pid, SIGINT);
+      }
+    }
+  }
+  close(pipe_fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  // A min-conflicts step budget too large to run out: the search cannot end by itself once it
+  // tries a transfer that cannot hold (the chair always needs a regrasp), so the run ends on the
+  // interrupt. The time limit is only a safety net.
+  const std::vector<std::string> args{"plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000",
+                                      "--time-limit", "600"};
+  SCOPED_TRACE(command_line(args));
+  const auto run = interrupt_when(args, "new best plan");
+  ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  const auto plan = io::read_plan_file(out);
+  EXPECT_EQ(plan.stopped_by, "interrupt") << run.err;
+  EXPECT_FALSE(plan.optimal);
+  EXPECT_FALSE(plan.trace.empty());
+  EXPECT_EQ(plan.regrasps, plan.trace.back().regrasps);
+  const auto validated = run_tenon({"validate", kChair, out});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const std::vector<std::string> args{"plan", kChair, "--out", out, "--time-limit", "600"};
+  SCOPED_TRACE(command_line(args));
+  // The domains of the chair take seconds to build; the interrupt arrives while they are built.
+  const auto run = interrupt_when(args, "building");
+  ASSERT_TRUE(run.triggered) << run.err;
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  EXPECT_NE(run.err.find("no plan written"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+TEST(Plan, WritesAPlanThatValidates) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const auto run = run_tenon({"plan", kSmallPair, "--out", out, "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(run.out.empty());
+  const auto plan = io::read_plan_file(out);
+  EXPECT_EQ(plan.stopped_by, "completed");
+  EXPECT_EQ(plan.problem_name, "small_pair");
+  EXPECT_EQ(plan.problem_sha256, io::sha256_of_file(kSmallPair));
+  const auto validated = run_tenon({"validate", kSmallPair, out});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+// A bad problem file: the text of small_pair.yaml with one edit, and the line the error is on.
+struct BadProblem {
+  std::string name;
+  std::string find;
+  std::string replace;
+  bool line_known = true;  // a YAML syntax error may be reported where the parser noticed it
+};
+
+std::vector<BadProblem> bad_problems() {
+  return {
+      {"unknown_part", "pick: rod,", "pick: no_such_part,"},
+      {"non_unit_quaternion", "pose: {xyz: [2.0, -2.0, 0.169]}",
+       "pose: {xyz: [2.0, -2.0, 0.169], quaternion: [1, 0, 0, 0.5]}"},
+      {"yaml_syntax_error", "[2.0, -2.0, 0.169]}}", "[2.0, -2.0, 0.169}}", false},
+  };
+}
+
+class BadProblemFile : public ::testing::TestWithParam<BadProblem> {
+ protected:
+  void SetUp() override {
+    const std::string text = slurp(kSmallPair);
+    const auto at = text.find(GetParam().find);
+    ASSERT_NE(at, std::string::npos) << GetParam().find;
+    line_ = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+    std::string edited = text;
+    edited.replace(at, GetParam().find.size(), GetParam().replace);
+    problem_ = folder_.file("bad.yaml");
+    std::ofstream(problem_) << edited;
+    // A plan file to pass to validate; the problem is read first and is what fails.
+    plan_ = folder_.file("plan.json");
+    std::ofstream(plan_) << "{}";
+  }
+
+  void expect_input_error(const tenon::testing::ProcessResult& run) const {
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    if (GetParam().line_known) {
+      EXPECT_NE(run.err.find(problem_ + ":" + std::to_string(line_) + ":"), std::string::npos)
+          << "expected " << problem_ << ":" << line_ << " in:\n" << run.err;
+    } else {
+      EXPECT_TRUE(std::regex_search(run.err, std::regex(std::regex_replace(problem_, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") + ":[1-9][0-9]*:")))
+          << run.err;
+    }
+  }
+
+  TempFolder folder_;
+  std::string problem_;
+  std::string plan_;
+  int line_ = 0;
+};
+
+TEST_P(BadProblemFile, PlanExitsTwoNamingTheLineAndWritesNothing) {
+  const std::string out = folder_.file("out.json");
+  const auto run = run_tenon({"plan", problem_, "--out", out});
+  expect_input_error(run);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_TRUE(run.out.empty()) << run.out;
+}
+
+TEST_P(BadProblemFile, DomainsExitsTwoNamingTheLine) {
+  const auto run = run_tenon({"domains", problem_});
+  expect_input_error(run);
+  EXPECT_TRUE(run.out.empty()) << run.out;
+}
+
+TEST_P(BadProblemFile, ValidateExitsTwoNamingTheLine) {
+  const auto run = run_tenon({"validate", problem_, plan_});
+  expect_input_error(run);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadProblemFile, ::testing::ValuesIn(bad_problems()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Validate, MissingPlanFileExitsTwo) {
+  TempFolder folder;
+  const std::string missing = folder.file("no_such_plan.json");
+  const auto run = run_tenon({"validate", kSmallPair, missing});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find(missing), std::string::npos) << run.err;
+}
+
+TEST(Validate, MalformedPlanJsonExitsTwo) {
+  TempFolder folder;
+  const std::string broken = folder.file("broken.json");
+  std::ofstream(broken) << "{\"format\": \"tenon-plan\", \"version\": 1,";
+  const auto run = run_tenon({"validate", kSmallPair, broken});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find(broken), std::string::npos) << run.err;
+}
+
+TEST(Validate, PlanMissingAFieldExitsTwoNamingIt) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  ASSERT_EQ(run_tenon({"plan", kSmallPair, "--out", out, "--quiet"}).exit_code, 0);
+  std::string text = slurp(out);
+  const auto at = text.find("\"potential_transfers\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("\"potential_transfers\"").size(), "\"potential_transfer\"");
+  std::ofstream(out, std::ios::trunc) << text;
+  const auto run = run_tenon({"validate", kSmallPair, out});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("potential_transfers"), std::string::npos) << run.err;
+}
+
+// small_pair with the join lifted 3 m above the floor, out of every robot's reach.
+class InfeasibleProblem : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string text = slurp(kSmallPair);
+    const std::string find = "pose: {xyz: [1.0, 0.0, 0.10]}";
+    const auto at = text.find(find);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, find.size(), "pose: {xyz: [1.0, 0.0, 3.0]}");
+    problem_ = folder_.file("out_of_reach.yaml");
+    std::ofstream(problem_) << text;
+  }
+  TempFolder folder_;
+  std::string problem_;
+};
+
+TEST_F(InfeasibleProblem, DomainsExitsThreeNamingTheOperationAndInput) {
+  const auto run = run_tenon({"domains", problem_});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_NE(run.err.find("operation join, input plate"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("operation join, input rod"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("out of reach"), std::string::npos) << run.err;
+}
+
+TEST_F(InfeasibleProblem, PlanExitsThreeNamingTheOperationAndInputAndWritesNothing) {
+  const std::string out = folder_.file("plan.json");
+  const auto run = run_tenon({"plan", problem_, "--out", out});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_NE(run.err.find("operation join, input plate"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(run.out.empty());
+}
+
+}  // namespace
+}  // namespace tenon::cli
