@@ -2,9 +2,8 @@
 // writes nothing, and bad input, missing files and infeasible problems give the documented exit
 // codes and messages.
 
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -95,8 +94,8 @@ TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
   // A min-conflicts step budget too large to run out: the search cannot end by itself once it
   // tries a transfer that cannot hold (the chair always needs a regrasp), so the run ends on the
   // interrupt. The time limit is only a safety net.
-  const std::vector<std::string> args{"plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000",
-                                      "--time-limit", "600"};
+  const std::vector<std::string> args{
+      "plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000", "--time-limit", "600"};
   SCOPED_TRACE(command_line(args));
   const auto run = interrupt_when(args, "new best plan");
   ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
@@ -163,7 +162,8 @@ class BadProblemFile : public ::testing::TestWithParam<BadProblem> {
     const std::string text = slurp(kSmallPair);
     const auto at = text.find(GetParam().find);
     ASSERT_NE(at, std::string::npos) << GetParam().find;
-    line_ = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+    line_ =
+        1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
     std::string edited = text;
     edited.replace(at, GetParam().find.size(), GetParam().replace);
     problem_ = folder_.file("bad.yaml");
@@ -177,9 +177,13 @@ class BadProblemFile : public ::testing::TestWithParam<BadProblem> {
     EXPECT_EQ(run.exit_code, 2) << run.err;
     if (GetParam().line_known) {
       EXPECT_NE(run.err.find(problem_ + ":" + std::to_string(line_) + ":"), std::string::npos)
-          << "expected " << problem_ << ":" << line_ << " in:\n" << run.err;
+          << "expected " << problem_ << ":" << line_ << " in:\n"
+          << run.err;
     } else {
-      EXPECT_TRUE(std::regex_search(run.err, std::regex(std::regex_replace(problem_, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") + ":[1-9][0-9]*:")))
+      EXPECT_TRUE(std::regex_search(
+          run.err,
+          std::regex(std::regex_replace(problem_, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+                     ":[1-9][0-9]*:")))
           << run.err;
     }
   }

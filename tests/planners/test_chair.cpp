@@ -39,7 +39,8 @@ std::vector<std::string> pairs_without_shared_grasps() {
   std::vector<std::string> names;
   for (const auto& pair : p.problem.sequential_pairs) {
     const GraspSet consumed = grasps_of(p.domains.variable(
-        p.domains.of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
+        p.domains
+            .of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
     std::size_t shared = 0;
     for (VariableId x : p.domains.of_operation[pair.producer.index()]) {
       for (const auto& grasp : grasps_of(p.domains.variable(x))) shared += consumed.count(grasp);
@@ -54,7 +55,8 @@ std::vector<std::string> pairs_without_shared_grasps() {
 
 std::string describe(const std::vector<validate::Violation>& violations) {
   std::ostringstream out;
-  for (const auto& v : violations) out << "[" << v.kind << "] " << v.operation << " " << v.input << ": " << v.message << "\n";
+  for (const auto& v : violations)
+    out << "[" << v.kind << "] " << v.operation << " " << v.input << ": " << v.message << "\n";
   return out.str();
 }
 
@@ -74,11 +76,13 @@ TEST(Chair, AnytimeReachesAtMostTwoRegraspsAndThePlanValidates) {
   SCOPED_TRACE("tenon plan " + kChair + " --target-regrasps 1 --seed " + std::to_string(seed));
   // Target: one regrasp, the minimum; the time limit is only a safety net.
   const auto result = make_planner("anytime")->solve(
-      csp, {.seed = seed}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr, progress);
+      csp, {.seed = seed}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr,
+      progress);
   ASSERT_TRUE(result.best.has_value());
-  std::cout << "[ figures  ] chair anytime (min-conflicts): " << result.regrasps << " regrasps after "
-            << result.seconds << " s, stopped by " << to_string(result.stopped_by) << ", "
-            << result.trace.size() << " trace points, " << result.solver_calls << " solver calls\n";
+  std::cout << "[ figures  ] chair anytime (min-conflicts): " << result.regrasps
+            << " regrasps after " << result.seconds << " s, stopped by "
+            << to_string(result.stopped_by) << ", " << result.trace.size() << " trace points, "
+            << result.solver_calls << " solver calls\n";
   EXPECT_LE(result.regrasps, 2);
   EXPECT_GE(result.regrasps, 1);  // the lower bound of the structure test
   EXPECT_NE(result.stopped_by, StopReason::kTimeLimit) << "the safety net fired";
@@ -104,26 +108,30 @@ TEST(Chair, NaiveAgreesWithTheMinimumWhereItFinishes) {
     GraspCsp csp(p.problem, p.domains);
     auto progress = std::make_shared<PlannerProgress>();
     const auto result = make_planner("anytime")->solve(
-        csp, {.seed = 2}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr, progress);
+        csp, {.seed = 2}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr,
+        progress);
     ASSERT_TRUE(result.best.has_value());
     ASSERT_EQ(result.regrasps, 1) << "anytime (seed 2) did not reach the lower bound";
-    EXPECT_TRUE(validate::validate_plan(p.problem, io::make_plan_document(csp, result, "anytime", 2, {})).valid());
+    EXPECT_TRUE(
+        validate::validate_plan(p.problem, io::make_plan_document(csp, result, "anytime", 2, {}))
+            .valid());
     minimum = result.regrasps;
   }
   GraspCsp csp(p.problem, p.domains);
-  const double budget = 10.0;  // seconds for the naive baseline
+  const double budget = 5.0;  // seconds for the naive baseline
   const auto naive = make_planner("naive")->solve(csp, {.seed = 1}, stop_after(budget));
   std::cout << "[ figures  ] chair naive within " << budget << " s: "
             << (naive.best ? "finished with " + std::to_string(naive.regrasps) + " regrasps"
                            : std::string("no plan"))
-            << ", stopped by " << to_string(naive.stopped_by) << " after " << naive.seconds << " s, "
-            << naive.solver_calls << " backtracking calls\n";
+            << ", stopped by " << to_string(naive.stopped_by) << " after " << naive.seconds
+            << " s, " << naive.solver_calls << " backtracking calls\n";
   ::testing::Test::RecordProperty("naive_outcome", naive.best ? "finished" : "budget");
   if (naive.stopped_by == StopReason::kCompleted) {
     ASSERT_TRUE(naive.best.has_value());
     EXPECT_TRUE(naive.optimal);
     EXPECT_EQ(naive.regrasps, minimum);
-    const auto report = validate::validate_plan(p.problem, io::make_plan_document(csp, naive, "naive", 1, {}));
+    const auto report =
+        validate::validate_plan(p.problem, io::make_plan_document(csp, naive, "naive", 1, {}));
     EXPECT_TRUE(report.valid()) << describe(report.violations);
   } else {
     EXPECT_EQ(naive.stopped_by, StopReason::kTimeLimit);

@@ -59,7 +59,8 @@ struct Case {
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
   for (const auto& variant : all_variants()) {
-    for (const auto& problem : tenon::testing::small_problem_names()) cases.push_back({variant, problem});
+    for (const auto& problem : tenon::testing::small_problem_names())
+      cases.push_back({variant, problem});
   }
   return cases;
 }
@@ -117,7 +118,8 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
     const auto& loaded_problem = loaded(data_file(GetParam().problem + ".yaml"));
     problem_ = &loaded_problem.problem;
     domains_ = &loaded_problem.domains;
-    ASSERT_TRUE(domains_->empty_variables().empty()) << GetParam().problem << " has an empty domain";
+    ASSERT_TRUE(domains_->empty_variables().empty())
+        << GetParam().problem << " has an empty domain";
     planner_ = make_planner(GetParam().planner.name);
   }
 
@@ -134,8 +136,8 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
     out << "planner " << GetParam().planner.name << ", local search "
         << to_string(GetParam().planner.local_search) << ", seed " << seed << ", problem "
         << data_file(GetParam().problem + ".yaml") << " (reproduce: tenon plan <problem> --planner "
-        << GetParam().planner.name << " --local-search " << to_string(GetParam().planner.local_search)
-        << " --seed " << seed << ")";
+        << GetParam().planner.name << " --local-search "
+        << to_string(GetParam().planner.local_search) << " --seed " << seed << ")";
     return out.str();
   }
 
@@ -145,9 +147,9 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
   }
 
   [[nodiscard]] std::vector<validate::Violation> violations_of(const GraspCsp& csp,
-                                                                const PlannerResult& result) const {
-    const auto document = io::make_plan_document(csp, result, std::string(planner_->name()),
-                                                 result_seed_, {});
+                                                               const PlannerResult& result) const {
+    const auto document =
+        io::make_plan_document(csp, result, std::string(planner_->name()), result_seed_, {});
     return validate::validate_plan(*problem_, document).violations;
   }
 
@@ -201,8 +203,8 @@ TEST_P(PlannerConformance, StopsWhenAnotherThreadRaisesTheFlagAfterTheFirstPlan)
     flag->request();
     observer.raised().set_value();
   });
-  const auto result = planner_->solve(csp, options(1), stop_any({stop_on_flag(flag), stop_after(120.0)}),
-                                      &observer);
+  const auto result = planner_->solve(csp, options(1),
+                                      stop_any({stop_on_flag(flag), stop_after(120.0)}), &observer);
   raiser.join();
   ASSERT_TRUE(observer.fired) << "no plan was reported to the observer";
   ASSERT_TRUE(result.best.has_value());
@@ -236,8 +238,8 @@ TEST_P(PlannerConformance, StopsWhenAnotherThreadRaisesTheFlagBeforeAnyPlan) {
     flag->request();
     observer.raised().set_value();
   });
-  const auto result = planner_->solve(csp, options(1), stop_any({stop_on_flag(flag), stop_after(120.0)}),
-                                      &observer);
+  const auto result = planner_->solve(csp, options(1),
+                                      stop_any({stop_on_flag(flag), stop_after(120.0)}), &observer);
   raiser.join();
   ASSERT_TRUE(observer.fired) << "the planner reported no progress";
   EXPECT_EQ(result.stopped_by, StopReason::kInterrupt);
@@ -267,7 +269,8 @@ TEST_P(PlannerConformance, SameSeedGivesTheSamePlan) {
     ASSERT_EQ(first.trace.size(), second.trace.size());
     for (std::size_t i = 0; i < first.trace.size(); ++i) {
       EXPECT_EQ(first.trace[i].regrasps, second.trace[i].regrasps) << "trace point " << i;
-      EXPECT_EQ(first.trace[i].transfers_imposed, second.trace[i].transfers_imposed) << "trace point " << i;
+      EXPECT_EQ(first.trace[i].transfers_imposed, second.trace[i].transfers_imposed)
+          << "trace point " << i;
     }
   }
 }
@@ -352,12 +355,14 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()),
+                         case_name);
 
 TEST(PlannerRegistry, ListsTheThreeVariantsTheSuiteRuns) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
-  EXPECT_EQ(labels, (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete", "naive"}));
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete", "naive"}));
 }
 
 }  // namespace

@@ -4,8 +4,8 @@
 // inputs for which some choice of configurations is pairwise collision-free, found by exhaustive
 // search over the configurations with those grasps; then, since every assembly is consumed by at
 // most one operation, the fewest regrasps over one such combination per operation by dynamic
-// programming over the assembly tree, where a sequential pair needs no regrasp when one input of the
-// producer and the consumer's input carry the same grasp identity.
+// programming over the assembly tree, where a sequential pair needs no regrasp when one input of
+// the producer and the consumer's input carry the same grasp identity.
 
 #include <gtest/gtest.h>
 
@@ -31,10 +31,12 @@ namespace {
 using tenon::testing::data_file;
 using tenon::testing::loaded;
 
-using GraspIdentity = std::pair<int, int>;         // (part, grasp index)
-using GraspTuple = std::vector<GraspIdentity>;     // one per input of an operation
+using GraspIdentity = std::pair<int, int>;      // (part, grasp index)
+using GraspTuple = std::vector<GraspIdentity>;  // one per input of an operation
 
-GraspIdentity identity_of(const domain::Value& value) { return {value.part.value(), value.grasp.value()}; }
+GraspIdentity identity_of(const domain::Value& value) {
+  return {value.part.value(), value.grasp.value()};
+}
 
 // Every grasp tuple of one operation that a collision-free choice of configurations realizes.
 std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId operation,
@@ -45,7 +47,8 @@ std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId
   std::vector<std::map<GraspIdentity, std::vector<ValueId>>> by_grasp(k);
   for (std::size_t i = 0; i < k; ++i) {
     const auto& values = domains.variable(variables[i]).values;
-    for (std::size_t v = 0; v < values.size(); ++v) by_grasp[i][identity_of(values[v])].push_back(ValueId(v));
+    for (std::size_t v = 0; v < values.size(); ++v)
+      by_grasp[i][identity_of(values[v])].push_back(ValueId(v));
   }
   std::set<GraspTuple> result;
   GraspTuple tuple(k);
@@ -55,7 +58,8 @@ std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId
     if (i == k) return true;
     for (const ValueId v : by_grasp[i].at(tuple[i])) {
       bool free = true;
-      for (std::size_t j = 0; j < i && free; ++j) free = !query.collide(variables[j], chosen[j], variables[i], v);
+      for (std::size_t j = 0; j < i && free; ++j)
+        free = !query.collide(variables[j], chosen[j], variables[i], v);
       if (!free) continue;
       chosen[i] = v;
       if (realizable(i + 1)) return true;
@@ -95,7 +99,8 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
     children[pair.consumer.index()].push_back({pair.producer.index(), pair.consumer_input});
     ++parents[pair.producer.index()];
   }
-  for (int p : parents) EXPECT_LE(p, 1) << "an assembly consumed twice: the dynamic program does not apply";
+  for (int p : parents)
+    EXPECT_LE(p, 1) << "an assembly consumed twice: the dynamic program does not apply";
   constexpr int kInfinity = std::numeric_limits<int>::max() / 4;
   // cost[o][t]: fewest regrasps in the subtree of o when o takes its t-th feasible tuple.
   std::vector<std::vector<int>> cost(problem.operations.size());
@@ -118,7 +123,7 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
   }
   int minimum = 0;
   for (std::size_t o = 0; o < problem.operations.size(); ++o) {
-    if (parents[o] != 0) continue;  // counted in its consumer
+    if (parents[o] != 0) continue;    // counted in its consumer
     if (cost[o].empty()) return out;  // an operation with no collision-free assignment
     minimum += *std::min_element(cost[o].begin(), cost[o].end());
   }
@@ -141,8 +146,8 @@ class Exactness : public ::testing::TestWithParam<std::string> {
   const tenon::testing::LoadedProblem& p() const { return loaded(data_file(GetParam() + ".yaml")); }
 };
 
-std::string reproduce(const std::string& problem, const std::string& planner, LocalSearch local_search,
-                      std::uint64_t seed) {
+std::string reproduce(const std::string& problem, const std::string& planner,
+                      LocalSearch local_search, std::uint64_t seed) {
   std::ostringstream out;
   out << "tenon plan " << data_file(problem + ".yaml") << " --planner " << planner
       << " --local-search " << to_string(local_search) << " --seed " << seed;
@@ -165,7 +170,8 @@ TEST_P(Exactness, BruteForceTuplesAgreeWithEnumerationOfTheGraspCsp) {
     std::set<GraspTuple> tuples;
     for (const auto& solution : csp::enumerate_solutions(csp.model(), spec)) {
       GraspTuple tuple;
-      for (VariableId x : variables) tuple.push_back(identity_of(p().domains.variable(x).values.at(solution.value(x).index())));
+      for (VariableId x : variables)
+        tuple.push_back(identity_of(p().domains.variable(x).values.at(solution.value(x).index())));
       tuples.insert(tuple);
     }
     EXPECT_EQ(tuples, brute.tuples[o]) << "operation " << p().problem.operations[o].name;
@@ -183,12 +189,14 @@ TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {
     std::string planner;
     LocalSearch local_search;
   };
-  for (const Optimal& which : {Optimal{"naive", LocalSearch::kMinConflicts}, Optimal{"anytime", LocalSearch::kComplete}}) {
+  for (const Optimal& which :
+       {Optimal{"naive", LocalSearch::kMinConflicts}, Optimal{"anytime", LocalSearch::kComplete}}) {
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
       SCOPED_TRACE(reproduce(GetParam(), which.planner, which.local_search, seed));
       GraspCsp csp(p().problem, p().domains);
       const auto planner = make_planner(which.planner);
-      const auto result = planner->solve(csp, {.seed = seed, .local_search = which.local_search}, stop_after(120.0));
+      const auto result = planner->solve(csp, {.seed = seed, .local_search = which.local_search},
+                                         stop_after(120.0));
       ASSERT_EQ(result.stopped_by, StopReason::kCompleted);
       ASSERT_TRUE(result.best.has_value());
       EXPECT_TRUE(result.optimal);
@@ -224,12 +232,14 @@ TEST(SmallTight, CollisionsBetweenRobotsForceTheRegrasp) {
   const auto& p = loaded(data_file("small_tight.yaml"));
   for (const auto& pair : p.problem.sequential_pairs) {
     const auto& consumer = p.domains.variable(
-        p.domains.of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]);
+        p.domains
+            .of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]);
     std::set<GraspIdentity> consumed;
     for (const auto& value : consumer.values) consumed.insert(identity_of(value));
     std::size_t shared = 0;
     for (VariableId x : p.domains.of_operation[pair.producer.index()]) {
-      for (const auto& value : p.domains.variable(x).values) shared += consumed.count(identity_of(value));
+      for (const auto& value : p.domains.variable(x).values)
+        shared += consumed.count(identity_of(value));
     }
     EXPECT_GT(shared, 0u) << p.problem.operation(pair.producer).name;
   }

@@ -49,8 +49,8 @@ const ChairPlan& chair() {
     planners::GraspCsp csp(result->problem, domains);
     auto progress = std::make_shared<planners::PlannerProgress>();
     const auto solved = planners::make_planner("anytime")->solve(
-        csp, {.seed = 1}, stop_any({planners::stop_on_target(progress, 1), stop_after(300.0)}), nullptr,
-        progress);
+        csp, {.seed = 1}, stop_any({planners::stop_on_target(progress, 1), stop_after(300.0)}),
+        nullptr, progress);
     EXPECT_TRUE(solved.best.has_value()) << "no chair plan to corrupt";
     if (solved.best) result->plan = io::make_plan_document(csp, solved, "anytime", 1, {});
     return result;
@@ -60,7 +60,8 @@ const ChairPlan& chair() {
 
 std::string describe(const ValidationReport& report) {
   std::ostringstream out;
-  for (const auto& v : report.violations) out << "[" << v.kind << "] " << v.operation << " " << v.input << ": " << v.message << "\n";
+  for (const auto& v : report.violations)
+    out << "[" << v.kind << "] " << v.operation << " " << v.input << ": " << v.message << "\n";
   return out.str();
 }
 
@@ -73,7 +74,8 @@ std::vector<std::string> kinds(const ValidationReport& report) {
 bool has(const ValidationReport& report, const std::string& kind, const std::string& operation = "",
          const std::string& input = "") {
   return std::any_of(report.violations.begin(), report.violations.end(), [&](const Violation& v) {
-    return v.kind == kind && (operation.empty() || v.operation == operation) && (input.empty() || v.input == input);
+    return v.kind == kind && (operation.empty() || v.operation == operation) &&
+           (input.empty() || v.input == input);
   });
 }
 
@@ -99,12 +101,14 @@ class CorruptedChairPlan : public ::testing::Test {
 
   // Validates the corrupted plan with the library and with `tenon validate`, which must exit 4 and
   // list the kind; returns the library's report.
-  ValidationReport expect_rejected(const std::string& kind, const std::string& problem_file = kChair) {
+  ValidationReport expect_rejected(const std::string& kind,
+                                   const std::string& problem_file = kChair) {
     const scene::Problem problem =
         problem_file == kChair ? chair().problem : io::load_problem(problem_file);
     const auto report = validate_plan(problem, plan_);
     EXPECT_FALSE(report.valid());
-    EXPECT_TRUE(has(report, kind)) << "expected a '" << kind << "' violation, got:\n" << describe(report);
+    EXPECT_TRUE(has(report, kind)) << "expected a '" << kind << "' violation, got:\n"
+                                   << describe(report);
     const std::string plan_file = folder_.file("corrupted.json");
     io::write_file_atomically(plan_file, io::to_json(plan_));
     const auto run = run_tenon({"validate", problem_file, plan_file});
@@ -163,7 +167,8 @@ TEST_F(CorruptedChairPlan, RobotObstacleCollisionWhenABaseStandsInTheWall) {
   EXPECT_TRUE(has(report, "obstacle", "attach_back", "rod_back")) << describe(report);
   bool names_the_wall = false;
   for (const auto& v : report.violations) {
-    if (v.kind == "obstacle" && v.message.find("'wall'") != std::string::npos) names_the_wall = true;
+    if (v.kind == "obstacle" && v.message.find("'wall'") != std::string::npos)
+      names_the_wall = true;
   }
   EXPECT_TRUE(names_the_wall) << describe(report);
 }
@@ -205,14 +210,17 @@ TEST_F(CorruptedChairPlan, RobotPartCollisionWhenAGripperIsMovedIntoAnotherPart)
   const Vec3 post = X_WP * Vec3(0, -0.10, 0.17);  // rear_post centre in side_a's frame
   auto& held = input("attach_back", "rod_back");
   const Vec3 gripper = problem.team.model->gripper_pose(held.q).translation();
-  ASSERT_LT(std::abs(gripper.z() + problem.floor_height - post.z()), 0.17) << "gripper not within the post's height";
+  ASSERT_LT(std::abs(gripper.z() + problem.floor_height - post.z()), 0.17)
+      << "gripper not within the post's height";
   held.q.base.x += post.x() - gripper.x();
   held.q.base.y += post.y() - gripper.y();
   const auto report = expect_rejected("part");
   EXPECT_TRUE(has(report, "part", "attach_back", "rod_back")) << describe(report);
   bool names_side_a = false;
   for (const auto& v : report.violations) {
-    if (v.kind == "part" && v.input == "rod_back" && v.message.find("'side_a'") != std::string::npos) names_side_a = true;
+    if (v.kind == "part" && v.input == "rod_back" &&
+        v.message.find("'side_a'") != std::string::npos)
+      names_side_a = true;
   }
   EXPECT_TRUE(names_side_a) << describe(report);
 }
