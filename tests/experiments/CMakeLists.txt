@@ -1,0 +1,1 @@
+tenon_test(experiments SOURCES test_experiments.cpp DEPENDS tenon::experiments)
