@@ -133,8 +133,8 @@ bool plot_regrasps(const std::vector<RunRecord>& runs, const std::string& instan
     if (i > 0) script << ", \\\n     ";
     script << quoted((dir / (stem + ".dat")).string()) << " index " << i
            << " using 1:2:3 with xerrorbars pt 7 ps 1.3 lw 1.5 lc rgb '"
-           << kSeriesColours[i % 5] << "' title '" << series[i].runs << " runs ending with "
-           << series[i].final_regrasps << " regrasps'";
+           << kSeriesColours[i % 5] << "' title '" << series[i].runs << (series[i].runs == 1 ? " run" : " runs") << " ending with "
+           << series[i].final_regrasps << (series[i].final_regrasps == 1 ? " regrasp'" : " regrasps'");
   }
   if (series.empty()) script << "NaN notitle";
   script << "\n";
@@ -150,9 +150,11 @@ bool plot_transfers(const std::vector<RunRecord>& runs, const std::string& insta
   std::ostringstream data;
   int potential = 0;
   double limit = 0.0;
+  double longest = 0.0;
   for (const RunRecord* run : selected) {
     potential = std::max(potential, run->potential_transfers);
     limit = std::max(limit, run->time_limit);
+    longest = std::max(longest, run->planner_seconds);
     data << "# seed " << run->seed << ": seconds transfers_solved\n";
     for (const auto& point : run->improvements) {
       data << point.seconds << ' ' << run->potential_transfers - point.regrasps << "\n";
@@ -170,7 +172,7 @@ bool plot_transfers(const std::vector<RunRecord>& runs, const std::string& insta
          << "set xlabel 'planning time (s, domains excluded)'\n"
          << "set ylabel 'transfers solved'\n"
          << "set yrange [0:" << potential + 1 << "]\n"
-         << "set xrange [0:" << (limit > 0 ? limit : 1.0) << "]\n"
+         << "set xrange [0:" << (longest > 0 ? 1.05 * longest : 1.0) << "]\n"
          << "set grid\n"
          << "set key bottom right box opaque\n"
          << "set arrow from graph 0, first " << potential << " to graph 1, first " << potential
