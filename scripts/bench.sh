@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# The experiments of Section V, as reported in docs/results.md. Long: about an hour on two cores.
+# The experiments of Section V, as reported in docs/results.md. Long: about 45 minutes on two cores.
 # Not part of the test suite. Usage: scripts/bench.sh [build folder] [output folder]
-# SEEDS, TIME_LIMIT (anytime, per run) and NAIVE_TIME_LIMIT override the Table I settings.
+# SEEDS, TIME_LIMIT (anytime, per run), NAIVE_SEEDS and NAIVE_TIME_LIMIT override the Table I
+# settings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-bench-results}
 tenon="$build/tenon"
 seeds=${SEEDS:-3}
-time_limit=${TIME_LIMIT:-120}
+time_limit=${TIME_LIMIT:-90}
+naive_seeds=${NAIVE_SEEDS:-1}
 naive_time_limit=${NAIVE_TIME_LIMIT:-60}
 
 # Fig. 5 and the chair statistics: 20 anytime runs, then the naive baseline.
@@ -19,7 +21,7 @@ naive_time_limit=${NAIVE_TIME_LIMIT:-60}
 # Table I: the generated instances (examples/ holds them; `tenon generate` rewrites them).
 "$tenon" bench examples/stairs-4.yaml examples/stairs-9.yaml examples/stairs-16.yaml \
   examples/stairs-25.yaml examples/grid-2x2.yaml examples/grid-3x3.yaml \
-  --planners anytime naive --seeds "$seeds" --time-limit "$time_limit" \
+  --planners anytime naive --seeds "$seeds" --naive-seeds "$naive_seeds" --time-limit "$time_limit" \
   --naive-time-limit "$naive_time_limit" --out "$out/table1"
 
 # How tight each instance is (share of colliding robot pairs within operations).

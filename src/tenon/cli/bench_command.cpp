@@ -19,6 +19,7 @@ struct BenchOptions {
   std::vector<std::string> problem_files;
   std::vector<std::string> planners{"anytime"};
   int seeds = 1;
+  int naive_seeds = -1;
   std::uint64_t first_seed = 1;
   double time_limit = 60.0;
   double naive_time_limit = -1.0;
@@ -33,6 +34,7 @@ int run_bench_command(const BenchOptions& options) {
   config.problem_files = options.problem_files;
   config.planners = options.planners;
   config.seeds = options.seeds;
+  config.naive_seeds = options.naive_seeds;
   config.first_seed = options.first_seed;
   config.time_limit = options.time_limit;
   config.naive_time_limit = options.naive_time_limit;
@@ -100,6 +102,9 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--seeds", options->seeds, "runs per planner and problem, seeds first-seed, +1, ...")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_option("--naive-seeds", options->naive_seeds,
+                  "runs of the naive planner per problem (default: --seeds)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--first-seed", options->first_seed, "seed of the first run")->capture_default_str();
   sub->add_option("--time-limit", options->time_limit, "seconds per run at most")
       ->check(CLI::PositiveNumber)

@@ -148,8 +148,13 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
 
 std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress& progress) {
   std::vector<RunRecord> runs;
-  const std::size_t total =
-      config.problem_files.size() * config.planners.size() * static_cast<std::size_t>(config.seeds);
+  auto seeds_of = [&config](const std::string& planner) {
+    return planner == "naive" && config.naive_seeds >= 0 ? config.naive_seeds : config.seeds;
+  };
+  std::size_t total = 0;
+  for (const auto& planner : config.planners) {
+    total += config.problem_files.size() * static_cast<std::size_t>(seeds_of(planner));
+  }
   std::size_t done = 0;
   for (const auto& file : config.problem_files) {
     const scene::Problem problem = io::load_problem(file);
@@ -163,7 +168,7 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
     for (const auto& planner : config.planners) {
       const double limit = planner == "naive" && config.naive_time_limit >= 0 ? config.naive_time_limit
                                                                               : config.time_limit;
-      for (int i = 0; i < config.seeds; ++i) {
+      for (int i = 0; i < seeds_of(planner); ++i) {
         const std::uint64_t seed = config.first_seed + static_cast<std::uint64_t>(i);
         std::ostringstream label;
         label << "[" << done + 1 << "/" << total << "] " << problem.name << " " << planner << " seed "

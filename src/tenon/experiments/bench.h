@@ -17,6 +17,7 @@ struct BenchConfig {
   std::vector<std::string> problem_files;
   std::vector<std::string> planners{"anytime"};
   int seeds = 1;
+  int naive_seeds = -1;  // runs of the naive planner per problem; < 0: the same as seeds
   std::uint64_t first_seed = 1;
   double time_limit = 60.0;        // s per run
   double naive_time_limit = -1.0;  // s per naive run; < 0: the same as time_limit
