@@ -21,13 +21,17 @@ struct NamedSolver {
   std::string name;
   Solver solve;
   ValueOrder order;
+  bool label_arc_consistency = false;
 };
 
 std::vector<NamedSolver> complete_solvers() {
   return {{"backtracking", backtracking, ValueOrder::kDomain},
           {"backtracking shuffled", backtracking, ValueOrder::kShuffled},
           {"complete_local_search", complete_local_search, ValueOrder::kDomain},
-          {"complete_local_search shuffled", complete_local_search, ValueOrder::kShuffled}};
+          {"complete_local_search shuffled", complete_local_search, ValueOrder::kShuffled},
+          {"backtracking label-AC", backtracking, ValueOrder::kDomain, true},
+          {"complete_local_search shuffled label-AC", complete_local_search, ValueOrder::kShuffled,
+           true}};
 }
 
 constexpr int kRandomInstances = 600;
@@ -65,6 +69,7 @@ TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
       Rng rng(static_cast<std::uint64_t>(seed));
       auto csp = make_random_csp(rng);
       csp->spec.value_order = solver.order;
+      csp->spec.label_arc_consistency = solver.label_arc_consistency;
       const std::size_t count = csp->count_solutions();
       const std::uint64_t calls_before = csp->oracle->calls();
       const SearchOutcome outcome = solver.solve(csp->model, csp->spec, rng);
@@ -85,6 +90,74 @@ TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
   // The generator must produce both kinds in earnest, or the comparison proves little.
   EXPECT_GT(satisfiable, kRandomInstances);
   EXPECT_GT(infeasible, kRandomInstances / 2);
+}
+
+// Two variables joined only by an imposed soft constraint whose labels never meet: label arc
+// consistency proves it at the root, forward checking only after refuting every value.
+TEST(CompleteSolvers, LabelArcConsistencyRefutesDisjointLabelsWithoutSearch) {
+  Model model;
+  std::vector<std::int64_t> left, right;
+  for (int v = 0; v < 50; ++v) {
+    left.push_back(v);
+    right.push_back(100 + v);
+  }
+  const VariableId a = model.add_variable(left);
+  const VariableId b = model.add_variable(right);
+  const VariableId c = model.add_variable(30);
+  auto free_pairs = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId, VariableId, ValueId) { return true; });
+  model.add_hard_constraint(a, c, free_pairs);
+  SearchSpec spec;
+  spec.free = {a, b, c};
+  spec.imposed = {model.add_soft_constraint(a, b)};
+  Rng rng(3);
+  const SearchOutcome plain = backtracking(model, spec, rng);
+  spec.label_arc_consistency = true;
+  const SearchOutcome with_ac = backtracking(model, spec, rng);
+  EXPECT_EQ(plain.status, SearchStatus::kInfeasible);
+  EXPECT_EQ(with_ac.status, SearchStatus::kInfeasible);
+  EXPECT_EQ(with_ac.stats.nodes, 0u);
+  EXPECT_GE(plain.stats.nodes, 50u);
+}
+
+TEST(CompleteSolvers, IndependentGroupsAreSolvedApart) {
+  // Two groups: {a, b} unsatisfiable, {c, d} satisfiable only late in value order. Solving them
+  // together would retry c and d for every value of a; apart, the failure is found once.
+  Model model;
+  const VariableId c = model.add_variable(20);
+  const VariableId d = model.add_variable(20);
+  const VariableId a = model.add_variable(20);
+  const VariableId b = model.add_variable(20);
+  auto never = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId, VariableId, ValueId) { return false; });
+  auto last_pair = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId u, VariableId, ValueId v) { return u.value() == 19 && v.value() == 19; });
+  model.add_hard_constraint(a, b, never);
+  model.add_hard_constraint(c, d, last_pair);
+  SearchSpec spec;
+  spec.free = {c, d, a, b};
+  Rng rng(1);
+  const SearchOutcome outcome = backtracking(model, spec, rng);
+  EXPECT_EQ(outcome.status, SearchStatus::kInfeasible);
+  // {c, d} first (lower ids): 20 values of c; then {a, b}: 20 values of a. Together it would be
+  // at least 20 x 20.
+  EXPECT_LE(outcome.stats.nodes, 60u);
+  spec.free = {c, d};
+  const SearchOutcome solved = backtracking(model, spec, rng);
+  ASSERT_TRUE(solved.solved());
+  EXPECT_EQ(solved.assignment.value(c).value(), 19);
+  EXPECT_EQ(solved.assignment.value(d).value(), 19);
+}
+
+TEST(CompleteSolvers, GeneratorMakesBothKinds) {
+  int satisfiable = 0;
+  int infeasible = 0;
+  for (int seed = 0; seed < kRandomInstances; ++seed) {
+    Rng rng(static_cast<std::uint64_t>(seed));
+    (make_random_csp(rng)->count_solutions() > 0 ? satisfiable : infeasible)++;
+  }
+  EXPECT_GT(satisfiable, kRandomInstances / 4);
+  EXPECT_GT(infeasible, kRandomInstances / 5);
 }
 
 TEST(CompleteSolvers, FindTheFirstSolutionInValueOrder) {

@@ -30,6 +30,7 @@ struct PlanOptions {
   std::string local_search = "min-conflicts";
   std::uint64_t min_conflicts_steps = 50;
   double min_conflicts_walk = 0.0;
+  bool label_arc_consistency = false;
   std::string out;
   bool quiet = false;
   int threads = 0;
@@ -120,6 +121,7 @@ int run_plan(const PlanOptions& options) {
   }
   planner_options.min_conflicts_steps_per_variable = options.min_conflicts_steps;
   planner_options.min_conflicts_random_walk = options.min_conflicts_walk;
+  planner_options.label_arc_consistency = options.label_arc_consistency;
 
   const scene::Problem problem = io::load_problem(options.problem_file);
   Stopwatch clock;
@@ -181,6 +183,7 @@ int run_plan(const PlanOptions& options) {
       {"local_search", options.local_search},
       {"min_conflicts_steps", std::to_string(options.min_conflicts_steps)},
       {"min_conflicts_walk", std::to_string(options.min_conflicts_walk)},
+      {"label_arc_consistency", options.label_arc_consistency ? "on" : "off"},
       {"base_distance_step", std::to_string(problem.discretization.base_distance_step)},
       {"base_yaw_step", std::to_string(problem.discretization.base_yaw_step)},
       {"grasp_step", std::to_string(problem.discretization.grasp_step)}};
@@ -239,6 +242,9 @@ Command add_plan_command(CLI::App& app) {
                   "algorithm)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub->add_flag("--label-arc-consistency", options->label_arc_consistency,
+                "backtracking (naive, complete local search) also keeps the imposed transfer "
+                "constraints arc consistent on grasp labels; off is the paper's forward checking");
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")

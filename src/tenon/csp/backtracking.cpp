@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -107,6 +108,9 @@ class Backtracker {
       order_.insert(order_.end(), order.begin(), order.end());
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (dense_[arc.other.index()] != kNotFree) ++free_degree_[k];
+        if (spec.label_arc_consistency && arc.soft.valid() && dense_[arc.other.index()] != kNotFree) {
+          has_free_label_arcs_ = true;
+        }
       }
     }
   }
@@ -125,6 +129,9 @@ class Backtracker {
       case Propagation::kStopped: return finish(SearchStatus::kStopped, poller_.reason());
       case Propagation::kWipeout: return finish(SearchStatus::kInfeasible);
       case Propagation::kOk: break;
+    }
+    if (enforce_label_support(/*trailing=*/false) == Propagation::kWipeout) {
+      return finish(SearchStatus::kInfeasible);
     }
     return search();
   }
@@ -164,7 +171,8 @@ class Backtracker {
       if (poller_.tick()) return finish(SearchStatus::kStopped, poller_.reason());
       value_[k] = order_[base + i];
       ++assigned_;
-      const Propagation result = propagate(k);
+      Propagation result = propagate(k);
+      if (result == Propagation::kOk) result = enforce_label_support(/*trailing=*/true);
       if (result == Propagation::kStopped) return finish(SearchStatus::kStopped, poller_.reason());
       if (result == Propagation::kWipeout) continue;
       if (assigned_ == problem_.free.size()) return finish(SearchStatus::kSolved);
@@ -239,6 +247,50 @@ class Backtracker {
     return Propagation::kOk;
   }
 
+  // Arc consistency on the imposed label equalities between unassigned free variables: a value
+  // stays live only while some live value of the other end carries its label. Cheap (no oracle
+  // calls), and it proves at once what forward checking would find only after trying every value
+  // of one end, e.g. two ends that share no grasp at all.
+  Propagation enforce_label_support(bool trailing) {
+    if (!has_free_label_arcs_) return Propagation::kOk;
+    std::vector<std::int64_t> labels;
+    bool changed = true;
+    while (changed) {
+      changed = false;
+      for (std::size_t k = 0; k < problem_.free.size(); ++k) {
+        if (value_[k] >= 0) continue;
+        const VariableId x = problem_.free[k];
+        for (const detail::Arc& arc : problem_.arcs[x.index()]) {
+          if (!arc.soft.valid()) continue;
+          const std::int32_t j = dense_[arc.other.index()];
+          if (j == kNotFree || value_[static_cast<std::size_t>(j)] >= 0) continue;
+          const auto jk = static_cast<std::size_t>(j);
+          labels.clear();
+          for (std::size_t i = 0; i < domains_.live_count(jk); ++i) {
+            labels.push_back(model_.label(arc.other, ValueId(static_cast<std::size_t>(domains_.live_value(jk, i)))));
+          }
+          std::sort(labels.begin(), labels.end());
+          bool trailed = false;
+          for (std::size_t i = domains_.live_count(k); i-- > 0;) {
+            const std::int32_t v = domains_.live_value(k, i);
+            if (std::binary_search(labels.begin(), labels.end(),
+                                   model_.label(x, ValueId(static_cast<std::size_t>(v))))) {
+              continue;
+            }
+            if (trailing && !trailed) {
+              trail(k);
+              trailed = true;
+            }
+            domains_.remove(k, v);
+            changed = true;
+          }
+          if (domains_.live_count(k) == 0) return Propagation::kWipeout;
+        }
+      }
+    }
+    return Propagation::kOk;
+  }
+
   // Removes the live values of free variable k that constraint c forbids next to value u of its
   // other end.
   Propagation filter(std::size_t k, HardConstraintId c, ValueId u) {
@@ -285,16 +337,103 @@ class Backtracker {
   Domains domains_;
   std::vector<std::pair<std::size_t, std::size_t>> trail_;
   std::size_t assigned_ = 0;
+  // Label arc consistency was asked for and an imposed soft constraint joins two free variables.
+  bool has_free_label_arcs_ = false;
 };
+
+// The free variables split into groups that no hard or imposed constraint joins, each in
+// increasing id order, groups ordered by their smallest id.
+std::vector<std::vector<VariableId>> independent_groups(const Model& model, const SearchSpec& spec) {
+  const std::size_t n = model.num_variables();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  auto root = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<char> is_free(n, 0);
+  for (VariableId x : spec.free) {
+    if (x.valid() && x.index() < n) is_free[x.index()] = 1;
+  }
+  auto join = [&](VariableId a, VariableId b) {
+    if (!is_free[a.index()] || !is_free[b.index()]) return;
+    parent[root(a.index())] = root(b.index());
+  };
+  for (VariableId x : spec.free) {
+    if (!x.valid() || x.index() >= n) continue;
+    for (const Neighbour& neighbour : model.neighbours(x)) join(x, neighbour.variable);
+  }
+  for (SoftConstraintId c : spec.imposed) {
+    if (!c.valid() || c.index() >= model.num_soft_constraints()) continue;
+    const SoftConstraint& constraint = model.soft_constraint(c);
+    join(constraint.first, constraint.second);
+  }
+  std::vector<VariableId> sorted = spec.free;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::vector<VariableId>> groups;
+  std::vector<std::size_t> group_of(n, std::numeric_limits<std::size_t>::max());
+  for (VariableId x : sorted) {
+    if (!x.valid() || x.index() >= n) continue;
+    std::size_t& g = group_of[root(x.index())];
+    if (g == std::numeric_limits<std::size_t>::max()) {
+      g = groups.size();
+      groups.emplace_back();
+    }
+    groups[g].push_back(x);
+  }
+  return groups;
+}
+
+// Groups of free variables that no constraint joins are solved one after another: chronological
+// backtracking over all of them at once would undo work in one group because of a failure in
+// another, which costs the product of their search trees instead of the sum.
+SearchOutcome solve_groups_apart(const Model& model, const SearchSpec& spec, Rng& rng,
+                                 bool prefer_given) {
+  const auto groups = independent_groups(model, spec);
+  if (groups.size() <= 1) return Backtracker(model, spec, rng, prefer_given).run();
+
+  const Assignment given = spec.given.size() == 0 ? Assignment(model.num_variables()) : spec.given;
+  check_fits(model, given);
+  SearchOutcome combined;
+  combined.status = SearchStatus::kSolved;
+  combined.stop_reason = StopReason::kCompleted;
+  combined.assignment = given;
+  for (const auto& group : groups) {
+    SearchSpec part = spec;
+    part.free = group;
+    // The other groups' free variables are absent from this part, not fixed at given values
+    // (which need not be consistent).
+    part.given = given;
+    for (VariableId x : spec.free) part.given.unassign(x);
+    for (VariableId x : group) {
+      if (given.assigned(x)) part.given.assign(x, given.value(x));
+    }
+    if (spec.node_budget) {
+      part.node_budget = *spec.node_budget - std::min(*spec.node_budget, combined.stats.nodes);
+    }
+    const SearchOutcome outcome = Backtracker(model, part, rng, prefer_given).run();
+    combined.stats.nodes += outcome.stats.nodes;
+    combined.stats.backtracks += outcome.stats.backtracks;
+    combined.stats.oracle_checks += outcome.stats.oracle_checks;
+    if (!outcome.solved()) {
+      combined.status = outcome.status;
+      combined.stop_reason = outcome.stop_reason;
+      combined.assignment = given;
+      return combined;
+    }
+    for (VariableId x : group) combined.assignment.assign(x, outcome.assignment.value(x));
+  }
+  return combined;
+}
 
 }  // namespace
 
 SearchOutcome backtracking(const Model& model, const SearchSpec& spec, Rng& rng) {
-  return Backtracker(model, spec, rng, /*prefer_given=*/false).run();
+  return solve_groups_apart(model, spec, rng, /*prefer_given=*/false);
 }
 
 SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng) {
-  return Backtracker(model, spec, rng, /*prefer_given=*/true).run();
+  return solve_groups_apart(model, spec, rng, /*prefer_given=*/true);
 }
 
 }  // namespace tenon::csp

@@ -34,6 +34,10 @@ struct SearchSpec {
   // Backtracking: values tried; min_conflicts: repair steps. Empty means unlimited.
   std::optional<std::uint64_t> node_budget;
   ValueOrder value_order = ValueOrder::kDomain;
+  // Backtracking: besides forward checking, keep every imposed soft constraint between two
+  // unassigned free variables arc consistent (a value stays only while the other end has a live
+  // value with its label). Off is plain MRV with forward checking, the paper's solver.
+  bool label_arc_consistency = false;
 };
 
 enum class SearchStatus {

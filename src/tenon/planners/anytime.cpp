@@ -147,6 +147,7 @@ class AnytimePlanner final : public Planner {
       outcome = csp::min_conflicts(csp.model(), spec, run.rng,
                                    {.random_walk = run.options.min_conflicts_random_walk});
     } else {
+      spec.label_arc_consistency = run.options.label_arc_consistency;
       outcome = csp::complete_local_search(csp.model(), spec, run.rng);
     }
     ++run.result.solver_calls;

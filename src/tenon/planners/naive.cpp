@@ -32,6 +32,7 @@ class NaivePlanner final : public Planner {
           spec.free = all;
           spec.stop = run.stop();
           spec.value_order = csp::ValueOrder::kShuffled;
+          spec.label_arc_consistency = run.options.label_arc_consistency;
           for (std::size_t i = 0; i < kept; ++i) {
             spec.imposed.push_back(
                 slots[subsets.subset()[i]].candidates[product.digits()[i]].constraint);

@@ -28,6 +28,9 @@ struct PlannerOptions {
   std::uint64_t min_conflicts_steps_per_variable = 50;
   // Probability of a random-walk step in min-conflicts; 0 is the paper's plain algorithm.
   double min_conflicts_random_walk = 0.0;
+  // Backtracking (naive; anytime with complete local search) also keeps the imposed transfer
+  // constraints arc consistent on grasp labels. Off is the paper's MRV with forward checking.
+  bool label_arc_consistency = false;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.
