@@ -58,8 +58,19 @@ class AnytimePlanner final : public Planner {
       spec.free = run.csp.operation_variables(OperationId(o));
       spec.stop = run.stop();
       spec.value_order = csp::ValueOrder::kShuffled;
-      const auto outcome = csp::backtracking(model, spec, run.rng);
-      ++run.result.solver_calls;
+      // Restarts with a fresh value order and a doubling node budget: a tight operation (five
+      // robots around one cell) can leave one value order stuck for minutes where another
+      // succeeds at once. The budget grows without bound, so the search stays complete.
+      csp::SearchOutcome outcome;
+      for (std::uint64_t budget = run.options.restart_nodes;; budget *= 2) {
+        spec.node_budget = budget == 0 ? std::nullopt : std::optional<std::uint64_t>(budget);
+        outcome = csp::backtracking(model, spec, run.rng);
+        ++run.result.solver_calls;
+        if (budget == 0 || outcome.status != csp::SearchStatus::kStopped ||
+            outcome.stop_reason != StopReason::kBudget) {
+          break;
+        }
+      }
       if (outcome.status == csp::SearchStatus::kInfeasible) {
         run.result.status = PlannerResult::Status::kInfeasible;
         run.result.infeasible_reason =

@@ -31,6 +31,9 @@ struct PlannerOptions {
   // Backtracking (naive; anytime with complete local search) also keeps the imposed transfer
   // constraints arc consistent on grasp labels. Off is the paper's MRV with forward checking.
   bool label_arc_consistency = false;
+  // Anytime's all-regrasps plan: each operation's backtracking restarts with a new value order
+  // after this many nodes, the budget doubling at every restart. 0: no restarts.
+  std::uint64_t restart_nodes = 32;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.
