@@ -23,10 +23,11 @@ int run_validate(const ValidateOptions& options) {
     std::cout << "valid: " << plan.operations.size() << " operations, "
               << report.configurations_checked << " configurations and "
               << report.transfers_checked << " transfers checked; " << plan.regrasps
-              << " regrasps\n";
+              << (plan.regrasps == 1 ? " regrasp\n" : " regrasps\n");
     return 0;
   }
-  std::cout << "invalid: " << report.violations.size() << " violations\n";
+  std::cout << "invalid: " << report.violations.size()
+            << (report.violations.size() == 1 ? " violation\n" : " violations\n");
   for (const auto& v : report.violations) {
     std::cout << "  [" << v.kind << "]";
     if (!v.operation.empty()) std::cout << " operation " << v.operation;
