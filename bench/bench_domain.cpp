@@ -27,7 +27,6 @@ const scene::Problem& chair() {
 
 domain::Domains build(int threads) {
   domain::DomainOptions options;
-  options.discretization = chair().discretization;
   options.threads = threads;
   return domain::build_domains(chair(), options);
 }

@@ -12,7 +12,6 @@ int main(int argc, char** argv) {
   try {
     const tenon::scene::Problem problem = tenon::io::load_problem(path);
     tenon::domain::DomainOptions domain_options;
-    domain_options.discretization = problem.discretization;
     const auto domains = tenon::domain::build_domains(problem, domain_options);
     tenon::planners::GraspCsp csp(problem, domains);
     auto planner = tenon::planners::make_planner("anytime");

@@ -54,6 +54,20 @@ class TempFolder {
   std::filesystem::path path_;
 };
 
+// Starts `tenon args...` with the given file actions, which it then destroys. Returns the child's
+// process id, or -1 when it could not be started.
+inline pid_t spawn_tenon(const std::vector<std::string>& args, posix_spawn_file_actions_t& actions) {
+  std::vector<std::string> argv_strings{tenon_executable()};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return spawned == 0 ? pid : -1;
+}
+
 // Runs `tenon args...` to completion, standard output and error captured through files.
 inline ProcessResult run_tenon(const std::vector<std::string>& args) {
   TempFolder folder;
@@ -65,15 +79,8 @@ inline ProcessResult run_tenon(const std::vector<std::string>& args) {
                                    O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  std::vector<std::string> argv_strings{tenon_executable()};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw std::runtime_error("cannot start " + tenon_executable());
+  const pid_t pid = spawn_tenon(args, actions);
+  if (pid < 0) throw std::runtime_error("cannot start " + tenon_executable());
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }

@@ -50,16 +50,9 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
   posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
   posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
-  std::vector<std::string> argv_strings{tenon::testing::tenon_executable()};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = tenon::testing::spawn_tenon(args, actions);
   close(pipe_fds[1]);
-  if (spawned != 0) throw std::runtime_error("cannot start tenon");
+  if (pid < 0) throw std::runtime_error("cannot start tenon");
 
   InterruptedRun result;
   std::string pending;

@@ -85,7 +85,6 @@ int run_domains(const DomainsOptions& options) {
   const double load_seconds = load_clock.seconds();
   Stopwatch build_clock;
   domain::DomainOptions domain_options;
-  domain_options.discretization = problem.discretization;
   domain_options.threads = options.threads;
   const domain::Domains domains = domain::build_domains(problem, domain_options);
   const double build_seconds = build_clock.seconds();

@@ -31,7 +31,6 @@ int report_instance(const GenerateOptions& options, const std::string& text) {
                                                 : io::load_problem(options.out);
   Stopwatch clock;
   domain::DomainOptions domain_options;
-  domain_options.discretization = problem.discretization;
   domain_options.threads = options.threads;
   const domain::Domains domains = domain::build_domains(problem, domain_options);
   const double build_seconds = clock.seconds();

@@ -126,7 +126,6 @@ int run_plan(const PlanOptions& options) {
   const scene::Problem problem = io::load_problem(options.problem_file);
   Stopwatch clock;
   domain::DomainOptions domain_options;
-  domain_options.discretization = problem.discretization;
   domain_options.threads = options.threads;
   domain_options.stop = interrupt;
   const bool terminal = isatty(STDERR_FILENO) != 0;

@@ -67,8 +67,10 @@ class VariableBuilder {
     const Pose X_WI = operation.X_WO * input.X_OI;
     const double floor_height = problem_.floor_height;
     const Pose X_FW = make_pose(Vec3(0, 0, -floor_height));  // floor frame F: z = 0 on the floor
-    const robot::BasePlacementResolution resolution{options_.discretization.base_distance_step,
-                                                     options_.discretization.base_yaw_step};
+    const scene::Discretization& discretization =
+        options_.discretization ? *options_.discretization : problem_.discretization;
+    const robot::BasePlacementResolution resolution{discretization.base_distance_step,
+                                                     discretization.base_yaw_step};
     const std::size_t body_count = model_.bodies().size();
 
     DomainStats& stats = variable.stats;

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,7 +59,8 @@ struct Variable {
 };
 
 struct DomainOptions {
-  scene::Discretization discretization;  // usually the problem's
+  // Sampling resolution; the problem's own when not set.
+  std::optional<scene::Discretization> discretization;
   int threads = 0;                       // 0: one per hardware core
   // Base poses tried per grasp at most, taken evenly from the sampled family in its order. A
   // top-down grasp's family has three parameters and tens of thousands of members at the default

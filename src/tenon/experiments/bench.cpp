@@ -161,7 +161,6 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
     if (progress.status) progress.status("building domains of " + problem.name);
     Stopwatch clock;
     domain::DomainOptions domain_options;
-    domain_options.discretization = problem.discretization;
     domain_options.threads = config.threads;
     const domain::Domains domains = domain::build_domains(problem, domain_options);
     const double domain_seconds = clock.seconds();
