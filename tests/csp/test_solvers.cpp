@@ -8,6 +8,7 @@
 #include "tenon/csp/backtracking.h"
 #include "tenon/csp/enumerate.h"
 #include "tenon/csp/min_conflicts.h"
+#include "tenon/csp/value_scores.h"
 
 namespace tenon::csp {
 namespace {
@@ -31,7 +32,10 @@ std::vector<NamedSolver> complete_solvers() {
           {"complete_local_search shuffled", complete_local_search, ValueOrder::kShuffled},
           {"backtracking label-AC", backtracking, ValueOrder::kDomain, true},
           {"complete_local_search shuffled label-AC", complete_local_search, ValueOrder::kShuffled,
-           true}};
+           true},
+          {"backtracking least-constraining", backtracking, ValueOrder::kScored},
+          {"complete_local_search least-constraining label-AC", complete_local_search,
+           ValueOrder::kScored, true}};
 }
 
 constexpr int kRandomInstances = 600;
@@ -70,6 +74,12 @@ TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
       auto csp = make_random_csp(rng);
       csp->spec.value_order = solver.order;
       csp->spec.label_arc_consistency = solver.label_arc_consistency;
+      std::optional<ValueScores> scores;
+      if (solver.order == ValueOrder::kScored) {
+        scores = least_constraining_scores(csp->model, csp->spec.free, 3, rng, nullptr);
+        ASSERT_TRUE(scores.has_value());
+        csp->spec.value_scores = &*scores;
+      }
       const std::size_t count = csp->count_solutions();
       const std::uint64_t calls_before = csp->oracle->calls();
       const SearchOutcome outcome = solver.solve(csp->model, csp->spec, rng);
@@ -90,6 +100,76 @@ TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
   // The generator must produce both kinds in earnest, or the comparison proves little.
   EXPECT_GT(satisfiable, kRandomInstances);
   EXPECT_GT(infeasible, kRandomInstances / 2);
+}
+
+// Propagation alone proves infeasibility only of infeasible problems, and proves it of some.
+TEST(Propagation, RefutesOnlyInfeasibleProblems) {
+  for (const bool labels_only : {true, false}) {
+    int refuted = 0;
+    int infeasible = 0;
+    for (int seed = 0; seed < kRandomInstances; ++seed) {
+      SCOPED_TRACE("labels only " + std::to_string(labels_only) + ", seed " + std::to_string(seed));
+      Rng rng(static_cast<std::uint64_t>(seed));
+      auto csp = make_random_csp(rng);
+      const std::size_t count = csp->count_solutions();
+      const std::uint64_t calls_before = csp->oracle->calls();
+      const bool refutes = refuted_by_propagation(csp->model, csp->spec, labels_only);
+      if (labels_only) EXPECT_EQ(csp->oracle->calls(), calls_before);
+      if (refutes) {
+        ++refuted;
+        ASSERT_EQ(count, 0u);
+      }
+      infeasible += count == 0;
+    }
+    EXPECT_GT(refuted, 0);
+    EXPECT_LT(refuted, infeasible);  // propagation is not a complete solver
+  }
+}
+
+// x: value 0 fits everything, value 1 nothing, value 2 only y. z is left out of the scoring.
+TEST(ValueScores, CountConflictsWithSampledValuesOfScoredNeighbours) {
+  Model model;
+  const VariableId x = model.add_variable(3);
+  const VariableId y = model.add_variable(5);
+  const VariableId z = model.add_variable(4);
+  auto rule = std::make_shared<FunctionOracle>([&](VariableId a, ValueId u, VariableId b, ValueId) {
+    EXPECT_EQ(a, x);
+    if (u.value() == 0) return true;
+    if (u.value() == 1) return false;
+    return b == y;
+  });
+  model.add_hard_constraint(x, y, rule);
+  model.add_hard_constraint(x, z, rule);
+  Rng rng(5);
+  const std::vector<VariableId> all{x, y, z};
+  const auto scores = least_constraining_scores(model, all, 6, rng, nullptr);
+  ASSERT_TRUE(scores.has_value());
+  EXPECT_EQ((*scores)[x.index()], (std::vector<std::uint32_t>{0, 12, 6}));
+  ASSERT_EQ((*scores)[y.index()].size(), 5u);
+  ASSERT_EQ((*scores)[z.index()].size(), 4u);
+  const std::vector<VariableId> without_z{x, y};
+  const auto partial = least_constraining_scores(model, without_z, 6, rng, nullptr);
+  ASSERT_TRUE(partial.has_value());
+  EXPECT_EQ((*partial)[x.index()], (std::vector<std::uint32_t>{0, 6, 0}));
+  EXPECT_TRUE((*partial)[z.index()].empty());
+  EXPECT_FALSE(least_constraining_scores(model, all, 6, rng, stop_after(0.0)).has_value());
+}
+
+TEST(ValueScores, ScoredOrderTriesTheLowestScoreFirst) {
+  Model model;
+  const VariableId x = model.add_variable(6);
+  SearchSpec spec;
+  spec.free = {x};
+  spec.value_order = ValueOrder::kScored;
+  const ValueScores scores{{5, 4, 9, 1, 7, 3}};
+  spec.value_scores = &scores;
+  Rng rng(1);
+  const SearchOutcome outcome = backtracking(model, spec, rng);
+  ASSERT_TRUE(outcome.solved());
+  EXPECT_EQ(outcome.assignment.value(x), ValueId(3));
+  const ValueScores wrong_size{{1, 2}};
+  spec.value_scores = &wrong_size;
+  EXPECT_THROW(backtracking(model, spec, rng), Error);
 }
 
 // Two variables joined only by an imposed soft constraint whose labels never meet: label arc
@@ -246,6 +326,47 @@ TEST(MinConflicts, NeverReturnsAnInvalidSolutionAndSolvesMostSatisfiableInstance
       if (check_min_conflicts_outcome(*csp, outcome, count, kBudget)) ++solved;
     }
     EXPECT_GE(solved, satisfiable * 9 / 10) << solved << " of " << satisfiable << " solved";
+  }
+}
+
+TEST(MinConflicts, PreferenceNeverBreaksCorrectness) {
+  constexpr std::uint64_t kBudget = 500;
+  int satisfiable = 0;
+  int solved = 0;
+  for (int seed = 0; seed < kRandomInstances; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    auto csp = make_random_csp(rng);
+    csp->spec.node_budget = kBudget;
+    const auto scores = least_constraining_scores(csp->model, csp->spec.free, 3, rng, nullptr);
+    ASSERT_TRUE(scores.has_value());
+    const std::size_t count = csp->count_solutions();
+    const SearchOutcome outcome = min_conflicts(csp->model, csp->spec, rng, {.preference = &*scores});
+    if (count > 0) ++satisfiable;
+    if (check_min_conflicts_outcome(*csp, outcome, count, kBudget)) ++solved;
+  }
+  EXPECT_GE(solved, satisfiable * 9 / 10) << solved << " of " << satisfiable << " solved";
+}
+
+// With no conflicts to tell values apart, the preferred value is taken.
+TEST(MinConflicts, PrefersTheLowestScoreAmongFewestConflicts) {
+  Model model;
+  const VariableId x = model.add_variable(5);
+  const VariableId y = model.add_variable(4);
+  auto only_odd_x = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId u, VariableId, ValueId) { return u.value() % 2 == 1; });
+  model.add_hard_constraint(x, y, only_odd_x);
+  SearchSpec spec;
+  spec.free = {x, y};
+  spec.node_budget = 100;
+  // x's best score is on value 0, which conflicts; among the conflict-free odd values 3 wins.
+  const ValueScores scores{{0, 6, 2, 1, 5}, {3, 3, 0, 3}};
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    Rng rng(seed);
+    const SearchOutcome outcome = min_conflicts(model, spec, rng, {.preference = &scores});
+    ASSERT_TRUE(outcome.solved());
+    EXPECT_EQ(outcome.assignment.value(y), ValueId(2));
+    EXPECT_EQ(outcome.assignment.value(x), ValueId(3));
   }
 }
 

@@ -26,6 +26,7 @@ using tenon::testing::loaded;
 struct PlannerVariant {
   std::string name;
   LocalSearch local_search = LocalSearch::kMinConflicts;
+  bool least_constraining_values = true;
 
   [[nodiscard]] std::string label() const {
     std::string s = name;
@@ -33,6 +34,7 @@ struct PlannerVariant {
         make_planner(name)->proves_optimality({.local_search = LocalSearch::kComplete})) {
       s += local_search == LocalSearch::kComplete ? "_complete" : "_min_conflicts";
     }
+    if (!least_constraining_values) s += "_shuffled";
     return s;
   }
 };
@@ -47,6 +49,8 @@ std::vector<PlannerVariant> all_variants() {
         planner->proves_optimality({.local_search = LocalSearch::kMinConflicts})) {
       variants.push_back({name, LocalSearch::kComplete});
     }
+    // The anytime planner's value order is an option of its own (the paper names none).
+    if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, false});
   }
   return variants;
 }
@@ -127,6 +131,7 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
     PlannerOptions o;
     o.seed = seed;
     o.local_search = GetParam().planner.local_search;
+    o.least_constraining_values = GetParam().planner.least_constraining_values;
     return o;
   }
 
@@ -137,7 +142,9 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
         << to_string(GetParam().planner.local_search) << ", seed " << seed << ", problem "
         << data_file(GetParam().problem + ".yaml") << " (reproduce: tenon plan <problem> --planner "
         << GetParam().planner.name << " --local-search "
-        << to_string(GetParam().planner.local_search) << " --seed " << seed << ")";
+        << to_string(GetParam().planner.local_search) << " --value-order "
+        << (GetParam().planner.least_constraining_values ? "least-constraining" : "shuffled")
+        << " --seed " << seed << ")";
     return out.str();
   }
 
@@ -358,11 +365,12 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()),
                          case_name);
 
-TEST(PlannerRegistry, ListsTheThreeVariantsTheSuiteRuns) {
+TEST(PlannerRegistry, ListsTheFourVariantsTheSuiteRuns) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
   EXPECT_EQ(labels,
-            (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete", "naive"}));
+            (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete",
+                                      "anytime_min_conflicts_shuffled", "naive"}));
 }
 
 }  // namespace

@@ -98,7 +98,13 @@ class Backtracker {
       domains_.add(size);
       std::vector<std::int32_t> order(size);
       std::iota(order.begin(), order.end(), 0);
-      if (spec.value_order == ValueOrder::kShuffled) rng.shuffle(order);
+      if (spec.value_order != ValueOrder::kDomain) rng.shuffle(order);
+      if (spec.value_order == ValueOrder::kScored) {
+        const auto& score = spec.value_scores->at(x.index());
+        std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+          return score[static_cast<std::size_t>(a)] < score[static_cast<std::size_t>(b)];
+        });
+      }
       const ValueId given = problem_.given.value(x);
       if (prefer_given && given.valid()) {
         const auto it = std::find(order.begin(), order.end(), given.value());
@@ -201,7 +207,16 @@ class Backtracker {
   }
 
   // Prunes the free variables by the given values of their fixed neighbours, once, for good.
-  Propagation filter_by_fixed() {
+ public:
+  // Root propagation only: true when it proves the spec infeasible.
+  bool refuted_at_root(bool labels_only) {
+    if (!labels_only && !detail::fixed_part_consistent(problem_, stats_)) return true;
+    if (filter_by_fixed(labels_only) == Propagation::kWipeout) return true;
+    return enforce_label_support(/*trailing=*/false) == Propagation::kWipeout;
+  }
+
+ private:
+  Propagation filter_by_fixed(bool labels_only = false) {
     for (std::size_t k = 0; k < problem_.free.size(); ++k) {
       const VariableId x = problem_.free[k];
       if (domains_.live_count(k) == 0) return Propagation::kWipeout;
@@ -211,6 +226,7 @@ class Backtracker {
         domains_.keep_only(k, model_.values_with_label(x, label));
         if (domains_.live_count(k) == 0) return Propagation::kWipeout;
       }
+      if (labels_only) continue;
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (dense_[arc.other.index()] != kNotFree || !arc.hard.valid()) continue;
         const Propagation result = filter(k, arc.hard, problem_.given.value(arc.other));
@@ -430,6 +446,14 @@ SearchOutcome solve_groups_apart(const Model& model, const SearchSpec& spec, Rng
 
 SearchOutcome backtracking(const Model& model, const SearchSpec& spec, Rng& rng) {
   return solve_groups_apart(model, spec, rng, /*prefer_given=*/false);
+}
+
+bool refuted_by_propagation(const Model& model, const SearchSpec& spec, bool labels_only) {
+  SearchSpec propagated = spec;
+  propagated.label_arc_consistency = true;
+  propagated.value_order = ValueOrder::kDomain;
+  Rng unused(0);
+  return Backtracker(model, propagated, unused, /*prefer_given=*/false).refuted_at_root(labels_only);
 }
 
 SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng) {

@@ -177,15 +177,29 @@ class MinConflicts {
       chosen_status_ = scratch_status_;
       return true;
     }
+    const std::vector<std::uint32_t>* preference = nullptr;
+    if (options_.preference != nullptr && problem_.free[k].index() < options_.preference->size()) {
+      const auto& scores = (*options_.preference)[problem_.free[k].index()];
+      if (scores.size() == size) preference = &scores;
+    }
     std::size_t best = std::numeric_limits<std::size_t>::max();
+    std::uint32_t best_preference = 0;
     std::uint64_t ties = 0;
     for (std::size_t value = 0; value < size; ++value) {
       const ValueId v(value);
-      const Scan scan = count_conflicts(k, v, best, count);
+      const std::uint32_t value_preference = preference != nullptr ? (*preference)[value] : 0;
+      std::size_t limit = best;
+      // A value preferred less than the best so far must have strictly fewer conflicts to win.
+      if (best != std::numeric_limits<std::size_t>::max() && value_preference > best_preference) {
+        if (best == 0) continue;
+        limit = best - 1;
+      }
+      const Scan scan = count_conflicts(k, v, limit, count);
       if (scan == Scan::kStopped) return false;
       if (scan == Scan::kOverLimit) continue;
-      if (count < best) {
+      if (count < best || value_preference < best_preference) {
         best = count;
+        best_preference = value_preference;
         ties = 1;
       } else if (++ties, rng_.below(ties) != 0) {
         continue;

@@ -11,6 +11,10 @@ struct MinConflictsOptions {
   // fewest-conflicts one. 0 is the plain algorithm (the paper's); a few percent lets it leave
   // local minima in which it otherwise stays until the budget runs out.
   double random_walk = 0.0;
+  // Optional preference among a variable's fewest-conflicts values: the lowest score wins, ties
+  // broken at random (e.g. least_constraining_scores, so that a repair leaves the neighbours the
+  // most room). Indexed by variable id; a variable with no scores has no preference. Not owned.
+  const std::vector<std::vector<std::uint32_t>>* preference = nullptr;
 };
 
 // Min-conflicts repair (Minton et al.), the paper's local search.

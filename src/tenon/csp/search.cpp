@@ -39,6 +39,14 @@ SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
     }
     problem.is_free[x.index()] = 1;
     problem.free.push_back(x);
+    if (spec.value_order == ValueOrder::kScored) {
+      if (spec.value_scores == nullptr || spec.value_scores->size() <= x.index() ||
+          (*spec.value_scores)[x.index()].size() != model.domain_size(x)) {
+        std::ostringstream message;
+        message << "search: ValueOrder::kScored needs one score per value of free variable " << x;
+        throw Error(message.str());
+      }
+    }
   }
 
   std::vector<char> seen_imposed(model.num_soft_constraints(), 0);

@@ -15,6 +15,8 @@ namespace tenon::csp {
 enum class ValueOrder {
   kDomain,    // values in increasing ValueId
   kShuffled,  // one random permutation per variable, drawn from the solver's Rng
+  // Lowest spec.value_scores first, shuffled among equal scores (see value_scores.h).
+  kScored,
 };
 
 // What one solver call may change and must respect.
@@ -34,6 +36,9 @@ struct SearchSpec {
   // Backtracking: values tried; min_conflicts: repair steps. Empty means unlimited.
   std::optional<std::uint64_t> node_budget;
   ValueOrder value_order = ValueOrder::kDomain;
+  // ValueOrder::kScored: one score per value of every free variable, indexed by variable id; not
+  // owned, and must outlive the call.
+  const std::vector<std::vector<std::uint32_t>>* value_scores = nullptr;
   // Backtracking: besides forward checking, keep every imposed soft constraint between two
   // unassigned free variables arc consistent (a value stays only while the other end has a live
   // value with its label). Off is plain MRV with forward checking, the paper's solver.

@@ -2,10 +2,12 @@
 // local search that imposes more and more transfer constraints in growing neighbourhoods.
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "tenon/csp/backtracking.h"
 #include "tenon/csp/min_conflicts.h"
+#include "tenon/csp/value_scores.h"
 #include "tenon/planners/combinations.h"
 #include "tenon/planners/planner.h"
 
@@ -29,6 +31,8 @@ class AnytimePlanner final : public Planner {
 
  protected:
   void run(Run& run) override {
+    value_scores_.clear();
+    failures_.clear();
     if (!solve_operations_alone(run)) return;
     while (true) {
       const auto holding = holding_choices(run);
@@ -48,8 +52,13 @@ class AnytimePlanner final : public Planner {
  private:
   enum class SearchResult { kImproved, kExhausted, kStopped };
 
+  // Values sampled from each other robot of an operation to score a configuration's value order:
+  // enough to tell a base in everybody's way from one at the edge, few enough that scoring costs
+  // about as much as a short search.
+  static constexpr std::size_t kValueScoreSamples = 8;
+
   // Lines 1-3: each operation's component by backtracking with MRV and forward checking.
-  static bool solve_operations_alone(Run& run) {
+  bool solve_operations_alone(Run& run) {
     const auto& model = run.csp.model();
     csp::Assignment plan(model.num_variables());
     const auto& problem = run.csp.problem();
@@ -58,6 +67,23 @@ class AnytimePlanner final : public Planner {
       spec.free = run.csp.operation_variables(OperationId(o));
       spec.stop = run.stop();
       spec.value_order = csp::ValueOrder::kShuffled;
+      // Least-constraining scores cost more than an easy operation's whole search, so they are
+      // computed only once the first, shuffled attempt has run out of nodes.
+      std::optional<csp::ValueScores> scores;
+      const auto order_by_scores = [&]() {
+        scores = csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
+        if (!scores) return false;
+        spec.value_order = csp::ValueOrder::kScored;
+        spec.value_scores = &*scores;
+        value_scores_.resize(model.num_variables());
+        for (VariableId x : spec.free) value_scores_[x.index()] = (*scores)[x.index()];
+        return true;
+      };
+      const bool least_constraining = run.options.least_constraining_values;
+      if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores()) {
+        run.result.stopped_by = run.stop_reason();
+        return false;
+      }
       // Restarts with a fresh value order and a doubling node budget: a tight operation (five
       // robots around one cell) can leave one value order stuck for minutes where another
       // succeeds at once. The budget grows without bound, so the search stays complete.
@@ -69,6 +95,10 @@ class AnytimePlanner final : public Planner {
         if (budget == 0 || outcome.status != csp::SearchStatus::kStopped ||
             outcome.stop_reason != StopReason::kBudget) {
           break;
+        }
+        if (least_constraining && !scores && !order_by_scores()) {
+          run.result.stopped_by = run.stop_reason();
+          return false;
         }
       }
       if (outcome.status == csp::SearchStatus::kInfeasible) {
@@ -141,7 +171,7 @@ class AnytimePlanner final : public Planner {
   }
 
   // SOLVECSPLOCAL(T, h, seed): local search from the best plan with the neighbourhood free.
-  static std::optional<csp::Assignment> solve_local(Run& run, const std::vector<Choice>& choices,
+  std::optional<csp::Assignment> solve_local(Run& run, const std::vector<Choice>& choices,
                                                     const std::vector<VariableId>& free,
                                                     bool& stopped) {
     const auto& csp = run.csp;
@@ -154,9 +184,16 @@ class AnytimePlanner final : public Planner {
     }
     csp::SearchOutcome outcome;
     if (run.options.local_search == LocalSearch::kMinConflicts) {
+      // Min-conflicts cannot prove failure, and without this filter spends its whole budget on
+      // combinations whose grasp labels alone already rule them out.
+      if (csp::refuted_by_propagation(csp.model(), spec, /*labels_only=*/true)) {
+        ++run.result.solver_calls;
+        return std::nullopt;
+      }
       spec.node_budget = run.options.min_conflicts_steps_per_variable * free.size();
       outcome = csp::min_conflicts(csp.model(), spec, run.rng,
-                                   {.random_walk = run.options.min_conflicts_random_walk});
+                                   {.random_walk = run.options.min_conflicts_random_walk,
+                                    .preference = value_scores_.empty() ? nullptr : &value_scores_});
     } else {
       spec.label_arc_consistency = run.options.label_arc_consistency;
       outcome = csp::complete_local_search(csp.model(), spec, run.rng);
@@ -171,7 +208,7 @@ class AnytimePlanner final : public Planner {
   }
 
   // Tries one combination in every neighbourhood; true when it improved the plan.
-  static bool try_combination(Run& run, const std::vector<Choice>& choices, std::size_t level,
+  bool try_combination(Run& run, const std::vector<Choice>& choices, std::size_t level,
                               bool& stopped) {
     const auto levels = neighbourhoods(run, choices);
     if (level >= levels.size()) return false;
@@ -192,19 +229,27 @@ class AnytimePlanner final : public Planner {
     for (const auto& c : holding) held_slots.insert(c.slot);
     bool stopped = false;
 
-    // Prioritized: the holding transfers plus one more.
+    // Prioritized: the holding transfers plus one more. Transfers that failed less often in
+    // earlier rounds come first: a plan that improves tends to keep its hard transfers hard, and
+    // retrying them first would cost a failed local search each before the easy ones.
+    std::vector<Choice> extensions;
+    for (std::size_t s = 0; s < slots.size(); ++s) {
+      if (held_slots.count(s)) continue;
+      for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) extensions.push_back({s, c});
+    }
     for (std::size_t level = 0; level < max_levels(); ++level) {
-      for (std::size_t s = 0; s < slots.size(); ++s) {
-        if (held_slots.count(s)) continue;
-        for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) {
-          if (stopped_now(run, stopped)) return SearchResult::kStopped;
-          auto choices = holding;
-          choices.push_back({s, c});
-          std::sort(choices.begin(), choices.end());
-          run.progress(static_cast<int>(n));
-          if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
-          if (stopped) return SearchResult::kStopped;
-        }
+      std::stable_sort(extensions.begin(), extensions.end(), [&](const Choice& a, const Choice& b) {
+        return failures(a, level) < failures(b, level);
+      });
+      for (const Choice& extension : extensions) {
+        if (stopped_now(run, stopped)) return SearchResult::kStopped;
+        auto choices = holding;
+        choices.push_back(extension);
+        std::sort(choices.begin(), choices.end());
+        run.progress(static_cast<int>(n));
+        if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
+        if (stopped) return SearchResult::kStopped;
+        ++failures_[{extension, level}];
       }
     }
     // All other n-combinations.
@@ -227,6 +272,18 @@ class AnytimePlanner final : public Planner {
     }
     return SearchResult::kExhausted;
   }
+
+  std::size_t failures(const Choice& choice, std::size_t level) const {
+    const auto it = failures_.find({choice, level});
+    return it == failures_.end() ? 0 : it->second;
+  }
+
+  // How often each transfer failed as the one added to the holding ones, per neighbourhood level.
+  std::map<std::pair<Choice, std::size_t>, std::size_t> failures_;
+
+  // Least-constraining scores of the operations' variables, kept from the all-regrasps phase to
+  // break ties in min-conflicts; empty unless least_constraining_values is set.
+  csp::ValueScores value_scores_;
 
   static bool extends(const std::vector<Choice>& choices, const std::vector<Choice>& holding) {
     return std::includes(choices.begin(), choices.end(), holding.begin(), holding.end());

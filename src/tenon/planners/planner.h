@@ -34,6 +34,11 @@ struct PlannerOptions {
   // Anytime's all-regrasps plan: each operation's backtracking restarts with a new value order
   // after this many nodes, the budget doubling at every restart. 0: no restarts.
   std::uint64_t restart_nodes = 32;
+  // Anytime: each operation's backtracking for the all-regrasps plan tries first the
+  // configurations that collide with the fewest sampled configurations of the operation's other
+  // robots, and min-conflicts prefers them among its fewest-conflicts values. Off: values in a
+  // random order (the paper names no order).
+  bool least_constraining_values = true;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.
