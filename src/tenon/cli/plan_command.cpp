@@ -28,8 +28,8 @@ struct PlanOptions {
   double regrasp_cost = -1.0;
   int target_regrasps = -1;
   std::string local_search = "min-conflicts";
-  std::uint64_t min_conflicts_steps = 50;
-  double min_conflicts_walk = 0.0;
+  std::uint64_t min_conflicts_steps = planners::PlannerOptions{}.min_conflicts_steps_per_variable;
+  double min_conflicts_walk = planners::PlannerOptions{}.min_conflicts_random_walk;
   bool label_arc_consistency = false;
   std::string value_order = "least-constraining";
   std::string out;
@@ -241,7 +241,7 @@ Command add_plan_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--min-conflicts-walk", options->min_conflicts_walk,
                   "probability of a random-walk step in min-conflicts (0: the paper's plain "
-                  "algorithm)")
+                  "algorithm, which can stay in a local minimum for the whole run)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   sub->add_flag("--label-arc-consistency", options->label_arc_consistency,

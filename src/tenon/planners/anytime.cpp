@@ -34,18 +34,25 @@ class AnytimePlanner final : public Planner {
     value_scores_.clear();
     failures_.clear();
     if (!solve_operations_alone(run)) return;
+    std::uint64_t passes = 0;
     while (true) {
       const auto holding = holding_choices(run);
       const std::size_t n = holding.size() + 1;
       if (n > run.csp.slots().size()) return;  // no regrasp left
       const SearchResult found = solve_transfer_constraints(run, holding, n);
       if (found == SearchResult::kStopped) return;
-      if (found == SearchResult::kExhausted) {
-        // Every n-combination failed even with the whole graph free: with a complete local
-        // search that proves no plan has fewer regrasps (Proposition 4.2).
-        run.result.optimal = run.options.local_search == LocalSearch::kComplete;
+      if (found == SearchResult::kImproved) {
+        passes = 0;
+        continue;
+      }
+      // Every n-combination failed even with the whole graph free: with a complete local
+      // search that proves no plan has fewer regrasps (Proposition 4.2). Min-conflicts proves
+      // nothing, and a new pass draws new random choices, so it goes on while passes are left.
+      if (run.options.local_search == LocalSearch::kComplete) {
+        run.result.optimal = true;
         return;
       }
+      if (++passes >= run.options.min_conflicts_passes) return;
     }
   }
 

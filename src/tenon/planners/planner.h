@@ -26,8 +26,13 @@ struct PlannerOptions {
   LocalSearch local_search = LocalSearch::kMinConflicts;
   // Repair steps allowed per min-conflicts call, per free variable of its neighbourhood.
   std::uint64_t min_conflicts_steps_per_variable = 50;
-  // Probability of a random-walk step in min-conflicts; 0 is the paper's plain algorithm.
-  double min_conflicts_random_walk = 0.0;
+  // Probability of a random-walk step in min-conflicts; 0 is the paper's plain algorithm, which
+  // can stay in a local minimum for a whole run (one transfer short of the optimum on the stairs).
+  double min_conflicts_random_walk = 0.02;
+  // Anytime with min-conflicts: how many times all n-combinations are tried for one n before the
+  // planner gives up on fewer regrasps (each pass draws new random choices). The stop condition
+  // usually ends the run first; 1 is the paper's single pass.
+  std::uint64_t min_conflicts_passes = 16;
   // Backtracking (naive; anytime with complete local search) also keeps the imposed transfer
   // constraints arc consistent on grasp labels. Off is the paper's MRV with forward checking.
   bool label_arc_consistency = false;
