@@ -103,7 +103,9 @@ class AnytimePlanner final : public Planner {
             outcome.stop_reason != StopReason::kBudget) {
           break;
         }
-        if (least_constraining && !scores && !order_by_scores()) {
+        // New scores from new samples at every restart: one unlucky sample can rank a whole
+        // region of the cell badly, and reshuffling among equal scores would not undo that.
+        if (least_constraining && !order_by_scores()) {
           run.result.stopped_by = run.stop_reason();
           return false;
         }
