@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The experiments of Section V, as reported in docs/results.md. Long: about 40 minutes on two
+# The experiments of Section V, as reported in docs/results.md. Long: about 35 minutes on two
 # cores. Not part of the test suite. Usage: scripts/bench.sh [build folder] [output folder]
-# SEEDS, TIME_LIMIT (anytime, per run), NAIVE_SEEDS and NAIVE_TIME_LIMIT override the Table I
-# settings. Table I runs as two processes at once, one per core (each planner run is
+# SEEDS, TIME_LIMIT (anytime, per run), GRID2_TIME_LIMIT (anytime on Grid-2x2), NAIVE_SEEDS and
+# NAIVE_TIME_LIMIT override the Table I settings. Table I runs as two processes at once, one per core (each planner run is
 # single-threaded): the staircases and Grid-2x2, and beside them Grid-3x3 and then the chair. Set
 # JOBS=1 to run them one after the other.
 set -euo pipefail
@@ -12,16 +12,18 @@ out=${2:-bench-results}
 tenon="$build/tenon"
 seeds=${SEEDS:-10}
 time_limit=${TIME_LIMIT:-120}
+# Grid-2x2's last transfer takes 35-100 s when it is found, so its runs get longer.
+grid2_time_limit=${GRID2_TIME_LIMIT:-300}
 naive_seeds=${NAIVE_SEEDS:-1}
 naive_time_limit=${NAIVE_TIME_LIMIT:-60}
 jobs=${JOBS:-2}
 mkdir -p "$out"
 
-table_one() {  # output folder, then problem files
-  local folder=$1
-  shift
+table_one() {  # output folder, anytime time limit, then problem files
+  local folder=$1 limit=$2
+  shift 2
   "$tenon" bench "$@" --planners anytime naive --seeds "$seeds" --naive-seeds "$naive_seeds" \
-    --time-limit "$time_limit" --naive-time-limit "$naive_time_limit" --out "$out/$folder"
+    --time-limit "$limit" --naive-time-limit "$naive_time_limit" --out "$out/$folder"
 }
 
 chair() {
@@ -33,28 +35,41 @@ chair() {
 
 # Table I: the generated instances (examples/ holds them; `tenon generate` rewrites them).
 first_half() {
-  table_one table1-a examples/stairs-4.yaml examples/stairs-9.yaml examples/stairs-16.yaml \
-    examples/stairs-25.yaml examples/grid-2x2.yaml
+  table_one table1-a "$time_limit" examples/stairs-4.yaml examples/stairs-9.yaml \
+    examples/stairs-16.yaml examples/stairs-25.yaml
 }
+# Grid-2x2 afterwards, its anytime seeds split over the two cores; every run is independent (the
+# domains are deterministic, and each run has a fresh CSP), so the split changes only wall time.
+grid2() {  # output folder, first seed, seeds, naive seeds
+  "$tenon" bench examples/grid-2x2.yaml --planners anytime naive --first-seed "$2" --seeds "$3" \
+    --naive-seeds "$4" --time-limit "$grid2_time_limit" --naive-time-limit "$naive_time_limit" \
+    --out "$out/$1"
+}
+first_grid2() { grid2 table1-grid-2x2-a 1 $(( (seeds + 1) / 2 )) "$naive_seeds"; }
+second_grid2() { grid2 table1-grid-2x2-b $(( (seeds + 1) / 2 + 1 )) $(( seeds / 2 )) 0; }
 second_half() {
-  table_one table1-b examples/grid-3x3.yaml
+  table_one table1-b "$time_limit" examples/grid-3x3.yaml
   chair
 }
 
-if [ "$jobs" -ge 2 ]; then
-  first_half > "$out/first-half.log" 2>&1 &
-  first_pid=$!
-  second_half > "$out/second-half.log" 2>&1 &
-  second_pid=$!
-  status=0
+in_parallel() {  # two functions, one per core
+  if [ "$jobs" -lt 2 ]; then
+    "$1"
+    "$2"
+    return
+  fi
+  "$1" > "$out/$1.log" 2>&1 &
+  local first_pid=$!
+  "$2" > "$out/$2.log" 2>&1 &
+  local second_pid=$!
+  local status=0
   wait "$first_pid" || status=$?
   wait "$second_pid" || status=$?
-  cat "$out/first-half.log" "$out/second-half.log"
-  [ "$status" -eq 0 ] || exit "$status"
-else
-  first_half
-  second_half
-fi
+  cat "$out/$1.log" "$out/$2.log"
+  return "$status"
+}
+in_parallel first_half second_half
+in_parallel first_grid2 second_grid2
 
 # How tight each instance is (share of colliding robot pairs within operations).
 for instance in stairs-4 stairs-9 stairs-16 stairs-25; do
