@@ -40,7 +40,7 @@ int run_bench_command(const BenchOptions& options) {
   config.time_limit = options.time_limit;
   config.naive_time_limit = options.naive_time_limit;
   config.threads = options.threads;
-  config.planner_options.least_constraining_values = options.value_order == "least-constraining";
+  config.planner_options.least_constraining_values = least_constraining(options.value_order);
 
   const bool terminal = isatty(STDERR_FILENO) != 0;
   experiments::BenchProgress progress;
@@ -119,10 +119,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_flag("!--no-plots", options->plots, "do not call gnuplot");
   sub->add_flag("!--no-regrasp-plots", options->regrasp_plots,
                 "only the transfers-over-time plots, not the Fig. 5 regrasp plots");
-  sub->add_option("--value-order", options->value_order,
-                  "anytime's value order: least-constraining or shuffled (see tenon plan --help)")
-      ->check(CLI::IsMember({"shuffled", "least-constraining"}))
-      ->capture_default_str();
+  add_value_order_option(*sub, options->value_order);
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return {sub, [options] { return run_bench_command(*options); }};

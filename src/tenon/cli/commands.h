@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 
 namespace tenon::cli {
 
@@ -16,6 +17,10 @@ struct Command {
 // Option checks with plain messages ("must be a positive number").
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+
+// --value-order, shared by plan and bench: "least-constraining" (the default) or "shuffled".
+void add_value_order_option(CLI::App& command, std::string& value_order);
+bool least_constraining(const std::string& value_order);
 
 Command add_domains_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);

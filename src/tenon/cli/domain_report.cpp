@@ -46,6 +46,18 @@ CLI::Validator number_check(bool allow_zero) {
 }  // namespace
 
 CLI::Validator positive_number() { return number_check(false); }
+
+void add_value_order_option(CLI::App& command, std::string& value_order) {
+  command
+      .add_option("--value-order", value_order,
+                  "anytime's value order: least-constraining (configurations that collide with "
+                  "the fewest sampled configurations of the other robots first, also in "
+                  "min-conflicts) or shuffled (random, no preference)")
+      ->check(CLI::IsMember({"shuffled", "least-constraining"}))
+      ->capture_default_str();
+}
+
+bool least_constraining(const std::string& value_order) { return value_order == "least-constraining"; }
 CLI::Validator non_negative_number() { return number_check(true); }
 
 }  // namespace tenon::cli

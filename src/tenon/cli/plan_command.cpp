@@ -123,7 +123,7 @@ int run_plan(const PlanOptions& options) {
   planner_options.min_conflicts_steps_per_variable = options.min_conflicts_steps;
   planner_options.min_conflicts_random_walk = options.min_conflicts_walk;
   planner_options.label_arc_consistency = options.label_arc_consistency;
-  planner_options.least_constraining_values = options.value_order == "least-constraining";
+  planner_options.least_constraining_values = least_constraining(options.value_order);
 
   const scene::Problem problem = io::load_problem(options.problem_file);
   Stopwatch clock;
@@ -247,12 +247,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_flag("--label-arc-consistency", options->label_arc_consistency,
                 "backtracking (naive, complete local search) also keeps the imposed transfer "
                 "constraints arc consistent on grasp labels; off is the paper's forward checking");
-  sub->add_option("--value-order", options->value_order,
-                  "anytime's value order: least-constraining (configurations that collide with "
-                  "the fewest sampled configurations of the other robots first, also in "
-                  "min-conflicts) or shuffled (random, no preference)")
-      ->check(CLI::IsMember({"shuffled", "least-constraining"}))
-      ->capture_default_str();
+  add_value_order_option(*sub, options->value_order);
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")

@@ -75,22 +75,23 @@ class AnytimePlanner final : public Planner {
       spec.stop = run.stop();
       spec.value_order = csp::ValueOrder::kShuffled;
       // Least-constraining scores cost more than an easy operation's whole search, so they are
-      // computed only once the first, shuffled attempt has run out of nodes.
-      std::optional<csp::ValueScores> scores;
+      // computed only once the first, shuffled attempt has run out of nodes. They go straight into
+      // value_scores_, which min-conflicts uses later.
       const auto order_by_scores = [&]() {
-        scores = csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
-        if (!scores) return false;
-        spec.value_order = csp::ValueOrder::kScored;
-        spec.value_scores = &*scores;
+        auto scores =
+            csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
+        if (!scores) {
+          run.result.stopped_by = run.stop_reason();
+          return false;
+        }
         value_scores_.resize(model.num_variables());
-        for (VariableId x : spec.free) value_scores_[x.index()] = (*scores)[x.index()];
+        for (VariableId x : spec.free) value_scores_[x.index()] = std::move((*scores)[x.index()]);
+        spec.value_order = csp::ValueOrder::kScored;
+        spec.value_scores = &value_scores_;
         return true;
       };
       const bool least_constraining = run.options.least_constraining_values;
-      if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores()) {
-        run.result.stopped_by = run.stop_reason();
-        return false;
-      }
+      if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores()) return false;
       // Restarts with a fresh value order and a doubling node budget: a tight operation (five
       // robots around one cell) can leave one value order stuck for minutes where another
       // succeeds at once. The budget grows without bound, so the search stays complete.
@@ -105,10 +106,7 @@ class AnytimePlanner final : public Planner {
         }
         // New scores from new samples at every restart: one unlucky sample can rank a whole
         // region of the cell badly, and reshuffling among equal scores would not undo that.
-        if (least_constraining && !order_by_scores()) {
-          run.result.stopped_by = run.stop_reason();
-          return false;
-        }
+        if (least_constraining && !order_by_scores()) return false;
       }
       if (outcome.status == csp::SearchStatus::kInfeasible) {
         run.result.status = PlannerResult::Status::kInfeasible;
