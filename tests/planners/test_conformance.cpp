@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <future>
 #include <sstream>
 #include <string>
@@ -32,7 +34,9 @@ struct PlannerVariant {
     std::string s = name;
     if (make_planner(name)->proves_optimality({.local_search = LocalSearch::kMinConflicts}) !=
         make_planner(name)->proves_optimality({.local_search = LocalSearch::kComplete})) {
-      s += local_search == LocalSearch::kComplete ? "_complete" : "_min_conflicts";
+      s += '_';
+      s += to_string(local_search);
+      std::replace(s.begin(), s.end(), '-', '_');
     }
     if (!least_constraining_values) s += "_shuffled";
     return s;
@@ -48,6 +52,7 @@ std::vector<PlannerVariant> all_variants() {
     if (planner->proves_optimality({.local_search = LocalSearch::kComplete}) !=
         planner->proves_optimality({.local_search = LocalSearch::kMinConflicts})) {
       variants.push_back({name, LocalSearch::kComplete});
+      variants.push_back({name, LocalSearch::kDecomposed});
     }
     // The anytime planner's value order is an option of its own (the paper names none).
     if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, false});
@@ -365,12 +370,12 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()),
                          case_name);
 
-TEST(PlannerRegistry, ListsTheFourVariantsTheSuiteRuns) {
+TEST(PlannerRegistry, ListsTheFiveVariantsTheSuiteRuns) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
-  EXPECT_EQ(labels,
-            (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete",
-                                      "anytime_min_conflicts_shuffled", "naive"}));
+  EXPECT_EQ(labels, (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete",
+                                              "anytime_decomposed", "anytime_min_conflicts_shuffled",
+                                              "naive"}));
 }
 
 }  // namespace

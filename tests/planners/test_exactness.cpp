@@ -190,7 +190,8 @@ TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {
     LocalSearch local_search;
   };
   for (const Optimal& which :
-       {Optimal{"naive", LocalSearch::kMinConflicts}, Optimal{"anytime", LocalSearch::kComplete}}) {
+       {Optimal{"naive", LocalSearch::kMinConflicts}, Optimal{"anytime", LocalSearch::kComplete},
+        Optimal{"anytime", LocalSearch::kDecomposed}}) {
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
       SCOPED_TRACE(reproduce(GetParam(), which.planner, which.local_search, seed));
       GraspCsp csp(p().problem, p().domains);

@@ -116,8 +116,11 @@ int run_plan(const PlanOptions& options) {
     planner_options.local_search = planners::LocalSearch::kMinConflicts;
   } else if (options.local_search == "complete") {
     planner_options.local_search = planners::LocalSearch::kComplete;
+  } else if (options.local_search == "decomposed") {
+    planner_options.local_search = planners::LocalSearch::kDecomposed;
   } else {
-    throw Error("--local-search must be min-conflicts or complete, not '" + options.local_search + "'",
+    throw Error("--local-search must be min-conflicts, complete or decomposed, not '" +
+                    options.local_search + "'",
                 ExitCode::kInvalidInput);
   }
   planner_options.min_conflicts_steps_per_variable = options.min_conflicts_steps;
@@ -232,8 +235,9 @@ Command add_plan_command(CLI::App& app) {
                   "stop once a plan has at most this many regrasps")
       ->check(non_negative_number());
   sub->add_option("--local-search", options->local_search,
-                  "anytime's local search: min-conflicts (the paper's) or complete (optimal)")
-      ->check(CLI::IsMember({"min-conflicts", "complete"}))
+                  "anytime's local search: min-conflicts (the paper's), complete (backtracking; "
+                  "optimal) or decomposed (operation by operation along the transfers; optimal)")
+      ->check(CLI::IsMember({"min-conflicts", "complete", "decomposed"}))
       ->capture_default_str();
   sub->add_option("--min-conflicts-steps", options->min_conflicts_steps,
                   "min-conflicts repair steps per free variable of a neighbourhood")

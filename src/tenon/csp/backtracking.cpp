@@ -206,7 +206,6 @@ class Backtracker {
     return problem_.free[a] < problem_.free[b];
   }
 
-  // Prunes the free variables by the given values of their fixed neighbours, once, for good.
  public:
   // Root propagation only: true when it proves the spec infeasible.
   bool refuted_at_root(bool labels_only) {
@@ -216,9 +215,12 @@ class Backtracker {
   }
 
  private:
+  // Applies the label restrictions and prunes the free variables by the given values of their
+  // fixed neighbours, once, for good.
   Propagation filter_by_fixed(bool labels_only = false) {
     for (std::size_t k = 0; k < problem_.free.size(); ++k) {
       const VariableId x = problem_.free[k];
+      if (problem_.restricted[x.index()] != 0) domains_.keep_only(k, problem_.allowed[x.index()]);
       if (domains_.live_count(k) == 0) return Propagation::kWipeout;
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (dense_[arc.other.index()] != kNotFree || !arc.soft.valid()) continue;
@@ -424,6 +426,9 @@ SearchOutcome solve_groups_apart(const Model& model, const SearchSpec& spec, Rng
     for (VariableId x : group) {
       if (given.assigned(x)) part.given.assign(x, given.value(x));
     }
+    std::erase_if(part.label_restrictions, [&](const LabelRestriction& restriction) {
+      return std::find(group.begin(), group.end(), restriction.variable) == group.end();
+    });
     if (spec.node_budget) {
       part.node_budget = *spec.node_budget - std::min(*spec.node_budget, combined.stats.nodes);
     }

@@ -9,6 +9,9 @@ namespace tenon::csp {
 
 std::vector<Assignment> enumerate_solutions(const Model& model, const SearchSpec& spec,
                                             std::size_t max_solutions) {
+  if (!spec.label_restrictions.empty()) {
+    throw Error("enumerate_solutions: label restrictions are not supported");
+  }
   const detail::SearchProblem problem = detail::make_search_problem(model, spec);
   std::size_t candidates = 1;
   for (VariableId x : problem.free) {

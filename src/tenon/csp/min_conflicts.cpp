@@ -289,6 +289,9 @@ SearchOutcome min_conflicts(const Model& model, const SearchSpec& spec, Rng& rng
     throw Error("min_conflicts: expected random_walk in [0, 1]; got " +
                 std::to_string(options.random_walk));
   }
+  if (!spec.label_restrictions.empty()) {
+    throw Error("min_conflicts: label restrictions are not supported; use backtracking");
+  }
   return MinConflicts(model, spec, rng, options).run();
 }
 

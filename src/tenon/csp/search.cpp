@@ -1,5 +1,6 @@
 #include "tenon/csp/search.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "tenon/core/error.h"
@@ -61,6 +62,35 @@ SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
     if (seen_imposed[c.index()] != 0) continue;
     seen_imposed[c.index()] = 1;
     problem.imposed.push_back(c);
+  }
+
+  problem.allowed.resize(n);
+  problem.restricted.assign(n, 0);
+  for (const LabelRestriction& restriction : spec.label_restrictions) {
+    const VariableId x = restriction.variable;
+    if (!x.valid() || x.index() >= n || problem.is_free[x.index()] == 0) {
+      std::ostringstream message;
+      message << "search: expected label restrictions on free variables only; got " << x;
+      throw Error(message.str());
+    }
+    if (problem.restricted[x.index()] != 0) {
+      std::ostringstream message;
+      message << "search: expected at most one label restriction per variable; got two for " << x;
+      throw Error(message.str());
+    }
+    if (!std::is_sorted(restriction.labels.begin(), restriction.labels.end()) ||
+        std::adjacent_find(restriction.labels.begin(), restriction.labels.end()) !=
+            restriction.labels.end()) {
+      std::ostringstream message;
+      message << "search: expected the restricted labels of " << x << " sorted, without repeats";
+      throw Error(message.str());
+    }
+    problem.restricted[x.index()] = 1;
+    auto& allowed = problem.allowed[x.index()];
+    for (std::int64_t label : restriction.labels) {
+      const auto values = model.values_with_label(x, label);
+      allowed.insert(allowed.end(), values.begin(), values.end());
+    }
   }
 
   problem.arcs.resize(n);

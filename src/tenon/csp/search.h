@@ -19,6 +19,12 @@ enum class ValueOrder {
   kScored,
 };
 
+// A free variable that may take only the values whose label is listed (sorted, no repeats).
+struct LabelRestriction {
+  VariableId variable;
+  std::vector<std::int64_t> labels;
+};
+
 // What one solver call may change and must respect.
 //
 // The free variables get values. Every other variable keeps its value in `given` and acts as a
@@ -43,6 +49,10 @@ struct SearchSpec {
   // unassigned free variables arc consistent (a value stays only while the other end has a live
   // value with its label). Off is plain MRV with forward checking, the paper's solver.
   bool label_arc_consistency = false;
+  // Backtracking and complete_local_search: each listed free variable keeps only the values with
+  // an allowed label (at most one entry per variable). Min-conflicts and enumerate_solutions
+  // reject a spec with restrictions.
+  std::vector<LabelRestriction> label_restrictions;
 };
 
 enum class SearchStatus {

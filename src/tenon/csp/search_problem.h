@@ -2,6 +2,7 @@
 
 // Shared by the solvers; not part of the public interface.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct SearchProblem {
   Assignment given;           // resized to the model; fixed variables hold their values
   std::vector<std::vector<Arc>> arcs;  // per model variable; empty for non-free ones
   std::vector<SoftConstraintId> imposed;
+  // Per model variable: whether a label restriction applies, and the values it allows.
+  std::vector<std::vector<ValueId>> allowed;
+  std::vector<char> restricted;
+
+  [[nodiscard]] bool has_restrictions() const {
+    return std::find(restricted.begin(), restricted.end(), 1) != restricted.end();
+  }
 
   [[nodiscard]] bool present(VariableId x) const {
     return is_free[x.index()] != 0 || given.assigned(x);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "tenon/csp/backtracking.h"
+#include "tenon/csp/decomposed.h"
 #include "tenon/csp/min_conflicts.h"
 #include "tenon/csp/value_scores.h"
 #include "tenon/planners/combinations.h"
@@ -26,12 +27,14 @@ class AnytimePlanner final : public Planner {
   std::string_view name() const override { return "anytime"; }
   bool is_anytime() const override { return true; }
   bool proves_optimality(const PlannerOptions& options) const override {
-    return options.local_search == LocalSearch::kComplete;
+    return options.local_search != LocalSearch::kMinConflicts;
   }
 
  protected:
   void run(Run& run) override {
     value_scores_.clear();
+    decomposed_scores_.clear();
+    decomposed_cache_ = {};
     failures_.clear();
     if (!solve_operations_alone(run)) return;
     std::uint64_t passes = 0;
@@ -48,7 +51,7 @@ class AnytimePlanner final : public Planner {
       // Every n-combination failed even with the whole graph free: with a complete local
       // search that proves no plan has fewer regrasps (Proposition 4.2). Min-conflicts proves
       // nothing, and a new pass draws new random choices, so it goes on while passes are left.
-      if (run.options.local_search == LocalSearch::kComplete) {
+      if (run.options.local_search != LocalSearch::kMinConflicts) {
         run.result.optimal = true;
         return;
       }
@@ -201,6 +204,9 @@ class AnytimePlanner final : public Planner {
       outcome = csp::min_conflicts(csp.model(), spec, run.rng,
                                    {.random_walk = run.options.min_conflicts_random_walk,
                                     .preference = value_scores_.empty() ? nullptr : &value_scores_});
+    } else if (run.options.local_search == LocalSearch::kDecomposed) {
+      spec.label_arc_consistency = run.options.label_arc_consistency;
+      outcome = decomposed(run, spec);
     } else {
       spec.label_arc_consistency = run.options.label_arc_consistency;
       outcome = csp::complete_local_search(csp.model(), spec, run.rng);
@@ -291,6 +297,33 @@ class AnytimePlanner final : public Planner {
   // Least-constraining scores of the operations' variables, kept from the all-regrasps phase to
   // break ties in min-conflicts; empty unless least_constraining_values is set.
   csp::ValueScores value_scores_;
+
+  // The decomposed search with what the all-regrasps plan needed for tight operations: restarts,
+  // and the least-constraining order where it was computed (elsewhere shuffled: equal scores).
+  csp::SearchOutcome decomposed(Run& run, csp::SearchSpec spec) {
+    const auto& model = run.csp.model();
+    spec.value_order = csp::ValueOrder::kShuffled;
+    if (!value_scores_.empty()) {
+      if (decomposed_scores_.empty()) {
+        decomposed_scores_ = value_scores_;
+        decomposed_scores_.resize(model.num_variables());
+        for (std::size_t x = 0; x < model.num_variables(); ++x) {
+          decomposed_scores_[x].resize(model.domain_size(VariableId(x)), 0);
+        }
+      }
+      spec.value_order = csp::ValueOrder::kScored;
+      spec.value_scores = &decomposed_scores_;
+    }
+    return csp::decomposed_search(model, spec, run.rng,
+                                  {.restart_nodes = run.options.restart_nodes,
+                                   .block_node_budget = std::nullopt,
+                                   .cache = &decomposed_cache_});
+  }
+
+  // value_scores_ with zeros for the variables it has no scores for (kScored needs them all).
+  csp::ValueScores decomposed_scores_;
+  // Operations solved for one choice of transfer labels, kept for the whole run.
+  csp::DecomposedCache decomposed_cache_;
 
   static bool extends(const std::vector<Choice>& choices, const std::vector<Choice>& holding) {
     return std::includes(choices.begin(), choices.end(), holding.begin(), holding.end());

@@ -7,7 +7,12 @@
 namespace tenon::planners {
 
 std::string_view to_string(LocalSearch local_search) {
-  return local_search == LocalSearch::kMinConflicts ? "min-conflicts" : "complete";
+  switch (local_search) {
+    case LocalSearch::kMinConflicts: return "min-conflicts";
+    case LocalSearch::kComplete: return "complete";
+    case LocalSearch::kDecomposed: return "decomposed";
+  }
+  return "unknown";
 }
 
 StopConditionPtr stop_on_target(std::shared_ptr<const PlannerProgress> progress, int regrasps) {

@@ -18,6 +18,9 @@ namespace tenon::planners {
 enum class LocalSearch {
   kMinConflicts,  // the paper's choice: fast, greedy, may miss improvements
   kComplete,      // backtracking in the neighbourhood: Algorithm 1 becomes optimal (Prop. 4.2)
+  // Also complete, but the neighbourhood is solved operation by operation: fixing the label a
+  // chain of transfers carries decouples the operations it joins (csp::decomposed_search).
+  kDecomposed,
 };
 
 // Options of every planner, with their defaults. Each planner reads the ones it needs.

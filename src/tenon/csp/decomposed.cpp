@@ -1,0 +1,462 @@
+#include "tenon/csp/decomposed.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "tenon/core/error.h"
+#include "tenon/csp/backtracking.h"
+#include "tenon/csp/search_problem.h"
+
+namespace tenon::csp {
+namespace {
+
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+using Labels = std::vector<std::int64_t>;
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t{0}); }
+  std::size_t root(std::size_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void join(std::size_t a, std::size_t b) { parent_[root(a)] = root(b); }
+
+ private:
+  std::vector<std::size_t> parent_;
+};
+
+Labels intersect(const Labels& a, const Labels& b) {
+  Labels result;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(result));
+  return result;
+}
+
+// How one block search for one choice of labels ended.
+enum class BlockResult { kSolved, kInfeasible, kOutOfBlockBudget, kStopped };
+
+struct BlockAnswer {
+  BlockResult result = BlockResult::kStopped;
+  std::vector<ValueId> values;  // parallel to the block's variables, when solved
+};
+
+class Decomposer {
+ public:
+  Decomposer(const Model& model, const SearchSpec& spec, Rng& rng, const DecomposedOptions& options)
+      : model_(model),
+        spec_(spec),
+        rng_(rng),
+        options_(options),
+        problem_(detail::make_search_problem(model, spec)),
+        poller_(spec.stop) {
+    if (!spec.label_restrictions.empty()) {
+      throw Error("decomposed_search: label restrictions are not supported");
+    }
+    base_given_ = problem_.given;
+    for (VariableId x : problem_.free) base_given_.unassign(x);
+    find_blocks();
+    find_classes();
+  }
+
+  SearchOutcome run() {
+    if (poller_.poll()) return finish(SearchStatus::kStopped, poller_.reason());
+    if (!detail::fixed_part_consistent(problem_, stats_)) return finish(SearchStatus::kInfeasible);
+    if (problem_.free.empty()) return finish(SearchStatus::kSolved);
+    for (const Labels& labels : initial_domains_) {
+      if (labels.empty()) return finish(SearchStatus::kInfeasible);
+    }
+    if (spec_.node_budget && *spec_.node_budget == 0) {
+      return finish(SearchStatus::kStopped, StopReason::kBudget);
+    }
+    State start;
+    start.active.assign(blocks_.size(), 1);
+    start.domain = initial_domains_;
+    const Outcome outcome = search(std::move(start));
+    switch (outcome) {
+      case Outcome::kSolved: return finish(SearchStatus::kSolved);
+      case Outcome::kStopped: return finish(SearchStatus::kStopped, stop_reason_);
+      case Outcome::kFailed: break;
+    }
+    if (out_of_block_budget_) return finish(SearchStatus::kStopped, StopReason::kBudget);
+    return finish(SearchStatus::kInfeasible);
+  }
+
+ private:
+  enum class Outcome { kSolved, kFailed, kStopped };
+
+  // A block taken out of the search: solved once (via == kNone), or once per label of class via.
+  struct Elimination {
+    std::size_t block = kNone;
+    std::size_t via = kNone;
+    std::vector<ValueId> values;
+    std::map<std::int64_t, std::vector<ValueId>> per_label;
+  };
+
+  struct State {
+    std::vector<char> active;          // per block
+    std::vector<Labels> domain;        // per class: the labels still possible
+    std::vector<Elimination> eliminated;
+  };
+
+  // The free variables grouped by the arcs between free variables that `joins` accepts: groups in
+  // increasing order of their smallest id, each in increasing id order, and each variable's group.
+  template <typename Joins>
+  std::pair<std::vector<std::vector<VariableId>>, std::vector<std::size_t>> group_free(Joins joins) const {
+    const std::size_t n = model_.num_variables();
+    UnionFind groups_of(n);
+    for (VariableId x : problem_.free) {
+      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
+        if (joins(arc) && problem_.is_free[arc.other.index()] != 0) groups_of.join(x.index(), arc.other.index());
+      }
+    }
+    std::vector<std::vector<VariableId>> groups;
+    std::vector<std::size_t> group_of(n, kNone);
+    std::vector<std::size_t> group_of_root(n, kNone);
+    std::vector<VariableId> sorted = problem_.free;
+    std::sort(sorted.begin(), sorted.end());
+    for (VariableId x : sorted) {
+      std::size_t& g = group_of_root[groups_of.root(x.index())];
+      if (g == kNone) {
+        g = groups.size();
+        groups.emplace_back();
+      }
+      groups[g].push_back(x);
+      group_of[x.index()] = g;
+    }
+    return {std::move(groups), std::move(group_of)};
+  }
+
+  void find_blocks() {
+    std::tie(blocks_, block_of_) = group_free([](const detail::Arc& arc) { return arc.hard.valid(); });
+    isolated_.assign(blocks_.size(), 1);
+    for (VariableId x : problem_.free) {
+      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
+        if (problem_.is_free[arc.other.index()] == 0) isolated_[block_of_[x.index()]] = 0;
+      }
+    }
+  }
+
+  // Classes of free variables that the imposed constraints make share one label, each with the
+  // labels all its members have and a fixed neighbour's label, if any, demands.
+  void find_classes() {
+    std::tie(members_, class_of_) = group_free([](const detail::Arc& arc) { return arc.soft.valid(); });
+    initial_domains_.resize(members_.size());
+    pinned_.assign(members_.size(), 0);
+    for (std::size_t c = 0; c < members_.size(); ++c) {
+      for (VariableId x : members_[c]) {
+        Labels labels;
+        for (std::size_t v = 0; v < model_.domain_size(x); ++v) labels.push_back(model_.label(x, ValueId(v)));
+        std::sort(labels.begin(), labels.end());
+        labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+        initial_domains_[c] = x == members_[c].front() ? labels : intersect(initial_domains_[c], labels);
+      }
+    }
+    for (VariableId x : problem_.free) {
+      const std::size_t c = class_of_[x.index()];
+      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
+        if (!arc.soft.valid() || problem_.is_free[arc.other.index()] != 0) continue;
+        const Labels fixed{model_.label(arc.other, problem_.given.value(arc.other))};
+        initial_domains_[c] = intersect(initial_domains_[c], fixed);
+        pinned_[c] = 1;
+      }
+    }
+  }
+
+  [[nodiscard]] std::size_t active_members(const State& state, std::size_t c) const {
+    std::size_t count = 0;
+    for (VariableId x : members_[c]) count += state.active[block_of_[x.index()]];
+    return count;
+  }
+
+  // A class whose label is still open to choice and matters to two or more live variables.
+  [[nodiscard]] bool open(const State& state, std::size_t c) const {
+    return state.domain[c].size() > 1 && active_members(state, c) >= 2;
+  }
+
+  [[nodiscard]] std::vector<std::size_t> open_classes(const State& state, std::size_t b) const {
+    std::vector<std::size_t> classes;
+    for (VariableId x : blocks_[b]) {
+      const std::size_t c = class_of_[x.index()];
+      if (open(state, c) && std::find(classes.begin(), classes.end(), c) == classes.end()) {
+        classes.push_back(c);
+      }
+    }
+    return classes;
+  }
+
+  Outcome search(State state) {
+    while (true) {
+      if (poller_.poll()) return stopped(poller_.reason());
+      // The next block: one with no open class (solved once), else one with a single open class,
+      // smallest first (solved once per label, so the big blocks are best left for last).
+      std::size_t chosen = kNone;
+      std::size_t via = kNone;
+      bool any_active = false;
+      for (std::size_t b = 0; b < blocks_.size(); ++b) {
+        if (state.active[b] == 0) continue;
+        any_active = true;
+        const auto classes = open_classes(state, b);
+        if (classes.size() > 1) continue;
+        const std::size_t c = classes.empty() ? kNone : classes.front();
+        if (chosen == kNone || better_next(b, c, chosen, via, state)) {
+          chosen = b;
+          via = c;
+        }
+      }
+      if (!any_active) {
+        final_ = std::move(state);
+        return Outcome::kSolved;
+      }
+      if (chosen == kNone) return branch(std::move(state));
+      const Outcome outcome = eliminate(state, chosen, via);
+      if (outcome != Outcome::kSolved) return outcome;
+    }
+  }
+
+  [[nodiscard]] bool better_next(std::size_t b, std::size_t c, std::size_t best_b, std::size_t best_c,
+                                 const State& state) const {
+    if ((c == kNone) != (best_c == kNone)) return c == kNone;
+    if (blocks_[b].size() != blocks_[best_b].size()) return blocks_[b].size() < blocks_[best_b].size();
+    if (c != kNone && state.domain[c].size() != state.domain[best_c].size()) {
+      return state.domain[c].size() < state.domain[best_c].size();
+    }
+    return false;
+  }
+
+  // Blocks and classes in a cycle: every label of the open class with the fewest labels in turn.
+  Outcome branch(State state) {
+    std::size_t best = kNone;
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      if (state.active[b] == 0) continue;
+      for (std::size_t c : open_classes(state, b)) {
+        if (best == kNone || state.domain[c].size() < state.domain[best].size()) best = c;
+      }
+    }
+    const Labels labels = state.domain[best];
+    for (std::int64_t label : labels) {
+      State next = state;
+      next.domain[best] = {label};
+      const Outcome outcome = search(std::move(next));
+      if (outcome != Outcome::kFailed) return outcome;
+    }
+    return Outcome::kFailed;
+  }
+
+  Outcome eliminate(State& state, std::size_t b, std::size_t via) {
+    Elimination elimination;
+    elimination.block = b;
+    elimination.via = via;
+    if (via == kNone) {
+      const BlockAnswer answer = solve_block(state, b, kNone, 0);
+      if (answer.result == BlockResult::kStopped) return Outcome::kStopped;
+      if (answer.result != BlockResult::kSolved) return Outcome::kFailed;
+      elimination.values = answer.values;
+      for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
+        const VariableId x = blocks_[b][i];
+        state.domain[class_of_[x.index()]] = {model_.label(x, answer.values[i])};
+      }
+    } else {
+      Labels kept;
+      for (std::int64_t label : state.domain[via]) {
+        BlockAnswer answer = solve_block(state, b, via, label);
+        if (answer.result == BlockResult::kStopped) return Outcome::kStopped;
+        if (answer.result != BlockResult::kSolved) continue;
+        kept.push_back(label);
+        elimination.per_label.emplace(label, std::move(answer.values));
+      }
+      state.domain[via] = std::move(kept);
+      if (state.domain[via].empty()) return Outcome::kFailed;
+    }
+    state.active[b] = 0;
+    state.eliminated.push_back(std::move(elimination));
+    return Outcome::kSolved;
+  }
+
+  // Backtracking on one block, with every variable whose class matters restricted to the class's
+  // labels (to `label` for class via).
+  BlockAnswer solve_block(const State& state, std::size_t b, std::size_t via, std::int64_t label) {
+    std::vector<Labels> restriction(blocks_[b].size());
+    std::vector<char> restricted(blocks_[b].size(), 0);
+    for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
+      const std::size_t c = class_of_[blocks_[b][i].index()];
+      if (c == via) {
+        restriction[i] = {label};
+        restricted[i] = 1;
+      } else if (members_[c].size() > 1 || pinned_[c] != 0) {
+        restriction[i] = state.domain[c];
+        restricted[i] = 1;
+      }
+    }
+    auto key = std::make_pair(b, restriction);
+    if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
+    DecomposedCache::Key cache_key;
+    if (options_.cache != nullptr && isolated_[b] != 0) {
+      cache_key = {blocks_[b], restriction, {}};
+      for (SoftConstraintId c : problem_.imposed) {
+        const SoftConstraint& constraint = model_.soft_constraint(c);
+        if (problem_.is_free[constraint.first.index()] != 0 && block_of_[constraint.first.index()] == b &&
+            problem_.is_free[constraint.second.index()] != 0 && block_of_[constraint.second.index()] == b) {
+          cache_key.imposed.push_back(c);
+        }
+      }
+      std::sort(cache_key.imposed.begin(), cache_key.imposed.end());
+      if (const auto* kept = options_.cache->find(cache_key, options_.block_node_budget)) {
+        BlockAnswer answer;
+        answer.values = kept->values;
+        switch (kept->status) {
+          case SearchStatus::kSolved: answer.result = BlockResult::kSolved; break;
+          case SearchStatus::kInfeasible: answer.result = BlockResult::kInfeasible; break;
+          case SearchStatus::kStopped:
+            answer.result = BlockResult::kOutOfBlockBudget;
+            out_of_block_budget_ = true;
+            break;
+        }
+        memo_.emplace(std::move(key), answer);
+        return answer;
+      }
+    }
+
+    SearchSpec part;
+    part.free = blocks_[b];
+    part.given = base_given_;
+    part.imposed = spec_.imposed;
+    part.stop = spec_.stop;
+    part.value_order = spec_.value_order;
+    part.value_scores = spec_.value_scores;
+    part.label_arc_consistency = spec_.label_arc_consistency;
+    for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
+      if (restricted[i] != 0) part.label_restrictions.push_back({blocks_[b][i], restriction[i]});
+    }
+
+    BlockAnswer answer;
+    const std::uint64_t unlimited = std::numeric_limits<std::uint64_t>::max();
+    std::uint64_t block_used = 0;
+    for (std::uint64_t restart = options_.restart_nodes;; restart *= 2) {
+      const std::uint64_t overall_left =
+          spec_.node_budget ? *spec_.node_budget - std::min(*spec_.node_budget, stats_.nodes) : unlimited;
+      const std::uint64_t block_left =
+          options_.block_node_budget ? *options_.block_node_budget - std::min(*options_.block_node_budget, block_used)
+                                     : unlimited;
+      std::uint64_t budget = std::min(overall_left, block_left);
+      if (restart != 0) budget = std::min(budget, restart);
+      part.node_budget = budget == unlimited ? std::nullopt : std::optional<std::uint64_t>(budget);
+      const SearchOutcome outcome = backtracking(model_, part, rng_);
+      stats_.nodes += outcome.stats.nodes;
+      stats_.backtracks += outcome.stats.backtracks;
+      stats_.oracle_checks += outcome.stats.oracle_checks;
+      block_used += outcome.stats.nodes;
+      if (outcome.status == SearchStatus::kSolved) {
+        answer.result = BlockResult::kSolved;
+        for (VariableId x : blocks_[b]) answer.values.push_back(outcome.assignment.value(x));
+        break;
+      }
+      if (outcome.status == SearchStatus::kInfeasible) {
+        answer.result = BlockResult::kInfeasible;
+        break;
+      }
+      if (outcome.stop_reason != StopReason::kBudget) {
+        stopped(outcome.stop_reason);
+        return answer;
+      }
+      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget) {
+        stopped(StopReason::kBudget);
+        return answer;
+      }
+      if (options_.block_node_budget && block_used >= *options_.block_node_budget) {
+        answer.result = BlockResult::kOutOfBlockBudget;
+        out_of_block_budget_ = true;
+        break;
+      }
+      if (restart == 0) break;  // unreachable: an unlimited search does not run out of nodes
+    }
+    if (options_.cache != nullptr && isolated_[b] != 0) {
+      DecomposedCache::Answer kept;
+      kept.values = answer.values;
+      kept.status = answer.result == BlockResult::kSolved       ? SearchStatus::kSolved
+                    : answer.result == BlockResult::kInfeasible ? SearchStatus::kInfeasible
+                                                                : SearchStatus::kStopped;
+      kept.nodes = block_used;
+      options_.cache->store(std::move(cache_key), std::move(kept));
+    }
+    memo_.emplace(std::move(key), answer);
+    return answer;
+  }
+
+  Outcome stopped(StopReason reason) {
+    stop_reason_ = reason;
+    return Outcome::kStopped;
+  }
+
+  // The blocks' solutions, last eliminated first: a block solved per label takes the solution
+  // for the label its class ended with, and then fixes the labels of its own classes.
+  SearchOutcome finish(SearchStatus status, StopReason reason = StopReason::kNone) {
+    Assignment assignment = problem_.given;
+    if (status == SearchStatus::kSolved && !problem_.free.empty()) {
+      std::vector<std::optional<std::int64_t>> chosen(members_.size());
+      for (auto e = final_.eliminated.rbegin(); e != final_.eliminated.rend(); ++e) {
+        const std::vector<ValueId>* values = &e->values;
+        if (e->via != kNone) {
+          auto& label = chosen[e->via];
+          if (!label) label = final_.domain[e->via].front();
+          values = &e->per_label.at(*label);
+        }
+        const auto& block = blocks_[e->block];
+        for (std::size_t i = 0; i < block.size(); ++i) {
+          assignment.assign(block[i], (*values)[i]);
+          auto& label = chosen[class_of_[block[i].index()]];
+          if (!label) label = model_.label(block[i], (*values)[i]);
+        }
+      }
+    }
+    return detail::make_outcome(status, reason, std::move(assignment), stats_);
+  }
+
+  const Model& model_;
+  const SearchSpec& spec_;
+  Rng& rng_;
+  DecomposedOptions options_;
+  detail::SearchProblem problem_;
+  detail::StopPoller poller_;
+  Assignment base_given_;  // the given values of the fixed variables only
+  std::vector<std::vector<VariableId>> blocks_;
+  std::vector<std::size_t> block_of_;  // per model variable
+  std::vector<char> isolated_;         // per block: no fixed variable touches it
+  std::vector<std::size_t> class_of_;  // per model variable
+  std::vector<std::vector<VariableId>> members_;  // per class: its free variables
+  std::vector<Labels> initial_domains_;
+  std::vector<char> pinned_;  // per class: a fixed variable demands its label
+  std::map<std::pair<std::size_t, std::vector<Labels>>, BlockAnswer> memo_;
+  SearchStats stats_;
+  StopReason stop_reason_ = StopReason::kNone;
+  bool out_of_block_budget_ = false;
+  State final_;
+};
+
+}  // namespace
+
+const DecomposedCache::Answer* DecomposedCache::find(const Key& key,
+                                                     std::optional<std::uint64_t> block_budget) const {
+  const auto it = answers_.find(key);
+  if (it == answers_.end()) return nullptr;
+  // An answer cut short says nothing about a larger budget.
+  if (it->second.status == SearchStatus::kStopped && (!block_budget || *block_budget > it->second.nodes)) {
+    return nullptr;
+  }
+  ++hits_;
+  return &it->second;
+}
+
+void DecomposedCache::store(Key key, Answer answer) { answers_[std::move(key)] = std::move(answer); }
+
+SearchOutcome decomposed_search(const Model& model, const SearchSpec& spec, Rng& rng,
+                                const DecomposedOptions& options) {
+  return Decomposer(model, spec, rng, options).run();
+}
+
+}  // namespace tenon::csp
