@@ -265,6 +265,49 @@ class AnytimePlanner final : public Planner {
         ++failures_[{extension, level}];
       }
     }
+    // Re-routed: the holding transfers plus one more, with one holding transfer next to the new
+    // one (then two) kept through another input of its producer. A transfer that holds can block
+    // the next one by the grasp it carries (on Grid-2x2, the grid kept by its anchor plate cannot
+    // be held the same way one row down, while the grid kept by a cell wall can); these are the
+    // closest combinations that change such grasps, which the full enumeration below reaches only
+    // after most of the other n-combinations.
+    std::set<std::vector<Choice>> rerouted;
+    for (std::size_t reroutes = 1; reroutes <= run.options.max_reroutes; ++reroutes) {
+      for (std::size_t level = 0; level < max_levels(); ++level) {
+        for (const Choice& extension : extensions) {
+          std::vector<std::size_t> next_to;  // indices into holding
+          for (std::size_t h = 0; h < holding.size(); ++h) {
+            if (slots[holding[h].slot].candidates.size() > 1 &&
+                share_an_operation(run, holding[h].slot, extension.slot)) {
+              next_to.push_back(h);
+            }
+          }
+          if (next_to.size() < reroutes) continue;
+          for (SubsetCursor which(next_to.size(), reroutes); which.valid(); which.advance()) {
+            // Every other candidate of each chosen holding transfer.
+            std::vector<std::size_t> radices;
+            for (std::size_t i : which.subset()) {
+              radices.push_back(slots[holding[next_to[i]].slot].candidates.size() - 1);
+            }
+            for (ProductCursor product(radices); product.valid(); product.advance()) {
+              if (stopped_now(run, stopped)) return SearchResult::kStopped;
+              auto choices = holding;
+              for (std::size_t k = 0; k < reroutes; ++k) {
+                Choice& held = choices[next_to[which.subset()[k]]];
+                const std::size_t other = product.digits()[k];
+                held.candidate = other < held.candidate ? other : other + 1;
+              }
+              choices.push_back(extension);
+              std::sort(choices.begin(), choices.end());
+              rerouted.insert(choices);
+              run.progress(static_cast<int>(n));
+              if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
+              if (stopped) return SearchResult::kStopped;
+            }
+          }
+        }
+      }
+    }
     // All other n-combinations.
     for (std::size_t level = 0; level < max_levels(); ++level) {
       for (SubsetCursor subsets(slots.size(), n); subsets.valid(); subsets.advance()) {
@@ -276,7 +319,7 @@ class AnytimePlanner final : public Planner {
           for (std::size_t i = 0; i < n; ++i) {
             choices.push_back({subsets.subset()[i], product.digits()[i]});
           }
-          if (extends(choices, holding)) continue;  // tried above
+          if (extends(choices, holding) || rerouted.count(choices) != 0) continue;  // tried above
           run.progress(static_cast<int>(n));
           if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
           if (stopped) return SearchResult::kStopped;
@@ -284,6 +327,13 @@ class AnytimePlanner final : public Planner {
       }
     }
     return SearchResult::kExhausted;
+  }
+
+  static bool share_an_operation(const Run& run, std::size_t a, std::size_t b) {
+    const auto& pa = run.csp.slots()[a].pair;
+    const auto& pb = run.csp.slots()[b].pair;
+    return pa.producer == pb.producer || pa.producer == pb.consumer || pa.consumer == pb.producer ||
+           pa.consumer == pb.consumer;
   }
 
   std::size_t failures(const Choice& choice, std::size_t level) const {

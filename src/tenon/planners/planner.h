@@ -47,6 +47,10 @@ struct PlannerOptions {
   // robots, and min-conflicts prefers them among its fewest-conflicts values. Off: values in a
   // random order (the paper names no order).
   bool least_constraining_values = true;
+  // Anytime: before all n-combinations, the holding transfers plus one more with up to this many
+  // holding transfers next to the new one kept through another input of their producer
+  // ("re-routed"). 0: off, the paper's order.
+  std::size_t max_reroutes = 2;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.
