@@ -2,9 +2,9 @@
 # The experiments of Section V, as reported in docs/results.md. Long: about 35 minutes on two
 # cores. Not part of the test suite. Usage: scripts/bench.sh [build folder] [output folder]
 # SEEDS, TIME_LIMIT (anytime, per run), GRID2_TIME_LIMIT (anytime on Grid-2x2), NAIVE_SEEDS and
-# NAIVE_TIME_LIMIT override the Table I settings. Table I runs as two processes at once, one per core (each planner run is
-# single-threaded): the staircases and Grid-2x2, and beside them Grid-3x3 and then the chair. Set
-# JOBS=1 to run them one after the other.
+# NAIVE_TIME_LIMIT override the Table I settings. Table I runs as two processes at once, one per
+# core (each planner run is single-threaded): the staircases, and beside them Grid-3x3 and then the
+# chair; then Grid-2x2, seeds split over the two. Set JOBS=1 to run them one after the other.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -12,7 +12,7 @@ out=${2:-bench-results}
 tenon="$build/tenon"
 seeds=${SEEDS:-10}
 time_limit=${TIME_LIMIT:-120}
-# Grid-2x2's last transfer takes 35-100 s when it is found, so its runs get longer.
+# Grid-2x2's last transfer can take over 200 s, so its runs get longer.
 grid2_time_limit=${GRID2_TIME_LIMIT:-300}
 naive_seeds=${NAIVE_SEEDS:-1}
 naive_time_limit=${NAIVE_TIME_LIMIT:-60}
