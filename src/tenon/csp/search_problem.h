@@ -2,7 +2,6 @@
 
 // Shared by the solvers; not part of the public interface.
 
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -30,10 +29,6 @@ struct SearchProblem {
   // Per model variable: whether a label restriction applies, and the values it allows.
   std::vector<std::vector<ValueId>> allowed;
   std::vector<char> restricted;
-
-  [[nodiscard]] bool has_restrictions() const {
-    return std::find(restricted.begin(), restricted.end(), 1) != restricted.end();
-  }
 
   [[nodiscard]] bool present(VariableId x) const {
     return is_free[x.index()] != 0 || given.assigned(x);
