@@ -144,6 +144,23 @@ struct RandomCsp {
   }
 };
 
+// A complete solver's outcome against the brute-force count of solutions: solved, completed and
+// really a solution when there are solutions; otherwise infeasible, with the given values back.
+// Counts the instance as satisfiable or infeasible. Call through ASSERT_NO_FATAL_FAILURE.
+inline void expect_complete_answer(const RandomCsp& csp, const SearchOutcome& outcome,
+                                   std::size_t count, int& satisfiable, int& infeasible) {
+  if (count > 0) {
+    ++satisfiable;
+    ASSERT_EQ(outcome.status, SearchStatus::kSolved);
+    EXPECT_EQ(outcome.stop_reason, StopReason::kCompleted);
+    ASSERT_TRUE(csp.solves(outcome.assignment));
+  } else {
+    ++infeasible;
+    ASSERT_EQ(outcome.status, SearchStatus::kInfeasible);
+    EXPECT_EQ(outcome.assignment, csp.spec.given);
+  }
+}
+
 // A random instance: random sizes, constraint density and tightness, labels, soft constraints,
 // free/fixed/absent split and imposed subset, all drawn from `rng`.
 inline std::unique_ptr<RandomCsp> make_random_csp(Rng& rng, RandomCspShape shape = {}) {

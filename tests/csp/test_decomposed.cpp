@@ -78,16 +78,8 @@ TEST(Decomposed, FindsASolutionExactlyWhenBruteForceDoes) {
         }
         multi_block += components >= 2;
       }
-      if (count > 0) {
-        ++satisfiable;
-        ASSERT_EQ(outcome.status, SearchStatus::kSolved);
-        EXPECT_EQ(outcome.stop_reason, StopReason::kCompleted);
-        ASSERT_TRUE(csp->solves(outcome.assignment));
-      } else {
-        ++infeasible;
-        ASSERT_EQ(outcome.status, SearchStatus::kInfeasible);
-        EXPECT_EQ(outcome.assignment, csp->spec.given);
-      }
+      ASSERT_NO_FATAL_FAILURE(
+          testing::expect_complete_answer(*csp, outcome, count, satisfiable, infeasible));
     }
   }
   EXPECT_GT(satisfiable, kRandomInstances);

@@ -84,16 +84,10 @@ TEST(CompleteSolvers, FindASolutionExactlyWhenBruteForceDoes) {
       const std::uint64_t calls_before = csp->oracle->calls();
       const SearchOutcome outcome = solver.solve(csp->model, csp->spec, rng);
       EXPECT_EQ(outcome.stats.oracle_checks, csp->oracle->calls() - calls_before);
+      ASSERT_NO_FATAL_FAILURE(
+          testing::expect_complete_answer(*csp, outcome, count, satisfiable, infeasible));
       if (count > 0) {
-        ++satisfiable;
-        ASSERT_EQ(outcome.status, SearchStatus::kSolved);
-        EXPECT_EQ(outcome.stop_reason, StopReason::kCompleted);
-        ASSERT_TRUE(csp->solves(outcome.assignment));
         ASSERT_TRUE(check_assignment(csp->model, outcome.assignment, csp->spec.imposed).none());
-      } else {
-        ++infeasible;
-        ASSERT_EQ(outcome.status, SearchStatus::kInfeasible);
-        EXPECT_EQ(outcome.assignment, csp->spec.given);
       }
     }
   }
