@@ -342,6 +342,99 @@ TEST(MinConflicts, PreferenceNeverBreaksCorrectness) {
   EXPECT_GE(solved, satisfiable * 9 / 10) << solved << " of " << satisfiable << " solved";
 }
 
+// Aligned starts from no values and from random values of the free variables (so that classes
+// of imposed constraints start out disagreeing): only the start differs, never the correctness.
+TEST(MinConflicts, AlignedStartNeverBreaksCorrectness) {
+  constexpr std::uint64_t kBudget = 500;
+  for (const bool random_start : {false, true}) {
+    int satisfiable = 0;
+    int solved = 0;
+    for (int seed = 0; seed < kRandomInstances; ++seed) {
+      SCOPED_TRACE(std::string(random_start ? "random" : "empty") + " start, seed " + std::to_string(seed));
+      Rng rng(static_cast<std::uint64_t>(seed));
+      auto csp = make_random_csp(rng);
+      csp->spec.node_budget = kBudget;
+      const std::size_t count = csp->count_solutions();
+      SearchSpec spec = csp->spec;
+      if (random_start) {
+        for (VariableId x : spec.free) {
+          if (csp->model.domain_size(x) > 0) spec.given.assign(x, ValueId(rng.index(csp->model.domain_size(x))));
+        }
+      }
+      const SearchOutcome outcome =
+          min_conflicts(csp->model, spec, rng, {.random_walk = 0.1, .align_labels = true});
+      if (count > 0) ++satisfiable;
+      if (check_min_conflicts_outcome(*csp, outcome, count, kBudget)) ++solved;
+    }
+    EXPECT_GE(solved, satisfiable * 9 / 10) << solved << " of " << satisfiable << " solved";
+  }
+}
+
+// A chain of five variables that imposed constraints make share one label, starting on labels
+// 0 and 1, where only label 2 is free of conflicts with the fixed neighbours. Repair steps change
+// one variable each, so plain min-conflicts needs at least five; the aligned start needs none.
+TEST(MinConflicts, AlignedStartMovesAChainOntoTheLabelWithFewestConflicts) {
+  constexpr int kChain = 5;
+  Model model;
+  // Two values per label: label l is values 2l and 2l + 1.
+  const std::vector<std::int64_t> labels{0, 0, 1, 1, 2, 2, 3, 3};
+  // Only the second value of label 2 (value 5) goes with the fixed neighbour.
+  auto only_value_5 = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId u, VariableId, ValueId) { return u.value() == 5; });
+  SearchSpec spec;
+  std::vector<VariableId> chain;
+  for (int i = 0; i < kChain; ++i) {
+    chain.push_back(model.add_variable(labels));
+    const VariableId fixed = model.add_variable(std::vector<std::int64_t>{9});
+    model.add_hard_constraint(chain.back(), fixed, only_value_5);
+    spec.free.push_back(chain.back());
+  }
+  spec.given = Assignment(model.num_variables());
+  for (int i = 0; i < kChain; ++i) {
+    spec.given.assign(VariableId(static_cast<std::size_t>(2 * i + 1)), ValueId(std::size_t{0}));
+    spec.given.assign(chain[static_cast<std::size_t>(i)], ValueId(i < 3 ? std::size_t{0} : std::size_t{2}));
+  }
+  for (int i = 0; i + 1 < kChain; ++i) {
+    spec.imposed.push_back(model.add_soft_constraint(chain[static_cast<std::size_t>(i)],
+                                                     chain[static_cast<std::size_t>(i + 1)]));
+  }
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng(seed);
+    spec.node_budget = kChain - 1;
+    const SearchOutcome plain = min_conflicts(model, spec, rng);
+    EXPECT_FALSE(plain.solved());
+    const SearchOutcome aligned = min_conflicts(model, spec, rng, {.align_labels = true});
+    ASSERT_TRUE(aligned.solved());
+    EXPECT_EQ(aligned.stats.nodes, 0u);
+    for (VariableId x : chain) EXPECT_EQ(aligned.assignment.value(x), ValueId(5));
+    spec.node_budget = 1000;
+    EXPECT_TRUE(min_conflicts(model, spec, rng).solved());
+  }
+}
+
+// A fixed member of the class decides the label, even where another has fewer conflicts.
+TEST(MinConflicts, AlignedStartTakesTheLabelAFixedNeighbourDemands) {
+  Model model;
+  const std::vector<std::int64_t> labels{0, 1, 2};
+  const VariableId a = model.add_variable(labels);
+  const VariableId b = model.add_variable(labels);
+  const VariableId fixed = model.add_variable(labels);
+  SearchSpec spec;
+  spec.free = {a, b};
+  spec.imposed = {model.add_soft_constraint(a, b), model.add_soft_constraint(b, fixed)};
+  spec.given = Assignment(model.num_variables());
+  spec.given.assign(a, ValueId(std::size_t{0}));
+  spec.given.assign(b, ValueId(std::size_t{0}));
+  spec.given.assign(fixed, ValueId(std::size_t{1}));
+  spec.node_budget = 1000;
+  Rng rng(3);
+  const SearchOutcome aligned = min_conflicts(model, spec, rng, {.align_labels = true});
+  ASSERT_TRUE(aligned.solved());
+  EXPECT_EQ(aligned.stats.nodes, 0u);
+  EXPECT_EQ(aligned.assignment.value(a), ValueId(1));
+  EXPECT_EQ(aligned.assignment.value(b), ValueId(1));
+}
+
 // With no conflicts to tell values apart, the preferred value is taken.
 TEST(MinConflicts, PrefersTheLowestScoreAmongFewestConflicts) {
   Model model;

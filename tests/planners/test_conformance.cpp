@@ -29,6 +29,7 @@ struct PlannerVariant {
   std::string name;
   LocalSearch local_search = LocalSearch::kMinConflicts;
   bool least_constraining_values = true;
+  bool align_labels = true;
 
   [[nodiscard]] std::string label() const {
     std::string s = name;
@@ -39,6 +40,7 @@ struct PlannerVariant {
       std::replace(s.begin(), s.end(), '-', '_');
     }
     if (!least_constraining_values) s += "_shuffled";
+    if (!align_labels) s += "_best_start";
     return s;
   }
 };
@@ -56,6 +58,8 @@ std::vector<PlannerVariant> all_variants() {
     }
     // The anytime planner's value order is an option of its own (the paper names none).
     if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, false});
+    // So is where its min-conflicts calls start (the paper's: the best plan as it is).
+    if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, true, false});
   }
   return variants;
 }
@@ -137,6 +141,7 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
     o.seed = seed;
     o.local_search = GetParam().planner.local_search;
     o.least_constraining_values = GetParam().planner.least_constraining_values;
+    o.align_labels = GetParam().planner.align_labels;
     return o;
   }
 
@@ -149,6 +154,7 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
         << GetParam().planner.name << " --local-search "
         << to_string(GetParam().planner.local_search) << " --value-order "
         << (GetParam().planner.least_constraining_values ? "least-constraining" : "shuffled")
+        << " --min-conflicts-start " << (GetParam().planner.align_labels ? "aligned" : "best")
         << " --seed " << seed << ")";
     return out.str();
   }
@@ -375,7 +381,7 @@ TEST(PlannerRegistry, ListsTheFiveVariantsTheSuiteRuns) {
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
   EXPECT_EQ(labels, (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete",
                                               "anytime_decomposed", "anytime_min_conflicts_shuffled",
-                                              "naive"}));
+                                              "anytime_min_conflicts_best_start", "naive"}));
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ struct BenchOptions {
   bool regrasp_plots = true;
   int threads = 0;
   std::string value_order = "least-constraining";
+  std::string min_conflicts_start = "aligned";
 };
 
 int run_bench_command(const BenchOptions& options) {
@@ -41,6 +42,7 @@ int run_bench_command(const BenchOptions& options) {
   config.naive_time_limit = options.naive_time_limit;
   config.threads = options.threads;
   config.planner_options.least_constraining_values = least_constraining(options.value_order);
+  config.planner_options.align_labels = aligned_start(options.min_conflicts_start);
 
   const bool terminal = isatty(STDERR_FILENO) != 0;
   experiments::BenchProgress progress;
@@ -120,6 +122,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_flag("!--no-regrasp-plots", options->regrasp_plots,
                 "only the transfers-over-time plots, not the Fig. 5 regrasp plots");
   add_value_order_option(*sub, options->value_order);
+  add_min_conflicts_start_option(*sub, options->min_conflicts_start);
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return {sub, [options] { return run_bench_command(*options); }};

@@ -58,6 +58,18 @@ void add_value_order_option(CLI::App& command, std::string& value_order) {
 }
 
 bool least_constraining(const std::string& value_order) { return value_order == "least-constraining"; }
+
+void add_min_conflicts_start_option(CLI::App& command, std::string& start) {
+  command
+      .add_option("--min-conflicts-start", start,
+                  "where each min-conflicts call starts: aligned (the best plan, with every chain "
+                  "of imposed transfers first moved onto one grasp) or best (the best plan as it "
+                  "is, the paper's)")
+      ->check(CLI::IsMember({"aligned", "best"}))
+      ->capture_default_str();
+}
+
+bool aligned_start(const std::string& start) { return start == "aligned"; }
 CLI::Validator non_negative_number() { return number_check(true); }
 
 }  // namespace tenon::cli

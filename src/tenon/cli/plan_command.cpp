@@ -32,6 +32,7 @@ struct PlanOptions {
   double min_conflicts_walk = planners::PlannerOptions{}.min_conflicts_random_walk;
   bool label_arc_consistency = false;
   std::string value_order = "least-constraining";
+  std::string min_conflicts_start = "aligned";
   std::string out;
   bool quiet = false;
   int threads = 0;
@@ -127,6 +128,7 @@ int run_plan(const PlanOptions& options) {
   planner_options.min_conflicts_random_walk = options.min_conflicts_walk;
   planner_options.label_arc_consistency = options.label_arc_consistency;
   planner_options.least_constraining_values = least_constraining(options.value_order);
+  planner_options.align_labels = aligned_start(options.min_conflicts_start);
 
   const scene::Problem problem = io::load_problem(options.problem_file);
   Stopwatch clock;
@@ -189,6 +191,7 @@ int run_plan(const PlanOptions& options) {
       {"min_conflicts_walk", std::to_string(options.min_conflicts_walk)},
       {"label_arc_consistency", options.label_arc_consistency ? "on" : "off"},
       {"value_order", options.value_order},
+      {"min_conflicts_start", options.min_conflicts_start},
       {"base_distance_step", std::to_string(problem.discretization.base_distance_step)},
       {"base_yaw_step", std::to_string(problem.discretization.base_yaw_step)},
       {"grasp_step", std::to_string(problem.discretization.grasp_step)}};
@@ -252,6 +255,7 @@ Command add_plan_command(CLI::App& app) {
                 "backtracking (naive, complete local search) also keeps the imposed transfer "
                 "constraints arc consistent on grasp labels; off is the paper's forward checking");
   add_value_order_option(*sub, options->value_order);
+  add_min_conflicts_start_option(*sub, options->min_conflicts_start);
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")

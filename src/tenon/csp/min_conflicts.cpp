@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,7 @@ class MinConflicts {
 
   // Gives values to the free variables that came without one, then records every link's state.
   bool initialize() {
+    if (options_.align_labels && !align_labels()) return false;
     for (std::size_t k = 0; k < problem_.free.size(); ++k) {
       if (current_.assigned(problem_.free[k])) continue;
       if (!choose_value(k)) return false;
@@ -125,6 +127,113 @@ class MinConflicts {
       if (!ok) set_violated(i, true);
     }
     return true;
+  }
+
+  // See MinConflictsOptions::align_labels; false when the stop condition fires.
+  bool align_labels() {
+    const std::size_t n = problem_.free.size();
+    std::vector<std::size_t> parent(n);
+    for (std::size_t k = 0; k < n; ++k) parent[k] = k;
+    const auto root = [&](std::size_t k) {
+      while (parent[k] != k) k = parent[k] = parent[parent[k]];
+      return k;
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+      for (const Incidence& incidence : incidences_[k]) {
+        if (incidence.soft.valid() && dense_[incidence.other.index()] != kNotFree) {
+          parent[root(k)] = root(dense_index(incidence.other));
+        }
+      }
+    }
+    std::vector<std::vector<std::size_t>> classes(n);
+    for (std::size_t k = 0; k < n; ++k) classes[root(k)].push_back(k);
+    for (const auto& members : classes) {
+      std::optional<std::int64_t> label = class_label(members);
+      if (!label) continue;
+      for (std::size_t k : members) {
+        const VariableId x = problem_.free[k];
+        if (current_.assigned(x) && model_.label(x, current_.value(x)) == *label) continue;
+        std::size_t best = std::numeric_limits<std::size_t>::max();
+        std::uint64_t ties = 0;
+        for (ValueId v : model_.values_with_label(x, *label)) {
+          std::size_t count = 0;
+          const Scan scan = count_conflicts(k, v, best, count);
+          if (scan == Scan::kStopped) return false;
+          if (scan == Scan::kOverLimit || (count == best && rng_.below(++ties) != 0)) continue;
+          if (count < best) ties = 1;
+          best = count;
+          current_.assign(x, v);
+        }
+      }
+    }
+    return true;
+  }
+
+  // The label a class of free variables is aligned on: the one a fixed neighbour demands, else,
+  // when its members disagree, the label all of them can take whose best values have the fewest
+  // hard conflicts in sum (ties at random). Empty when there is nothing to align or no such label.
+  std::optional<std::int64_t> class_label(const std::vector<std::size_t>& members) {
+    std::optional<std::int64_t> demanded;
+    for (std::size_t k : members) {
+      for (const Incidence& incidence : incidences_[k]) {
+        if (!incidence.soft.valid() || dense_[incidence.other.index()] != kNotFree) continue;
+        const std::int64_t label = model_.label(incidence.other, current_.value(incidence.other));
+        if (demanded && *demanded != label) return std::nullopt;  // broken whatever they take
+        demanded = label;
+      }
+    }
+    if (demanded) return demanded;
+    if (members.size() < 2) return std::nullopt;
+    std::vector<std::int64_t> common;
+    bool agree = true;
+    for (std::size_t k : members) {
+      const VariableId x = problem_.free[k];
+      const VariableId first = problem_.free[members.front()];
+      agree = agree && current_.assigned(x) && current_.assigned(first) &&
+              model_.label(x, current_.value(x)) == model_.label(first, current_.value(first));
+      std::vector<std::int64_t> labels;
+      for (std::size_t v = 0; v < model_.domain_size(x); ++v) labels.push_back(model_.label(x, ValueId(v)));
+      std::sort(labels.begin(), labels.end());
+      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+      if (k == members.front()) {
+        common = std::move(labels);
+      } else {
+        std::vector<std::int64_t> both;
+        std::set_intersection(common.begin(), common.end(), labels.begin(), labels.end(), std::back_inserter(both));
+        common = std::move(both);
+      }
+    }
+    if (agree) return std::nullopt;
+    std::optional<std::int64_t> chosen;
+    std::size_t best = std::numeric_limits<std::size_t>::max();
+    std::uint64_t ties = 0;
+    for (std::int64_t label : common) {
+      std::size_t total = 0;
+      for (std::size_t k : members) {
+        std::size_t fewest = std::numeric_limits<std::size_t>::max();
+        for (ValueId v : model_.values_with_label(problem_.free[k], label)) {
+          std::size_t count = 0;
+          const std::size_t limit = std::min(fewest, best - std::min(best, total));
+          const Scan scan = count_hard_conflicts(k, v, limit, count);
+          if (scan == Scan::kStopped) return std::nullopt;
+          if (scan == Scan::kCounted) fewest = std::min(fewest, count);
+          if (fewest == 0) break;
+        }
+        if (fewest == std::numeric_limits<std::size_t>::max()) {
+          total = fewest;
+          break;
+        }
+        total += fewest;
+        if (total > best) break;
+      }
+      if (total > best || total == std::numeric_limits<std::size_t>::max()) continue;
+      if (total < best) {
+        best = total;
+        ties = 0;
+      }
+      if (rng_.below(++ties) == 0) chosen = label;
+    }
+    return chosen;
   }
 
   // One min-conflicts step on free variable k.
@@ -157,6 +266,20 @@ class MinConflicts {
       bool ok = true;
       if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) return Scan::kStopped;
       scratch_status_[i] = ok ? 1 : 0;
+      if (!ok && ++count > limit) return Scan::kOverLimit;
+    }
+    return Scan::kCounted;
+  }
+
+  // As count_conflicts, over the hard constraints only: a class being aligned will share one
+  // label, so its members' current labels say nothing about the label to take.
+  Scan count_hard_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
+    const VariableId x = problem_.free[k];
+    count = 0;
+    for (const Incidence& incidence : incidences_[k]) {
+      if (incidence.soft.valid() || !current_.assigned(incidence.other)) continue;
+      bool ok = true;
+      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) return Scan::kStopped;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
     return Scan::kCounted;

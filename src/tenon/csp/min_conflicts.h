@@ -15,6 +15,13 @@ struct MinConflictsOptions {
   // broken at random (e.g. least_constraining_scores, so that a repair leaves the neighbours the
   // most room). Indexed by variable id; a variable with no scores has no preference. Not owned.
   const std::vector<std::vector<std::uint32_t>>* preference = nullptr;
+  // Before the first step, every class of free variables that the imposed constraints join and
+  // whose members disagree on their label takes one label: the one a fixed neighbour demands,
+  // else the label all members can take whose fewest-conflicts values have the fewest conflicts
+  // in sum (ties at random); each member that carries another label gets that value. A step
+  // changes one variable, so without this a grasp to be held through a chain of operations
+  // changes member by member, each change undone by the conflicts it causes in its operation.
+  bool align_labels = false;
 };
 
 // Min-conflicts repair (Minton et al.), the paper's local search.

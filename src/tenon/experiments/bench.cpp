@@ -130,7 +130,8 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
         {"local_search", std::string(planners::to_string(options.local_search))},
         {"min_conflicts_steps", std::to_string(options.min_conflicts_steps_per_variable)},
         {"min_conflicts_walk", option_text(options.min_conflicts_random_walk)},
-        {"value_order", options.least_constraining_values ? "least-constraining" : "shuffled"}};
+        {"value_order", options.least_constraining_values ? "least-constraining" : "shuffled"},
+        {"min_conflicts_start", options.align_labels ? "aligned" : "best"}};
     const auto document = io::make_plan_document(csp, result, planner_name, seed, recorded);
     const auto report = validate::validate_plan(problem, document);
     record.plan_valid = report.valid();

@@ -203,7 +203,8 @@ class AnytimePlanner final : public Planner {
       spec.node_budget = run.options.min_conflicts_steps_per_variable * free.size();
       outcome = csp::min_conflicts(csp.model(), spec, run.rng,
                                    {.random_walk = run.options.min_conflicts_random_walk,
-                                    .preference = value_scores_.empty() ? nullptr : &value_scores_});
+                                    .preference = value_scores_.empty() ? nullptr : &value_scores_,
+                                    .align_labels = run.options.align_labels});
     } else if (run.options.local_search == LocalSearch::kDecomposed) {
       spec.label_arc_consistency = run.options.label_arc_consistency;
       outcome = decomposed(run, spec);

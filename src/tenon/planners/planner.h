@@ -51,6 +51,10 @@ struct PlannerOptions {
   // holding transfers next to the new one kept through another input of their producer
   // ("re-routed"). 0: off, the paper's order.
   std::size_t max_reroutes = 2;
+  // Anytime with min-conflicts: each call starts from the best plan with every chain of imposed
+  // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
+  // paper's start, the best plan as it is.
+  bool align_labels = true;
 };
 
 // Every improvement of the best plan, as seconds since the planner started.
