@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The experiments of Section V, as reported in docs/results.md. Long: about 35 minutes on two
+# The experiments of Section V, as reported in docs/results.md. Long: about 30 minutes on two
 # cores. Not part of the test suite. Usage: scripts/bench.sh [build folder] [output folder]
 # SEEDS, TIME_LIMIT (anytime, per run), GRID2_TIME_LIMIT (anytime on Grid-2x2), NAIVE_SEEDS and
 # NAIVE_TIME_LIMIT override the Table I settings. Table I runs as two processes at once, one per
