@@ -412,7 +412,7 @@ TEST(MinConflicts, AlignedStartMovesAChainOntoTheLabelWithFewestConflicts) {
   }
 }
 
-// A fixed member of the class decides the label, even where another has fewer conflicts.
+// A fixed neighbour of the class decides the label: the start solves it, with no repair step.
 TEST(MinConflicts, AlignedStartTakesTheLabelAFixedNeighbourDemands) {
   Model model;
   const std::vector<std::int64_t> labels{0, 1, 2};

@@ -184,13 +184,16 @@ class MinConflicts {
     }
     if (demanded) return demanded;
     if (members.size() < 2) return std::nullopt;
+    const VariableId first = problem_.free[members.front()];
+    const bool agree = std::all_of(members.begin(), members.end(), [&](std::size_t k) {
+      const VariableId x = problem_.free[k];
+      return current_.assigned(x) && current_.assigned(first) &&
+             model_.label(x, current_.value(x)) == model_.label(first, current_.value(first));
+    });
+    if (agree) return std::nullopt;
     std::vector<std::int64_t> common;
-    bool agree = true;
     for (std::size_t k : members) {
       const VariableId x = problem_.free[k];
-      const VariableId first = problem_.free[members.front()];
-      agree = agree && current_.assigned(x) && current_.assigned(first) &&
-              model_.label(x, current_.value(x)) == model_.label(first, current_.value(first));
       std::vector<std::int64_t> labels;
       for (std::size_t v = 0; v < model_.domain_size(x); ++v) labels.push_back(model_.label(x, ValueId(v)));
       std::sort(labels.begin(), labels.end());
@@ -203,7 +206,6 @@ class MinConflicts {
         common = std::move(both);
       }
     }
-    if (agree) return std::nullopt;
     std::optional<std::int64_t> chosen;
     std::size_t best = std::numeric_limits<std::size_t>::max();
     std::uint64_t ties = 0;
