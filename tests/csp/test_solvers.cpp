@@ -108,7 +108,9 @@ TEST(Propagation, RefutesOnlyInfeasibleProblems) {
       const std::size_t count = csp->count_solutions();
       const std::uint64_t calls_before = csp->oracle->calls();
       const bool refutes = refuted_by_propagation(csp->model, csp->spec, labels_only);
-      if (labels_only) EXPECT_EQ(csp->oracle->calls(), calls_before);
+      if (labels_only) {
+        EXPECT_EQ(csp->oracle->calls(), calls_before);
+      }
       if (refutes) {
         ++refuted;
         ASSERT_EQ(count, 0u);
