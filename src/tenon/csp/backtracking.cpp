@@ -363,19 +363,14 @@ class Backtracker {
 // increasing id order, groups ordered by their smallest id.
 std::vector<std::vector<VariableId>> independent_groups(const Model& model, const SearchSpec& spec) {
   const std::size_t n = model.num_variables();
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), std::size_t{0});
-  auto root = [&](std::size_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::UnionFind sets(n);
   std::vector<char> is_free(n, 0);
   for (VariableId x : spec.free) {
     if (x.valid() && x.index() < n) is_free[x.index()] = 1;
   }
   auto join = [&](VariableId a, VariableId b) {
     if (!is_free[a.index()] || !is_free[b.index()]) return;
-    parent[root(a.index())] = root(b.index());
+    sets.join(a.index(), b.index());
   };
   for (VariableId x : spec.free) {
     if (!x.valid() || x.index() >= n) continue;
@@ -392,7 +387,7 @@ std::vector<std::vector<VariableId>> independent_groups(const Model& model, cons
   std::vector<std::size_t> group_of(n, std::numeric_limits<std::size_t>::max());
   for (VariableId x : sorted) {
     if (!x.valid() || x.index() >= n) continue;
-    std::size_t& g = group_of[root(x.index())];
+    std::size_t& g = group_of[sets.root(x.index())];
     if (g == std::numeric_limits<std::size_t>::max()) {
       g = groups.size();
       groups.emplace_back();

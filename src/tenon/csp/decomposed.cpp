@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -18,19 +17,6 @@ namespace {
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
 using Labels = std::vector<std::int64_t>;
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t{0}); }
-  std::size_t root(std::size_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void join(std::size_t a, std::size_t b) { parent_[root(a)] = root(b); }
-
- private:
-  std::vector<std::size_t> parent_;
-};
 
 Labels intersect(const Labels& a, const Labels& b) {
   Labels result;
@@ -109,7 +95,7 @@ class Decomposer {
   template <typename Joins>
   std::pair<std::vector<std::vector<VariableId>>, std::vector<std::size_t>> group_free(Joins joins) const {
     const std::size_t n = model_.num_variables();
-    UnionFind groups_of(n);
+    detail::UnionFind groups_of(n);
     for (VariableId x : problem_.free) {
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (joins(arc) && problem_.is_free[arc.other.index()] != 0) groups_of.join(x.index(), arc.other.index());
@@ -150,10 +136,7 @@ class Decomposer {
     pinned_.assign(members_.size(), 0);
     for (std::size_t c = 0; c < members_.size(); ++c) {
       for (VariableId x : members_[c]) {
-        Labels labels;
-        for (std::size_t v = 0; v < model_.domain_size(x); ++v) labels.push_back(model_.label(x, ValueId(v)));
-        std::sort(labels.begin(), labels.end());
-        labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+        const Labels labels = detail::distinct_labels(model_, x);
         initial_domains_[c] = x == members_[c].front() ? labels : intersect(initial_domains_[c], labels);
       }
     }

@@ -132,21 +132,16 @@ class MinConflicts {
   // See MinConflictsOptions::align_labels; false when the stop condition fires.
   bool align_labels() {
     const std::size_t n = problem_.free.size();
-    std::vector<std::size_t> parent(n);
-    for (std::size_t k = 0; k < n; ++k) parent[k] = k;
-    const auto root = [&](std::size_t k) {
-      while (parent[k] != k) k = parent[k] = parent[parent[k]];
-      return k;
-    };
+    detail::UnionFind sets(n);
     for (std::size_t k = 0; k < n; ++k) {
       for (const Incidence& incidence : incidences_[k]) {
         if (incidence.soft.valid() && dense_[incidence.other.index()] != kNotFree) {
-          parent[root(k)] = root(dense_index(incidence.other));
+          sets.join(k, dense_index(incidence.other));
         }
       }
     }
     std::vector<std::vector<std::size_t>> classes(n);
-    for (std::size_t k = 0; k < n; ++k) classes[root(k)].push_back(k);
+    for (std::size_t k = 0; k < n; ++k) classes[sets.root(k)].push_back(k);
     for (const auto& members : classes) {
       std::optional<std::int64_t> label = class_label(members);
       if (!label) continue;
@@ -193,11 +188,7 @@ class MinConflicts {
     if (agree) return std::nullopt;
     std::vector<std::int64_t> common;
     for (std::size_t k : members) {
-      const VariableId x = problem_.free[k];
-      std::vector<std::int64_t> labels;
-      for (std::size_t v = 0; v < model_.domain_size(x); ++v) labels.push_back(model_.label(x, ValueId(v)));
-      std::sort(labels.begin(), labels.end());
-      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+      std::vector<std::int64_t> labels = detail::distinct_labels(model_, problem_.free[k]);
       if (k == members.front()) {
         common = std::move(labels);
       } else {

@@ -19,6 +19,15 @@ std::string_view to_string(SearchStatus status) {
 
 namespace detail {
 
+std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x) {
+  std::vector<std::int64_t> labels;
+  labels.reserve(model.domain_size(x));
+  for (std::size_t v = 0; v < model.domain_size(x); ++v) labels.push_back(model.label(x, ValueId(v)));
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  return labels;
+}
+
 SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
   SearchProblem problem;
   problem.model = &model;

@@ -3,6 +3,7 @@
 // Shared by the solvers; not part of the public interface.
 
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include "tenon/core/stop.h"
@@ -63,6 +64,23 @@ class StopPoller {
 
 // Whether the constraints between fixed variables hold; counts the oracle calls.
 bool fixed_part_consistent(const SearchProblem& problem, SearchStats& stats);
+
+// Disjoint sets over 0, ..., n-1 (path halving, no ranks: the solvers' sets are small).
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t{0}); }
+  std::size_t root(std::size_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void join(std::size_t a, std::size_t b) { parent_[root(a)] = root(b); }
+
+ private:
+  std::vector<std::size_t> parent_;
+};
+
+// The labels of x's values, each once, in increasing order.
+std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x);
 
 SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
                            const SearchStats& stats);
