@@ -18,12 +18,6 @@ constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
 using Labels = std::vector<std::int64_t>;
 
-Labels intersect(const Labels& a, const Labels& b) {
-  Labels result;
-  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(result));
-  return result;
-}
-
 // How one block search for one choice of labels ended.
 enum class BlockResult { kSolved, kInfeasible, kOutOfBlockBudget, kStopped };
 
@@ -137,7 +131,8 @@ class Decomposer {
     for (std::size_t c = 0; c < members_.size(); ++c) {
       for (VariableId x : members_[c]) {
         const Labels labels = detail::distinct_labels(model_, x);
-        initial_domains_[c] = x == members_[c].front() ? labels : intersect(initial_domains_[c], labels);
+        initial_domains_[c] =
+            x == members_[c].front() ? labels : detail::common_labels(initial_domains_[c], labels);
       }
     }
     for (VariableId x : problem_.free) {
@@ -145,7 +140,7 @@ class Decomposer {
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (!arc.soft.valid() || problem_.is_free[arc.other.index()] != 0) continue;
         const Labels fixed{model_.label(arc.other, problem_.given.value(arc.other))};
-        initial_domains_[c] = intersect(initial_domains_[c], fixed);
+        initial_domains_[c] = detail::common_labels(initial_domains_[c], fixed);
         pinned_[c] = 1;
       }
     }

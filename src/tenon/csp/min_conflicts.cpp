@@ -189,13 +189,7 @@ class MinConflicts {
     std::vector<std::int64_t> common;
     for (std::size_t k : members) {
       std::vector<std::int64_t> labels = detail::distinct_labels(model_, problem_.free[k]);
-      if (k == members.front()) {
-        common = std::move(labels);
-      } else {
-        std::vector<std::int64_t> both;
-        std::set_intersection(common.begin(), common.end(), labels.begin(), labels.end(), std::back_inserter(both));
-        common = std::move(both);
-      }
+      common = k == members.front() ? std::move(labels) : detail::common_labels(common, labels);
     }
     std::optional<std::int64_t> chosen;
     std::size_t best = std::numeric_limits<std::size_t>::max();

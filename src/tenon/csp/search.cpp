@@ -1,6 +1,7 @@
 #include "tenon/csp/search.h"
 
 #include <algorithm>
+#include <iterator>
 #include <sstream>
 
 #include "tenon/core/error.h"
@@ -26,6 +27,12 @@ std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x) {
   std::sort(labels.begin(), labels.end());
   labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
   return labels;
+}
+
+std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b) {
+  std::vector<std::int64_t> both;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
+  return both;
 }
 
 SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {

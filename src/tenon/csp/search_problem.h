@@ -81,6 +81,8 @@ class UnionFind {
 
 // The labels of x's values, each once, in increasing order.
 std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x);
+// The labels in both sorted lists, sorted.
+std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b);
 
 SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
                            const SearchStats& stats);
