@@ -6,6 +6,7 @@
 #include "tenon/domain/domain.h"
 #include "tenon/domain/robot_collision.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/robot/robot_in_world.h"
 
 namespace tenon::domain {
 namespace {
@@ -51,6 +52,7 @@ TEST(ChairDomains, RejectionCountsAddUpToTheCandidates) {
 TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
   const auto& c = chair();
   const auto& model = *c.problem.team.model;
+  const auto world = robot::RobotInWorld::on_floor(model, c.problem.floor_height);
   for (const auto& variable : c.domains.variables) {
     const auto& operation = c.problem.operation(variable.operation);
     const auto& input = operation.inputs[static_cast<std::size_t>(variable.input)];
@@ -64,7 +66,7 @@ TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
       ASSERT_NE(placement, nullptr) << variable.name << " value " << k;
       const auto& grasp = c.problem.part(value.part).grasps.at(value.grasp.index());
       const Pose expected = operation.X_WO * input.X_OI * placement->X_AP * grasp.X_PG;
-      const Pose actual = world_gripper_pose(model, value.q, c.problem.floor_height);
+      const Pose actual = world.gripper_pose(value.q);
       ASSERT_LT(translation_distance(expected, actual), 1e-7) << variable.name << " value " << k;
       ASSERT_LT(rotation_distance(expected, actual), 1e-7) << variable.name << " value " << k;
       ASSERT_TRUE(model.within_limits(value.q.arm)) << variable.name << " value " << k;
@@ -76,12 +78,12 @@ TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
 
 // Brute force: every primitive of every body of one robot against every primitive of every body of
 // the other, with poses recomputed from forward kinematics and no bounding-box culling.
-bool brute_force_collide(const robot::RobotModel& model, const robot::RobotConfiguration& a,
-                         const robot::RobotConfiguration& b, double floor_height) {
+bool brute_force_collide(const robot::RobotInWorld& world, const robot::RobotConfiguration& a,
+                         const robot::RobotConfiguration& b) {
   std::vector<Pose> X_WA, X_WB;
-  world_body_poses(model, a, floor_height, X_WA);
-  world_body_poses(model, b, floor_height, X_WB);
-  const auto bodies = model.bodies();
+  world.body_poses(a, X_WA);
+  world.body_poses(b, X_WB);
+  const auto bodies = world.model().bodies();
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const auto& gi = bodies[i].geometry;
     for (std::size_t j = 0; j < bodies.size(); ++j) {
@@ -102,6 +104,7 @@ bool brute_force_collide(const robot::RobotModel& model, const robot::RobotConfi
 TEST(RobotCollisionQuery, AgreesWithBruteForceFclOnRandomPairs) {
   const auto& c = chair();
   RobotCollisionQuery query(c.domains, *c.problem.team.model);
+  const auto world = robot::RobotInWorld::on_floor(*c.problem.team.model, c.problem.floor_height);
   Rng rng(20261214);
   int collisions = 0, checked = 0;
   for (std::size_t o = 0; o < c.domains.of_operation.size(); ++o) {
@@ -122,8 +125,8 @@ TEST(RobotCollisionQuery, AgreesWithBruteForceFclOnRandomPairs) {
           v = ValueId(rng.index(vy.values.size()));
         }
       }
-      const bool expected = brute_force_collide(*c.problem.team.model, vx.values[u.index()].q,
-                                                vy.values[v.index()].q, c.problem.floor_height);
+      const bool expected =
+          brute_force_collide(world, vx.values[u.index()].q, vy.values[v.index()].q);
       ASSERT_EQ(query.collide(x, u, y, v), expected)
           << "operation " << o << " x " << x << " u " << u << " y " << y << " v " << v;
       // Asked again, in the other order, the memo must give the same answer.

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "tenon/geometry/collision.h"
+#include "tenon/robot/robot_in_world.h"
 
 namespace tenon::domain {
 namespace {
@@ -53,6 +54,7 @@ class VariableBuilder {
                   const DomainOptions& options)
       : problem_(problem),
         model_(*problem.team.model),
+        world_(robot::RobotInWorld::on_floor(model_, problem.floor_height)),
         surroundings_(surroundings),
         options_(options),
         floor_(CollisionShape::half_space_below(problem.floor_height)) {
@@ -65,13 +67,11 @@ class VariableBuilder {
     const auto& operation = problem_.operation(variable.operation);
     const auto& input = operation.inputs.at(static_cast<std::size_t>(variable.input));
     const Pose X_WI = operation.X_WO * input.X_OI;
-    const double floor_height = problem_.floor_height;
-    const Pose X_FW = make_pose(Vec3(0, 0, -floor_height));  // floor frame F: z = 0 on the floor
+    const Pose& X_RW = world_.X_RW();  // the model's root frame R (for the youBot, the floor)
     const scene::Discretization& discretization =
         options_.discretization ? *options_.discretization : problem_.discretization;
     const robot::BasePlacementResolution resolution{discretization.base_distance_step,
                                                      discretization.base_yaw_step};
-    const std::size_t body_count = model_.bodies().size();
 
     DomainStats& stats = variable.stats;
     stats.obstacles.assign(problem_.obstacles.size(), {});
@@ -85,31 +85,25 @@ class VariableBuilder {
 
     const auto grasps = scene::assembly_grasps(problem_, variable.assembly);
     stats.grasps = grasps.size();
-    std::vector<Pose> X_WB;
-    std::vector<Aabb> boxes(body_count);
+    robot::WorldBodies posed;
     for (const auto& grasp : grasps) {
       if (options_.stop && options_.stop->should_stop()) {
         stopped_ = true;
         break;
       }
-      const Pose X_FG = X_FW * X_WI * grasp.X_AG;
-      const auto bases = thin_out(model_.base_placements(X_FG, resolution),
+      const Pose X_RG = X_RW * X_WI * grasp.X_AG;
+      const auto bases = thin_out(model_.base_placements(X_RG, resolution),
                                   options_.max_base_poses_per_grasp);
       if (bases.empty()) {
         ++stats.unreachable_grasps;
         continue;
       }
       for (const auto& base : bases) {
-        for (const auto& solution : model_.inverse_kinematics(X_FG, base)) {
+        for (const auto& solution : model_.inverse_kinematics(X_RG, base)) {
           ++stats.configurations;
           robot::RobotConfiguration q{base, solution.arm, grasp.width};
-          world_body_poses(model_, q, floor_height, X_WB);
-          Aabb robot_box;
-          for (std::size_t b = 0; b < body_count; ++b) {
-            boxes[b] = model_.bodies()[b].geometry.local_aabb().transformed(X_WB[b]);
-            robot_box.extend(boxes[b]);
-          }
-          const Rejection rejection = check(variable.input, X_WB, boxes, robot_box);
+          world_.world_bodies(q, posed);
+          const Rejection rejection = check(variable.input, posed);
           switch (rejection.verdict) {
             case Verdict::kAccepted: break;
             case Verdict::kSelfCollision: ++stats.self_collision; continue;
@@ -119,9 +113,10 @@ class VariableBuilder {
             case Verdict::kHeldAssembly: ++stats.held_assembly; continue;
           }
           variable.values.push_back({q, grasp.part, grasp.grasp});
-          variable.X_WB.insert(variable.X_WB.end(), X_WB.begin(), X_WB.end());
-          variable.body_aabbs.insert(variable.body_aabbs.end(), boxes.begin(), boxes.end());
-          variable.robot_aabbs.push_back(robot_box);
+          variable.X_WB.insert(variable.X_WB.end(), posed.X_WB.begin(), posed.X_WB.end());
+          variable.body_aabbs.insert(variable.body_aabbs.end(), posed.body_aabbs.begin(),
+                                     posed.body_aabbs.end());
+          variable.robot_aabbs.push_back(posed.robot_aabb);
         }
       }
     }
@@ -131,8 +126,12 @@ class VariableBuilder {
   [[nodiscard]] bool stopped() const { return stopped_; }
 
  private:
-  Rejection check(int input, const std::vector<Pose>& X_WB, const std::vector<Aabb>& boxes,
-                  const Aabb& robot_box) const {
+  // The validator (validate/validate.cpp) makes these checks again with its own code on purpose
+  // (N-version checking): keep the two apart, so that a mistake here cannot hide in both.
+  Rejection check(int input, const robot::WorldBodies& posed) const {
+    const std::vector<Pose>& X_WB = posed.X_WB;
+    const std::vector<Aabb>& boxes = posed.body_aabbs;
+    const Aabb& robot_box = posed.robot_aabb;
     const auto bodies = model_.bodies();
     for (const auto& [i, j] : model_.self_collision_pairs()) {
       const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
@@ -179,6 +178,7 @@ class VariableBuilder {
 
   const scene::Problem& problem_;
   const robot::RobotModel& model_;
+  const robot::RobotInWorld world_;
   const OperationSurroundings& surroundings_;
   const DomainOptions& options_;
   CollisionShape floor_;
@@ -187,21 +187,6 @@ class VariableBuilder {
 };
 
 }  // namespace
-
-void world_body_poses(const robot::RobotModel& model, const robot::RobotConfiguration& q,
-                      double floor_height, std::vector<Pose>& X_WB) {
-  model.body_poses(q, X_WB);
-  if (floor_height != 0.0) {
-    for (auto& X : X_WB) X.translation().z() += floor_height;
-  }
-}
-
-Pose world_gripper_pose(const robot::RobotModel& model, const robot::RobotConfiguration& q,
-                        double floor_height) {
-  Pose X_WG = model.gripper_pose(q);
-  X_WG.translation().z() += floor_height;
-  return X_WG;
-}
 
 std::string DomainStats::summary() const {
   std::ostringstream out;

@@ -92,11 +92,4 @@ struct Domains {
 // parallel.
 Domains build_domains(const scene::Problem& problem, const DomainOptions& options);
 
-// World poses of a robot's bodies for a configuration, on a floor at the given height.
-void world_body_poses(const robot::RobotModel& model, const robot::RobotConfiguration& q,
-                      double floor_height, std::vector<Pose>& X_WB);
-// The world gripper pose for a configuration, on a floor at the given height.
-Pose world_gripper_pose(const robot::RobotModel& model, const robot::RobotConfiguration& q,
-                        double floor_height);
-
 }  // namespace tenon::domain

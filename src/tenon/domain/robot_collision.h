@@ -20,7 +20,8 @@ class RobotCollisionQuery {
   RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model);
 
   [[nodiscard]] bool collide(VariableId x, ValueId u, VariableId y, ValueId v);
-  // The same answer without the memo (for tests and the validator's brute-force checks).
+  // The same answer without the memo (for tests). The validator does not use it: it tests robot
+  // against robot with its own code on purpose (N-version checking, validate/validate.cpp).
   [[nodiscard]] bool collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const;
 
   struct Statistics {

@@ -5,14 +5,15 @@
 #include <sstream>
 
 #include "tenon/geometry/collision.h"
+#include "tenon/robot/robot_in_world.h"
 
 namespace tenon::validate {
 namespace {
 
 using geometry::intersects;
 
-// World poses of one robot's bodies, computed here from the model so that nothing cached by the
-// planner is trusted.
+// World poses of one robot's bodies, computed here from the model and the plan's configuration so
+// that nothing cached by the planner is trusted.
 struct PlacedRobot {
   std::string input;
   const io::PlannedInput* planned = nullptr;
@@ -37,6 +38,7 @@ class Validator {
         plan_(plan),
         options_(options),
         model_(*problem.team.model),
+        world_(robot::RobotInWorld::on_floor(model_, problem.floor_height)),
         floor_(geometry::CollisionShape::half_space_below(problem.floor_height)) {}
 
   ValidationReport run() {
@@ -92,8 +94,7 @@ class Validator {
     const auto parts = scene::operation_parts(problem_, id);
     std::vector<PlacedRobot> robots;
     for (std::size_t i = 0; i < operation.inputs.size(); ++i) {
-      const auto& input = operation.inputs[i];
-      const auto& assembly = problem_.assembly(input.assembly);
+      const auto& assembly = problem_.assembly(operation.inputs[i].assembly);
       const auto& held = planned.inputs[i];
       if (held.assembly != assembly.name) {
         add("structure", name, held.assembly, "input " + std::to_string(i + 1) + " is '" +
@@ -102,12 +103,18 @@ class Validator {
       }
       ++report_.configurations_checked;
       PlacedRobot robot{assembly.name, &held, {}};
-      model_.body_poses(held.q, robot.X_WB);
-      for (auto& X : robot.X_WB) X.translation().z() += problem_.floor_height;
+      world_.body_poses(held.q, robot.X_WB);
       check_grasp(name, id, static_cast<int>(i), held);
       check_environment(name, static_cast<int>(i), robot, parts);
       robots.push_back(std::move(robot));
     }
+    check_robot_pairs(name, robots);
+  }
+
+  // Every body of every robot against every body of every other robot: the validator's own test,
+  // kept apart from the planner's memoized query on purpose (N-version checking; see
+  // domain/robot_collision.h).
+  void check_robot_pairs(const std::string& operation_name, const std::vector<PlacedRobot>& robots) {
     const auto bodies = model_.bodies();
     for (std::size_t a = 0; a < robots.size(); ++a) {
       for (std::size_t b = a + 1; b < robots.size(); ++b) {
@@ -116,7 +123,7 @@ class Validator {
           for (std::size_t j = 0; j < bodies.size() && !hit; ++j) {
             if (intersects(bodies[i].geometry, robots[a].X_WB[i], bodies[j].geometry,
                            robots[b].X_WB[j])) {
-              add("robot_robot", name, robots[a].input,
+              add("robot_robot", operation_name, robots[a].input,
                   "the robot holding '" + robots[a].input + "' (" + bodies[i].name +
                       ") collides with the robot holding '" + robots[b].input + "' (" +
                       bodies[j].name + ")");
@@ -128,11 +135,11 @@ class Validator {
     }
   }
 
-  void check_grasp(const std::string& operation_name, OperationId id, int input_index,
-                   const io::PlannedInput& held) {
-    const auto& operation = problem_.operation(id);
-    const auto& input = operation.inputs[static_cast<std::size_t>(input_index)];
-    const auto& assembly = problem_.assembly(input.assembly);
+  // The placement of the held part in the input assembly, or null (reported) when the plan names
+  // a part the assembly does not have.
+  const scene::PartPlacement* held_placement(const std::string& operation_name,
+                                             const scene::Assembly& assembly,
+                                             const io::PlannedInput& held) {
     const auto part_id = problem_.find_part(held.part);
     const scene::PartPlacement* placement = nullptr;
     if (part_id) {
@@ -143,9 +150,18 @@ class Validator {
     if (!placement) {
       add("grasp", operation_name, assembly.name,
           "the grasped part '" + held.part + "' is not a part of '" + assembly.name + "'");
-      return;
     }
-    const auto& part = problem_.part(*part_id);
+    return placement;
+  }
+
+  void check_grasp(const std::string& operation_name, OperationId id, int input_index,
+                   const io::PlannedInput& held) {
+    const auto& operation = problem_.operation(id);
+    const auto& input = operation.inputs[static_cast<std::size_t>(input_index)];
+    const auto& assembly = problem_.assembly(input.assembly);
+    const scene::PartPlacement* placement = held_placement(operation_name, assembly, held);
+    if (!placement) return;
+    const auto& part = problem_.part(placement->part);
     if (held.grasp_index < 0 || static_cast<std::size_t>(held.grasp_index) >= part.grasps.size()) {
       add("grasp", operation_name, assembly.name,
           "grasp index " + std::to_string(held.grasp_index) + " does not exist: part '" +
@@ -159,32 +175,9 @@ class Validator {
           "the recorded grasp pose differs from grasp " + std::to_string(held.grasp_index) +
               " of part '" + part.name + "'");
     }
-    if (held.q.arm.size != model_.num_arm_joints()) {
-      add("joint_limits", operation_name, assembly.name,
-          "the configuration has " + std::to_string(held.q.arm.size) + " joint values, the " +
-              std::string(model_.name()) + " has " + std::to_string(model_.num_arm_joints()));
-      return;
-    }
-    const auto limits = model_.joint_limits();
-    for (int j = 0; j < held.q.arm.size; ++j) {
-      const auto& limit = limits[static_cast<std::size_t>(j)];
-      const double value = held.q.arm[j];
-      if (value < limit.lower - options_.joint_tolerance ||
-          value > limit.upper + options_.joint_tolerance) {
-        std::ostringstream out;
-        out.precision(9);
-        out << limit.name << " = " << value << " rad is outside [" << limit.lower << ", "
-            << limit.upper << "]";
-        add("joint_limits", operation_name, assembly.name, out.str());
-      }
-    }
-    if (held.q.gripper_opening < 0 ||
-        held.q.gripper_opening > model_.gripper().max_opening + options_.position_tolerance) {
-      add("grasp", operation_name, assembly.name, "gripper opening outside what the gripper does");
-    }
+    if (!check_joints(operation_name, assembly.name, held.q)) return;
     const Pose X_WG_expected = operation.X_WO * input.X_OI * placement->X_AP * grasp.X_PG;
-    Pose X_WG_actual = model_.gripper_pose(held.q);
-    X_WG_actual.translation().z() += problem_.floor_height;
+    const Pose X_WG_actual = world_.gripper_pose(held.q);
     if (translation_distance(X_WG_expected, X_WG_actual) > options_.position_tolerance ||
         rotation_distance(X_WG_expected, X_WG_actual) > options_.angle_tolerance) {
       add("gripper_pose", operation_name, assembly.name,
@@ -192,6 +185,39 @@ class Validator {
     }
   }
 
+  // Joint count, joint limits and gripper opening. False when the configuration has the wrong
+  // number of joints, so that forward kinematics cannot be trusted with it.
+  bool check_joints(const std::string& operation_name, const std::string& assembly,
+                    const robot::RobotConfiguration& q) {
+    if (q.arm.size != model_.num_arm_joints()) {
+      add("joint_limits", operation_name, assembly,
+          "the configuration has " + std::to_string(q.arm.size) + " joint values, the " +
+              std::string(model_.name()) + " has " + std::to_string(model_.num_arm_joints()));
+      return false;
+    }
+    const auto limits = model_.joint_limits();
+    for (int j = 0; j < q.arm.size; ++j) {
+      const auto& limit = limits[static_cast<std::size_t>(j)];
+      const double value = q.arm[j];
+      if (value < limit.lower - options_.joint_tolerance ||
+          value > limit.upper + options_.joint_tolerance) {
+        std::ostringstream out;
+        out.precision(9);
+        out << limit.name << " = " << value << " rad is outside [" << limit.lower << ", "
+            << limit.upper << "]";
+        add("joint_limits", operation_name, assembly, out.str());
+      }
+    }
+    if (q.gripper_opening < 0 ||
+        q.gripper_opening > model_.gripper().max_opening + options_.position_tolerance) {
+      add("grasp", operation_name, assembly, "gripper opening outside what the gripper does");
+    }
+    return true;
+  }
+
+  // Self-collision and collisions with the floor, the obstacles and the operation's parts: the
+  // validator's own tests, kept apart from the domain builder's on purpose (N-version checking;
+  // see domain/domain.cpp).
   void check_environment(const std::string& operation_name, int input_index,
                          const PlacedRobot& robot, const std::vector<scene::PlacedPart>& parts) {
     const auto bodies = model_.bodies();
@@ -297,6 +323,7 @@ class Validator {
   const io::PlanDocument& plan_;
   const ValidationOptions& options_;
   const robot::RobotModel& model_;
+  const robot::RobotInWorld world_;
   geometry::CollisionShape floor_;
   ValidationReport report_;
 };
