@@ -18,7 +18,8 @@
 #include <vector>
 
 #include "cli/run_tenon.h"
-#include "tenon/io/plan_file.h"
+#include "tenon/plan/files.h"
+#include "tenon/plan/plan_json.h"
 
 namespace tenon::cli {
 namespace {
@@ -95,7 +96,7 @@ TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
   ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
-  const auto plan = io::read_plan_file(out);
+  const auto plan = plan::read_plan_file(out);
   EXPECT_EQ(plan.stopped_by, "interrupt") << run.err;
   EXPECT_FALSE(plan.optimal);
   EXPECT_FALSE(plan.trace.empty());
@@ -124,10 +125,10 @@ TEST(Plan, WritesAPlanThatValidates) {
   const auto run = run_tenon({"plan", kSmallPair, "--out", out, "--quiet"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(run.out.empty());
-  const auto plan = io::read_plan_file(out);
+  const auto plan = plan::read_plan_file(out);
   EXPECT_EQ(plan.stopped_by, "completed");
   EXPECT_EQ(plan.problem_name, "small_pair");
-  EXPECT_EQ(plan.problem_sha256, io::sha256_of_file(kSmallPair));
+  EXPECT_EQ(plan.problem_sha256, plan::sha256_of_file(kSmallPair));
   const auto validated = run_tenon({"validate", kSmallPair, out});
   EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
 }

@@ -184,7 +184,7 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   EXPECT_NE(printed.str().find("stairs-4"), std::string::npos);
 }
 
-RunRecord synthetic_run(std::uint64_t seed, std::vector<planners::TracePoint> trace) {
+RunRecord synthetic_run(std::uint64_t seed, std::vector<plan::TracePoint> trace) {
   RunRecord run;
   run.instance = "chair";
   run.planner = "anytime";

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "planners/small_problems.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
 #include "tenon/validate/validate.h"
 
@@ -89,7 +89,7 @@ TEST(Chair, AnytimeReachesAtMostTwoRegraspsAndThePlanValidates) {
   if (result.stopped_by == StopReason::kTarget) {
     EXPECT_EQ(result.regrasps, 1);
   }
-  const auto document = io::make_plan_document(csp, result, "anytime", seed, {});
+  const auto document = make_plan_document(csp, result, "anytime", seed, {});
   const auto report = validate::validate_plan(p.problem, document);
   EXPECT_TRUE(report.valid()) << describe(report.violations);
   EXPECT_EQ(report.configurations_checked, 18);
@@ -113,7 +113,7 @@ TEST(Chair, NaiveAgreesWithTheMinimumWhereItFinishes) {
     ASSERT_TRUE(result.best.has_value());
     ASSERT_EQ(result.regrasps, 1) << "anytime (seed 2) did not reach the lower bound";
     EXPECT_TRUE(
-        validate::validate_plan(p.problem, io::make_plan_document(csp, result, "anytime", 2, {}))
+        validate::validate_plan(p.problem, make_plan_document(csp, result, "anytime", 2, {}))
             .valid());
     minimum = result.regrasps;
   }
@@ -131,7 +131,7 @@ TEST(Chair, NaiveAgreesWithTheMinimumWhereItFinishes) {
     EXPECT_TRUE(naive.optimal);
     EXPECT_EQ(naive.regrasps, minimum);
     const auto report =
-        validate::validate_plan(p.problem, io::make_plan_document(csp, naive, "naive", 1, {}));
+        validate::validate_plan(p.problem, make_plan_document(csp, naive, "naive", 1, {}));
     EXPECT_TRUE(report.valid()) << describe(report.violations);
   } else {
     EXPECT_EQ(naive.stopped_by, StopReason::kTimeLimit);

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "planners/small_problems.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
 #include "tenon/validate/validate.h"
 
@@ -85,11 +85,11 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 // Records every new best plan.
 class Recorder : public PlannerObserver {
  public:
-  void on_new_best(const TracePoint& point, const csp::Assignment& best) override {
+  void on_new_best(const plan::TracePoint& point, const csp::Assignment& best) override {
     points.push_back(point);
     plans.push_back(best);
   }
-  std::vector<TracePoint> points;
+  std::vector<plan::TracePoint> points;
   std::vector<csp::Assignment> plans;
 };
 
@@ -100,7 +100,7 @@ class RaiseFlagOnFirstEvent : public PlannerObserver {
   enum class Trigger { kFirstPlan, kFirstProgress };
   explicit RaiseFlagOnFirstEvent(Trigger trigger) : trigger_(trigger) {}
 
-  void on_new_best(const TracePoint& point, const csp::Assignment&) override {
+  void on_new_best(const plan::TracePoint& point, const csp::Assignment&) override {
     plans_seen.push_back(point);
     if (trigger_ == Trigger::kFirstPlan) fire();
   }
@@ -110,7 +110,7 @@ class RaiseFlagOnFirstEvent : public PlannerObserver {
 
   std::future<void> seen() { return seen_.get_future(); }
   std::promise<void>& raised() { return raised_; }
-  std::vector<TracePoint> plans_seen;
+  std::vector<plan::TracePoint> plans_seen;
   bool fired = false;
 
  private:
@@ -167,7 +167,7 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
   [[nodiscard]] std::vector<validate::Violation> violations_of(const GraspCsp& csp,
                                                                const PlannerResult& result) const {
     const auto document =
-        io::make_plan_document(csp, result, std::string(planner_->name()), result_seed_, {});
+        make_plan_document(csp, result, std::string(planner_->name()), result_seed_, {});
     return validate::validate_plan(*problem_, document).violations;
   }
 

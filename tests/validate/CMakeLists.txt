@@ -1,2 +1,2 @@
-tenon_test(validate SOURCES test_validate.cpp DEPENDS tenon::validate tenon::planners)
+tenon_test(validate SOURCES test_validate.cpp DEPENDS tenon::validate tenon::planners tenon::io)
 add_dependencies(test_validate tenon)

@@ -14,9 +14,11 @@
 
 #include "cli/run_tenon.h"
 #include "tenon/domain/domain.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/files.h"
+#include "tenon/plan/plan_json.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
 #include "tenon/scene/problem.h"
 #include "tenon/validate/validate.h"
@@ -34,7 +36,7 @@ const std::string kChair = std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml
 // chair problem all the same, and the validator knows nothing of domains.
 struct ChairPlan {
   scene::Problem problem;
-  io::PlanDocument plan;
+  plan::PlanDocument plan;
 };
 
 const ChairPlan& chair() {
@@ -52,7 +54,7 @@ const ChairPlan& chair() {
         csp, {.seed = 1}, stop_any({planners::stop_on_target(progress, 1), stop_after(300.0)}),
         nullptr, progress);
     EXPECT_TRUE(solved.best.has_value()) << "no chair plan to corrupt";
-    if (solved.best) result->plan = io::make_plan_document(csp, solved, "anytime", 1, {});
+    if (solved.best) result->plan = planners::make_plan_document(csp, solved, "anytime", 1, {});
     return result;
   }();
   return *made;
@@ -86,13 +88,13 @@ class CorruptedChairPlan : public ::testing::Test {
     plan_ = chair().plan;
   }
 
-  io::PlannedOperation& operation(const std::string& name) {
+  plan::PlannedOperation& operation(const std::string& name) {
     for (auto& o : plan_.operations) {
       if (o.name == name) return o;
     }
     throw std::runtime_error("no operation " + name);
   }
-  io::PlannedInput& input(const std::string& op, const std::string& assembly) {
+  plan::PlannedInput& input(const std::string& op, const std::string& assembly) {
     for (auto& i : operation(op).inputs) {
       if (i.assembly == assembly) return i;
     }
@@ -110,7 +112,7 @@ class CorruptedChairPlan : public ::testing::Test {
     EXPECT_TRUE(has(report, kind)) << "expected a '" << kind << "' violation, got:\n"
                                    << describe(report);
     const std::string plan_file = folder_.file("corrupted.json");
-    io::write_file_atomically(plan_file, io::to_json(plan_));
+    plan::write_file_atomically(plan_file, plan::to_json(plan_));
     const auto run = run_tenon({"validate", problem_file, plan_file});
     EXPECT_EQ(run.exit_code, 4) << run.out << run.err;
     EXPECT_NE(run.out.find("[" + kind + "]"), std::string::npos) << run.out;
@@ -120,7 +122,7 @@ class CorruptedChairPlan : public ::testing::Test {
     return report;
   }
 
-  io::PlanDocument plan_;
+  plan::PlanDocument plan_;
   TempFolder folder_;
 };
 
@@ -131,7 +133,7 @@ TEST_F(CorruptedChairPlan, TheUncorruptedPlanIsValid) {
   EXPECT_EQ(report.transfers_checked, plan_.transfers);
   EXPECT_EQ(plan_.potential_transfers, 10);
   const std::string plan_file = folder_.file("plan.json");
-  io::write_file_atomically(plan_file, io::to_json(plan_));
+  plan::write_file_atomically(plan_file, plan::to_json(plan_));
   const auto run = run_tenon({"validate", kChair, plan_file});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_EQ(run.out.rfind("valid:", 0), 0u) << run.out;
@@ -228,7 +230,7 @@ TEST_F(CorruptedChairPlan, RobotPartCollisionWhenAGripperIsMovedIntoAnotherPart)
 TEST_F(CorruptedChairPlan, ClaimedTransferThatChangesTheGrasp) {
   // pick_side_a -> attach_back shares no grasp, so claiming it as a transfer must fail; the
   // totals are kept consistent with the claim so that only the transfer itself is wrong.
-  auto it = std::find_if(plan_.pairs.begin(), plan_.pairs.end(), [](const io::PlannedPair& p) {
+  auto it = std::find_if(plan_.pairs.begin(), plan_.pairs.end(), [](const plan::PlannedPair& p) {
     return p.producer == "pick_side_a" && p.consumer == "attach_back";
   });
   ASSERT_NE(it, plan_.pairs.end());

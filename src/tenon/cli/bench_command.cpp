@@ -10,7 +10,7 @@
 #include "tenon/core/error.h"
 #include "tenon/experiments/bench.h"
 #include "tenon/experiments/plots.h"
-#include "tenon/io/plan_file.h"
+#include "tenon/plan/files.h"
 
 namespace tenon::cli {
 namespace {
@@ -59,14 +59,14 @@ int run_bench_command(const BenchOptions& options) {
   std::filesystem::create_directories(options.out);
   std::ostringstream csv;
   experiments::write_csv(csv, runs);
-  io::write_file_atomically((std::filesystem::path(options.out) / "runs.csv").string(), csv.str());
-  io::write_file_atomically((std::filesystem::path(options.out) / "runs.json").string(),
-                            experiments::to_json(runs));
+  plan::write_file_atomically((std::filesystem::path(options.out) / "runs.csv").string(), csv.str());
+  plan::write_file_atomically((std::filesystem::path(options.out) / "runs.json").string(),
+                              experiments::to_json(runs));
 
   const auto table = experiments::table_one(runs);
   std::ostringstream text;
   experiments::print_table_one(text, table);
-  io::write_file_atomically((std::filesystem::path(options.out) / "table.txt").string(), text.str());
+  plan::write_file_atomically((std::filesystem::path(options.out) / "table.txt").string(), text.str());
   std::cout << text.str();
 
   if (options.plots) {

@@ -8,8 +8,8 @@
 #include "tenon/domain/domain.h"
 #include "tenon/experiments/collision_share.h"
 #include "tenon/experiments/instances.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/files.h"
 
 namespace tenon::cli {
 namespace {
@@ -66,7 +66,7 @@ int run_generate(const GenerateOptions& options) {
   if (options.out.empty() || options.out == "-") {
     std::cout << text;
   } else {
-    io::write_file_atomically(options.out, text);
+    plan::write_file_atomically(options.out, text);
   }
   return options.report ? report_instance(options, text) : 0;
 }

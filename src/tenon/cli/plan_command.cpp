@@ -12,9 +12,11 @@
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/files.h"
+#include "tenon/plan/plan_json.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
 
 namespace tenon::cli {
@@ -54,7 +56,7 @@ class ProgressLine final : public planners::PlannerObserver {
  public:
   explicit ProgressLine(bool quiet) : quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0) {}
 
-  void on_new_best(const planners::TracePoint& point, const csp::Assignment&) override {
+  void on_new_best(const plan::TracePoint& point, const csp::Assignment&) override {
     best_ = point.regrasps;
     if (quiet_) return;
     if (terminal_) {
@@ -195,12 +197,13 @@ int run_plan(const PlanOptions& options) {
       {"base_distance_step", std::to_string(problem.discretization.base_distance_step)},
       {"base_yaw_step", std::to_string(problem.discretization.base_yaw_step)},
       {"grasp_step", std::to_string(problem.discretization.grasp_step)}};
-  const auto document = io::make_plan_document(csp, result, options.planner, options.seed, recorded);
-  const std::string json = io::to_json(document);
+  const auto document =
+      planners::make_plan_document(csp, result, options.planner, options.seed, recorded);
+  const std::string json = plan::to_json(document);
   if (options.out.empty() || options.out == "-") {
     std::cout << json;
   } else {
-    io::write_file_atomically(options.out, json);
+    plan::write_file_atomically(options.out, json);
   }
   if (!options.quiet) {
     std::cerr << "tenon: " << count(result.regrasps, "regrasp") << ", " << result.transfers

@@ -3,8 +3,8 @@
 
 #include "tenon/cli/commands.h"
 #include "tenon/core/error.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/plan_json.h"
 #include "tenon/validate/validate.h"
 
 namespace tenon::cli {
@@ -17,7 +17,7 @@ struct ValidateOptions {
 
 int run_validate(const ValidateOptions& options) {
   const scene::Problem problem = io::load_problem(options.problem_file);
-  const io::PlanDocument plan = io::read_plan_file(options.plan_file);
+  const plan::PlanDocument plan = plan::read_plan_file(options.plan_file);
   const auto report = validate::validate_plan(problem, plan);
   if (report.valid()) {
     std::cout << "valid: " << plan.operations.size() << " operations, "

@@ -12,9 +12,9 @@
 
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
-#include "tenon/io/plan_file.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/validate/validate.h"
 
 namespace tenon::experiments {
@@ -32,7 +32,7 @@ class RunStatus final : public planners::PlannerObserver {
   RunStatus(const BenchProgress& progress, std::string label)
       : progress_(progress), label_(std::move(label)) {}
 
-  void on_new_best(const planners::TracePoint& point, const csp::Assignment&) override {
+  void on_new_best(const plan::TracePoint& point, const csp::Assignment&) override {
     best_ = point.regrasps;
     report(point.seconds, point.transfers_imposed, true);
   }
@@ -66,7 +66,7 @@ std::string option_text(double value) {
   return text.str();
 }
 
-std::string improvements_text(const std::vector<planners::TracePoint>& points) {
+std::string improvements_text(const std::vector<plan::TracePoint>& points) {
   std::ostringstream text;
   text << std::fixed << std::setprecision(3);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -132,7 +132,7 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
         {"min_conflicts_walk", option_text(options.min_conflicts_random_walk)},
         {"value_order", options.least_constraining_values ? "least-constraining" : "shuffled"},
         {"min_conflicts_start", options.align_labels ? "aligned" : "best"}};
-    const auto document = io::make_plan_document(csp, result, planner_name, seed, recorded);
+    const auto document = planners::make_plan_document(csp, result, planner_name, seed, recorded);
     const auto report = validate::validate_plan(problem, document);
     record.plan_valid = report.valid();
     std::ostringstream findings;

@@ -35,7 +35,7 @@ struct RunRecord {
   double domain_seconds = 0.0;           // building the instance's domains, once per instance
   std::size_t domain_values = 0;
   double all_regrasps_seconds = -1.0;    // the first plan; < 0 when none was found
-  std::vector<planners::TracePoint> improvements;  // every new best plan, the first included
+  std::vector<plan::TracePoint> improvements;  // every new best plan, the first included
   int final_regrasps = -1;
   int transfers_solved = 0;
   int potential_transfers = 0;

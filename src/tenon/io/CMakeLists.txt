@@ -1,5 +1,4 @@
-find_package(OpenSSL REQUIRED)
 tenon_module(io
-  SOURCES problem_yaml.cpp plan_file.cpp
-  DEPENDS tenon::scene tenon::planners
-  PRIVATE_DEPENDS yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  SOURCES problem_yaml.cpp
+  DEPENDS tenon::scene
+  PRIVATE_DEPENDS yaml-cpp)

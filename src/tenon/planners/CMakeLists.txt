@@ -1,3 +1,3 @@
 tenon_module(planners
-  SOURCES grasp_csp.cpp planner.cpp combinations.cpp anytime.cpp naive.cpp
-  DEPENDS tenon::domain tenon::csp)
+  SOURCES grasp_csp.cpp planner.cpp combinations.cpp anytime.cpp naive.cpp plan_export.cpp
+  DEPENDS tenon::domain tenon::csp tenon::plan)

@@ -49,7 +49,7 @@ bool Planner::Run::offer(const csp::Assignment& assignment, int transfers_impose
   result.best = assignment;
   result.regrasps = regrasps;
   result.status = PlannerResult::Status::kPlanFound;
-  const TracePoint point{seconds(), regrasps, transfers_imposed};
+  const plan::TracePoint point{seconds(), regrasps, transfers_imposed};
   result.trace.push_back(point);
   if (progress_) progress_->record_best(regrasps, progress_->seconds());
   if (observer_) observer_->on_new_best(point, assignment);

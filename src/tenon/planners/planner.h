@@ -11,6 +11,7 @@
 #include "tenon/core/random.h"
 #include "tenon/core/stop.h"
 #include "tenon/csp/assignment.h"
+#include "tenon/plan/trace_point.h"
 #include "tenon/planners/grasp_csp.h"
 
 namespace tenon::planners {
@@ -57,13 +58,6 @@ struct PlannerOptions {
   bool align_labels = true;
 };
 
-// Every improvement of the best plan, as seconds since the planner started.
-struct TracePoint {
-  double seconds = 0.0;
-  int regrasps = 0;
-  int transfers_imposed = 0;
-};
-
 // What a planner returns. A plan exists once every operation has been solved; `optimal` is set only
 // when the planner proved that no plan with fewer regrasps exists.
 struct PlannerResult {
@@ -80,7 +74,7 @@ struct PlannerResult {
   std::vector<int> transfer_via;  // per slot: the candidate that holds, or -1 (a regrasp)
   bool optimal = false;
   StopReason stopped_by = StopReason::kNone;  // kCompleted when the planner ran to its end
-  std::vector<TracePoint> trace;
+  std::vector<plan::TracePoint> trace;  // every improvement of the best plan
   double seconds = 0.0;
   std::string infeasible_reason;  // names the operation, when kInfeasible
   std::uint64_t solver_calls = 0;
@@ -90,7 +84,7 @@ struct PlannerResult {
 class PlannerObserver {
  public:
   virtual ~PlannerObserver() = default;
-  virtual void on_new_best(const TracePoint& /*point*/, const csp::Assignment& /*best*/) {}
+  virtual void on_new_best(const plan::TracePoint& /*point*/, const csp::Assignment& /*best*/) {}
   // Periodic: the transfers being imposed now, and seconds since start.
   virtual void on_progress(int /*best_regrasps*/, int /*transfers_imposed*/, double /*seconds*/) {}
 };

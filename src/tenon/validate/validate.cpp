@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "tenon/geometry/collision.h"
+#include "tenon/plan/files.h"
 #include "tenon/robot/robot_in_world.h"
 
 namespace tenon::validate {
@@ -16,7 +17,7 @@ using geometry::intersects;
 // that nothing cached by the planner is trusted.
 struct PlacedRobot {
   std::string input;
-  const io::PlannedInput* planned = nullptr;
+  const plan::PlannedInput* planned = nullptr;
   std::vector<Pose> X_WB;
 };
 
@@ -32,7 +33,7 @@ std::string format_pose_error(const Pose& expected, const Pose& actual) {
 
 class Validator {
  public:
-  Validator(const scene::Problem& problem, const io::PlanDocument& plan,
+  Validator(const scene::Problem& problem, const plan::PlanDocument& plan,
             const ValidationOptions& options)
       : problem_(problem),
         plan_(plan),
@@ -68,7 +69,7 @@ class Validator {
     }
     if (!plan_.problem_sha256.empty() && !problem_.source_file.empty() &&
         std::filesystem::exists(problem_.source_file)) {
-      const std::string actual = io::sha256_of_file(problem_.source_file);
+      const std::string actual = plan::sha256_of_file(problem_.source_file);
       if (actual != plan_.problem_sha256) {
         add("problem_hash", "", "",
             "the problem file has changed since the plan was made (sha256 " + actual +
@@ -77,7 +78,7 @@ class Validator {
     }
   }
 
-  void check_operation(OperationId id, const io::PlannedOperation& planned) {
+  void check_operation(OperationId id, const plan::PlannedOperation& planned) {
     const auto& operation = problem_.operation(id);
     const std::string& name = operation.name;
     if (planned.name != name) {
@@ -139,7 +140,7 @@ class Validator {
   // a part the assembly does not have.
   const scene::PartPlacement* held_placement(const std::string& operation_name,
                                              const scene::Assembly& assembly,
-                                             const io::PlannedInput& held) {
+                                             const plan::PlannedInput& held) {
     const auto part_id = problem_.find_part(held.part);
     const scene::PartPlacement* placement = nullptr;
     if (part_id) {
@@ -155,7 +156,7 @@ class Validator {
   }
 
   void check_grasp(const std::string& operation_name, OperationId id, int input_index,
-                   const io::PlannedInput& held) {
+                   const plan::PlannedInput& held) {
     const auto& operation = problem_.operation(id);
     const auto& input = operation.inputs[static_cast<std::size_t>(input_index)];
     const auto& assembly = problem_.assembly(input.assembly);
@@ -253,7 +254,7 @@ class Validator {
     }
   }
 
-  const io::PlannedInput* find_input(const std::string& operation, const std::string& assembly) const {
+  const plan::PlannedInput* find_input(const std::string& operation, const std::string& assembly) const {
     for (const auto& planned : plan_.operations) {
       if (planned.name != operation) continue;
       for (const auto& input : planned.inputs) {
@@ -265,7 +266,7 @@ class Validator {
 
   void check_transfers() {
     int claimed = 0;
-    std::map<std::pair<std::string, std::string>, const io::PlannedPair*> by_names;
+    std::map<std::pair<std::string, std::string>, const plan::PlannedPair*> by_names;
     for (const auto& pair : plan_.pairs) by_names[{pair.producer, pair.consumer}] = &pair;
     for (const auto& pair : problem_.sequential_pairs) {
       const auto& producer = problem_.operation(pair.producer);
@@ -320,7 +321,7 @@ class Validator {
   }
 
   const scene::Problem& problem_;
-  const io::PlanDocument& plan_;
+  const plan::PlanDocument& plan_;
   const ValidationOptions& options_;
   const robot::RobotModel& model_;
   const robot::RobotInWorld world_;
@@ -330,7 +331,7 @@ class Validator {
 
 }  // namespace
 
-ValidationReport validate_plan(const scene::Problem& problem, const io::PlanDocument& plan,
+ValidationReport validate_plan(const scene::Problem& problem, const plan::PlanDocument& plan,
                                const ValidationOptions& options) {
   return Validator(problem, plan, options).run();
 }

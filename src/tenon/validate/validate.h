@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "tenon/io/plan_file.h"
+#include "tenon/plan/plan_document.h"
 #include "tenon/scene/problem.h"
 
 namespace tenon::validate {
@@ -35,7 +35,7 @@ struct ValidationReport {
 // collides with itself, another robot, an obstacle, the floor or a part of the operation (the held
 // assembly may touch only the gripper); every claimed transfer keeps the same grasp on the same
 // part; the totals are right. Every violation is listed.
-ValidationReport validate_plan(const scene::Problem& problem, const io::PlanDocument& plan,
+ValidationReport validate_plan(const scene::Problem& problem, const plan::PlanDocument& plan,
                                const ValidationOptions& options = {});
 
 }  // namespace tenon::validate

@@ -1,18 +1,19 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "tenon/core/math.h"
-#include "tenon/planners/planner.h"
+#include "tenon/plan/trace_point.h"
 #include "tenon/robot/robot_model.h"
-#include "tenon/scene/problem.h"
 
-namespace tenon::io {
+namespace tenon::plan {
 
 // A plan as written to and read from a plan file (docs/plan-format.md). It refers to the problem
-// by names only, so that the validator can check it against the problem file alone.
+// by names only, so that the validator can check it against the problem file alone, and it holds
+// no solver state.
 struct PlannedInput {
   std::string assembly;            // the input assembly held
   robot::RobotConfiguration q;     // base pose, arm joints, gripper opening
@@ -51,25 +52,8 @@ struct PlanDocument {
   int potential_transfers = 0;
   bool optimal = false;
   std::string stopped_by;  // completed, time_limit, interrupt, regrasp_cost, target
-  std::vector<planners::TracePoint> trace;
+  std::vector<TracePoint> trace;
   double seconds = 0.0;
 };
 
-// The document for a planner's best plan (result.best must be set).
-PlanDocument make_plan_document(const planners::GraspCsp& csp, const planners::PlannerResult& result,
-                                const std::string& planner, std::uint64_t seed,
-                                std::map<std::string, std::string> options);
-
-std::string to_json(const PlanDocument& plan);
-// Parses a plan file; throws InputError naming the file and the entry at fault.
-PlanDocument read_plan_file(const std::string& path);
-PlanDocument parse_plan(const std::string& text, const std::string& name);
-
-// Writes a file atomically: to a temporary beside it, then renamed over the target, so an
-// interrupted write never leaves a half-written file.
-void write_file_atomically(const std::string& path, const std::string& contents);
-
-// SHA-256 of a file's bytes, as lowercase hex.
-std::string sha256_of_file(const std::string& path);
-
-}  // namespace tenon::io
+}  // namespace tenon::plan
