@@ -23,6 +23,14 @@ find_package(assimp REQUIRED)
 add_library(tenon_warnings INTERFACE)
 target_compile_options(tenon_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
 
+# Records a module's declared dependencies (targets), for the layering test.
+function(tenon_declare_module name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY TENON_DECLARED_MODULES ${name})
+  set_property(GLOBAL PROPERTY TENON_MODULE_${name}_DEPENDS ${ARG_DEPENDS})
+  set_property(GLOBAL PROPERTY TENON_MODULE_${name}_PRIVATE_DEPENDS ${ARG_PRIVATE_DEPENDS})
+endfunction()
+
 # A module: one static library whose headers live under src/tenon/<module>/.
 function(tenon_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
@@ -30,6 +38,23 @@ function(tenon_module name)
   add_library(tenon::${name} ALIAS tenon_${name})
   target_include_directories(tenon_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(tenon_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS} tenon_warnings)
+  tenon_declare_module(${name} DEPENDS ${ARG_DEPENDS} PRIVATE_DEPENDS ${ARG_PRIVATE_DEPENDS})
+endfunction()
+
+# The declared module graph as text, one module a line ("module NAME depends ... private ..."),
+# after the module order ("order ..."). tests/layering checks every #include against it.
+function(tenon_write_module_graph path)
+  list(JOIN ARGN " " order)
+  set(text "order ${order}\n")
+  get_property(declared GLOBAL PROPERTY TENON_DECLARED_MODULES)
+  foreach(name ${declared})
+    get_property(depends GLOBAL PROPERTY TENON_MODULE_${name}_DEPENDS)
+    get_property(private GLOBAL PROPERTY TENON_MODULE_${name}_PRIVATE_DEPENDS)
+    list(JOIN depends " " depends)
+    list(JOIN private " " private)
+    string(APPEND text "module ${name} depends ${depends} private ${private}\n")
+  endforeach()
+  file(WRITE ${path} "${text}")
 endfunction()
 
 configure_file(src/tenon/core/version.h.in ${PROJECT_BINARY_DIR}/generated/tenon/core/version.h @ONLY)
@@ -41,6 +66,7 @@ foreach(module ${TENON_MODULES})
     add_subdirectory(src/tenon/${module})
   endif()
 endforeach()
+tenon_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.txt ${TENON_MODULES})
 
 if(TENON_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,8 @@
+set(cli_modules tenon::experiments tenon::validate tenon::io tenon::domain)
+tenon_declare_module(cli DEPENDS ${cli_modules})
 add_executable(tenon main.cpp domain_report.cpp domains_command.cpp plan_command.cpp validate_command.cpp
   generate_command.cpp bench_command.cpp)
-target_link_libraries(tenon PRIVATE tenon::experiments tenon::validate tenon::io tenon::domain CLI11::CLI11
-  nlohmann_json::nlohmann_json tenon_warnings)
+target_link_libraries(tenon PRIVATE ${cli_modules} CLI11::CLI11 nlohmann_json::nlohmann_json tenon_warnings)
 set_target_properties(tenon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The README's library example, built so that it stays true.
