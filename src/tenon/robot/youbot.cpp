@@ -152,6 +152,9 @@ class YouBot final : public RobotModel {
 
   bool reachable(const Pose& X_WG, const PlanarPose& base) const;
 
+  // base_placements() for one gripper pose.
+  class PlacementSampler;
+
   std::vector<JointLimit> limits_;
   GripperGeometry gripper_;
   std::vector<RobotBody> bodies_;
@@ -425,137 +428,65 @@ struct ReachFamily {
   double yaw_width = 0;  // width of that window
 };
 
-std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
-                                                const BasePlacementResolution& resolution) const {
+// Keeps joint 1 off its limits by this much (rad), and the reach off the ends of its intervals (m).
+constexpr double kPlacementMargin = 1e-7;
+
+void check_resolution(const BasePlacementResolution& resolution) {
   if (!(resolution.distance_step > 0) || !(resolution.yaw_step > 0)) {
     std::ostringstream message;
     message << "base placement resolution: expected distance_step > 0 and yaw_step > 0, got "
             << resolution.distance_step << " and " << resolution.yaw_step;
     throw InputError({}, message.str());
   }
-  const Mat3 R = X_WG.linear();
-  const Vec3 approach = R.col(2);
-  const Vec3 p5 = X_WG.translation() - R * kTcp;
-  const double height = p5.z() - kBaseHeight - kJ1Axis.z();
+}
+
+// Samples the base placements of one gripper pose: for each horizontal line through the wrist
+// point, the reach along it (both branches), then the base yaw.
+class YouBot::PlacementSampler {
+ public:
+  PlacementSampler(const YouBot& robot, const Pose& X_WG, const BasePlacementResolution& resolution)
+      : robot_(robot),
+        X_WG_(X_WG),
+        resolution_(resolution),
+        R_(X_WG.linear()),
+        p5_(X_WG.translation() - R_ * kTcp),
+        height_(p5_.z() - kBaseHeight - kJ1Axis.z()),
+        // Joint 1 holds theta1 = azimuth - yaw inside [kJ1 - upper, kJ1 - lower].
+        yaw_width_(robot.limits_[0].upper - robot.limits_[0].lower - 2 * kPlacementMargin) {}
+
+  std::vector<PlanarPose> sample();
+
+ private:
+  [[nodiscard]] ReachFamily make_family(double azimuth, double phi, double sign) const;
+  [[nodiscard]] bool planar_fits(const ReachFamily& family, double sigma) const;
+  [[nodiscard]] bool sigma_range(const ReachFamily& family, double& low, double& high) const;
+  [[nodiscard]] static bool in_window(double yaw, const ReachFamily& family);
+
+  using Families = std::array<ReachFamily, 2>;
+  using Intervals = std::vector<std::pair<double, double>>;
+  void sample_line(double line_azimuth, const Families& families, bool forward_only);
+  [[nodiscard]] bool feasible(const Families& families, double sigma) const {
+    return planar_fits(families[0], sigma) || planar_fits(families[1], sigma);
+  }
+  [[nodiscard]] double feasible_edge(const Families& families, double outside, double inside) const;
+  [[nodiscard]] Intervals feasible_intervals(const Families& families, double low, double high) const;
+  void sample_intervals(double line_azimuth, const Families& families, const Intervals& intervals);
+  void sample_yaws(const Vec3& axis, const Families& families, const std::array<bool, 2>& usable);
+
+  const YouBot& robot_;
+  const Pose& X_WG_;
+  const BasePlacementResolution& resolution_;
+  const Mat3 R_;
+  const Vec3 p5_;        // the wrist point (arm_link_5 origin)
+  const double height_;  // of p5 above the joint-1 axis point kJ1Axis
+  const double yaw_width_;
+  std::vector<PlanarPose> placements_;
+};
+
+std::vector<PlanarPose> YouBot::PlacementSampler::sample() {
+  const Vec3 approach = R_.col(2);
   const double approach_xy = std::hypot(approach.x(), approach.y());
   const bool vertical = approach_xy < kApproachTolerance;
-
-  // Joint 1 holds theta1 = azimuth - yaw inside [kJ1 - upper, kJ1 - lower].
-  constexpr double kMargin = 1e-7;
-  const double yaw_width = limits_[0].upper - limits_[0].lower - 2 * kMargin;
-  const auto make_family = [&](double azimuth, double phi, double sign) {
-    ReachFamily family{azimuth, phi, sign, false, 0, yaw_width};
-    const Vec3 u(std::cos(azimuth), std::sin(azimuth), 0.0);
-    const Vec3 n(-u.y(), u.x(), 0.0);
-    const Vec3 x4 = std::cos(phi) * u - std::sin(phi) * Vec3::UnitZ();
-    const double theta5 = std::atan2(n.dot(R.col(0)), x4.dot(R.col(0)));
-    family.roll_fits = fits(kJ5 - theta5, limits_[4]);
-    family.yaw_low = azimuth - (kJ1 - limits_[0].lower) + kMargin;
-    return family;
-  };
-  const auto planar_fits = [&](const ReachFamily& family, double sigma) {
-    if (!family.roll_fits) return false;
-    double rho = 0, zeta = 0;
-    wrist_in_plane(family.sign * sigma, height, family.phi, rho, zeta);
-    std::array<PlanarSolution, 2> planar{};
-    const int count = solve_planar(rho, zeta, family.phi, planar);
-    for (int e = 0; e < count; ++e) {
-      const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
-      if (fits(s.theta2 + kJ2, limits_[1]) && fits(s.theta3 - kJ3, limits_[2]) &&
-          fits(s.theta4 + kJ4, limits_[3])) {
-        return true;
-      }
-    }
-    return false;
-  };
-  // Range of sigma over which a family can reach at all (|wrist - shoulder| <= l2 + l3).
-  const auto sigma_range = [&](const ReachFamily& family, double& low, double& high) {
-    double rho0 = 0, zeta = 0;
-    wrist_in_plane(0.0, height, family.phi, rho0, zeta);
-    const double reach = kUpperArm + kForearm;
-    if (std::abs(zeta) > reach) return false;
-    const double half = std::sqrt(reach * reach - zeta * zeta);
-    // rho = sign * sigma + rho0 must lie in [-half, half].
-    const double a = family.sign * (-half - rho0), b = family.sign * (half - rho0);
-    low = std::min(a, b);
-    high = std::max(a, b);
-    return true;
-  };
-  const auto in_window = [](double yaw, const ReachFamily& family) {
-    double d = yaw - family.yaw_low;
-    d -= kTwoPi * std::floor(d / kTwoPi);
-    return d <= family.yaw_width;
-  };
-
-  std::vector<PlanarPose> placements;
-  // Adds the sampled placements of one horizontal line through the wrist point.
-  const auto sample_line = [&](double line_azimuth, const std::array<ReachFamily, 2>& families,
-                               bool forward_only) {
-    double low = 1e300, high = -1e300;
-    for (const ReachFamily& family : families) {
-      double a = 0, b = 0;
-      if (family.roll_fits && sigma_range(family, a, b)) {
-        low = std::min(low, a);
-        high = std::max(high, b);
-      }
-    }
-    if (forward_only) low = std::max(low, 0.0);
-    if (!(low < high)) return;
-    const auto feasible = [&](double sigma) {
-      return planar_fits(families[0], sigma) || planar_fits(families[1], sigma);
-    };
-    // Feasible intervals of sigma: a scan finer than the sampling step, edges found by bisection.
-    const double scan_step = std::min(resolution.distance_step / 2, 0.005);
-    const int num_scan = static_cast<int>(std::ceil((high - low) / scan_step)) + 1;
-    const double step = (high - low) / (num_scan - 1);
-    const auto edge = [&](double outside, double inside) {
-      for (int i = 0; i < 40; ++i) {
-        const double mid = (outside + inside) / 2;
-        (feasible(mid) ? inside : outside) = mid;
-      }
-      return inside;
-    };
-    std::vector<std::pair<double, double>> intervals;
-    bool previous = false;
-    double start = 0;
-    for (int i = 0; i < num_scan; ++i) {
-      const double sigma = i + 1 == num_scan ? high : low + i * step;
-      const bool now = feasible(sigma);
-      if (now && !previous) start = i == 0 ? sigma : edge(sigma - step, sigma);
-      if (!now && previous) intervals.emplace_back(start, edge(sigma, sigma - step));
-      previous = now;
-    }
-    if (previous) intervals.emplace_back(start, high);
-
-    const Vec3 line(std::cos(line_azimuth), std::sin(line_azimuth), 0.0);
-    const int num_yaws = static_cast<int>(std::floor(yaw_width / resolution.yaw_step)) + 1;
-    const double yaw_offset = (yaw_width - (num_yaws - 1) * resolution.yaw_step) / 2;
-    for (const auto& [first, last] : intervals) {
-      const double length = last - first - 2 * kMargin;
-      if (length < 0) continue;
-      const int num_sigmas = static_cast<int>(std::floor(length / resolution.distance_step)) + 1;
-      const double sigma_offset =
-          first + kMargin + (length - (num_sigmas - 1) * resolution.distance_step) / 2;
-      for (int k = 0; k < num_sigmas; ++k) {
-        const double sigma = sigma_offset + k * resolution.distance_step;
-        const Vec3 axis = p5 - sigma * line;  // the joint-1 axis
-        std::array<bool, 2> usable{planar_fits(families[0], sigma),
-                                   planar_fits(families[1], sigma)};
-        for (int f = 0; f < 2; ++f) {
-          if (!usable[static_cast<std::size_t>(f)]) continue;
-          const ReachFamily& family = families[static_cast<std::size_t>(f)];
-          for (int j = 0; j < num_yaws; ++j) {
-            const double yaw = family.yaw_low + yaw_offset + j * resolution.yaw_step;
-            if (f == 1 && usable[0] && in_window(yaw, families[0])) continue;
-            const PlanarPose base{axis.x() - kJ1Axis.x() * std::cos(yaw),
-                                  axis.y() - kJ1Axis.x() * std::sin(yaw), wrap_angle(yaw)};
-            if (reachable(X_WG, base)) placements.push_back(base);
-          }
-        }
-      }
-    }
-  };
-
   if (!vertical) {
     const double azimuth = std::atan2(approach.y(), approach.x());
     const double phi = std::atan2(approach_xy, approach.z());
@@ -565,15 +496,154 @@ std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
     // The arm plane may face any way: sample its azimuth, starting where the roll is zero.
     const double phi = approach.z() > 0 ? 0.0 : kPi;
     const double sign = std::cos(phi);
-    const double start = std::atan2(sign * R(1, 0), sign * R(0, 0));
-    const int num_azimuths = std::max(1, static_cast<int>(std::ceil(kTwoPi / resolution.yaw_step - 1e-9)));
+    const double start = std::atan2(sign * R_(1, 0), sign * R_(0, 0));
+    const int num_azimuths = std::max(1, static_cast<int>(std::ceil(kTwoPi / resolution_.yaw_step - 1e-9)));
     for (int k = 0; k < num_azimuths; ++k) {
       const double azimuth = wrap_angle(start + k * kTwoPi / num_azimuths);
       sample_line(azimuth, {make_family(azimuth, phi, 1.0), make_family(azimuth + kPi, phi, -1.0)},
                   true);
     }
   }
-  return placements;
+  return std::move(placements_);
+}
+
+ReachFamily YouBot::PlacementSampler::make_family(double azimuth, double phi, double sign) const {
+  const auto& limits = robot_.limits_;
+  ReachFamily family{azimuth, phi, sign, false, 0, yaw_width_};
+  const Vec3 u(std::cos(azimuth), std::sin(azimuth), 0.0);
+  const Vec3 n(-u.y(), u.x(), 0.0);
+  const Vec3 x4 = std::cos(phi) * u - std::sin(phi) * Vec3::UnitZ();
+  const double theta5 = std::atan2(n.dot(R_.col(0)), x4.dot(R_.col(0)));
+  family.roll_fits = fits(kJ5 - theta5, limits[4]);
+  family.yaw_low = azimuth - (kJ1 - limits[0].lower) + kPlacementMargin;
+  return family;
+}
+
+bool YouBot::PlacementSampler::planar_fits(const ReachFamily& family, double sigma) const {
+  if (!family.roll_fits) return false;
+  const auto& limits = robot_.limits_;
+  double rho = 0, zeta = 0;
+  wrist_in_plane(family.sign * sigma, height_, family.phi, rho, zeta);
+  std::array<PlanarSolution, 2> planar{};
+  const int count = solve_planar(rho, zeta, family.phi, planar);
+  for (int e = 0; e < count; ++e) {
+    const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
+    if (fits(s.theta2 + kJ2, limits[1]) && fits(s.theta3 - kJ3, limits[2]) &&
+        fits(s.theta4 + kJ4, limits[3])) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Range of sigma over which a family can reach at all (|wrist - shoulder| <= l2 + l3).
+bool YouBot::PlacementSampler::sigma_range(const ReachFamily& family, double& low,
+                                           double& high) const {
+  double rho0 = 0, zeta = 0;
+  wrist_in_plane(0.0, height_, family.phi, rho0, zeta);
+  const double reach = kUpperArm + kForearm;
+  if (std::abs(zeta) > reach) return false;
+  const double half = std::sqrt(reach * reach - zeta * zeta);
+  // rho = sign * sigma + rho0 must lie in [-half, half].
+  const double a = family.sign * (-half - rho0), b = family.sign * (half - rho0);
+  low = std::min(a, b);
+  high = std::max(a, b);
+  return true;
+}
+
+bool YouBot::PlacementSampler::in_window(double yaw, const ReachFamily& family) {
+  double d = yaw - family.yaw_low;
+  d -= kTwoPi * std::floor(d / kTwoPi);
+  return d <= family.yaw_width;
+}
+
+// Adds the sampled placements of one horizontal line through the wrist point.
+void YouBot::PlacementSampler::sample_line(double line_azimuth, const Families& families,
+                                           bool forward_only) {
+  double low = 1e300, high = -1e300;
+  for (const ReachFamily& family : families) {
+    double a = 0, b = 0;
+    if (family.roll_fits && sigma_range(family, a, b)) {
+      low = std::min(low, a);
+      high = std::max(high, b);
+    }
+  }
+  if (forward_only) low = std::max(low, 0.0);
+  if (!(low < high)) return;
+  sample_intervals(line_azimuth, families, feasible_intervals(families, low, high));
+}
+
+double YouBot::PlacementSampler::feasible_edge(const Families& families, double outside,
+                                               double inside) const {
+  for (int i = 0; i < 40; ++i) {
+    const double mid = (outside + inside) / 2;
+    (feasible(families, mid) ? inside : outside) = mid;
+  }
+  return inside;
+}
+
+// Feasible intervals of sigma in [low, high]: a scan finer than the sampling step, edges found by
+// bisection.
+YouBot::PlacementSampler::Intervals YouBot::PlacementSampler::feasible_intervals(
+    const Families& families, double low, double high) const {
+  const double scan_step = std::min(resolution_.distance_step / 2, 0.005);
+  const int num_scan = static_cast<int>(std::ceil((high - low) / scan_step)) + 1;
+  const double step = (high - low) / (num_scan - 1);
+  Intervals intervals;
+  bool previous = false;
+  double start = 0;
+  for (int i = 0; i < num_scan; ++i) {
+    const double sigma = i + 1 == num_scan ? high : low + i * step;
+    const bool now = feasible(families, sigma);
+    if (now && !previous) start = i == 0 ? sigma : feasible_edge(families, sigma - step, sigma);
+    if (!now && previous) intervals.emplace_back(start, feasible_edge(families, sigma, sigma - step));
+    previous = now;
+  }
+  if (previous) intervals.emplace_back(start, high);
+  return intervals;
+}
+
+// The reach sampled at distance_step over each interval, centred in it.
+void YouBot::PlacementSampler::sample_intervals(double line_azimuth, const Families& families,
+                                                const Intervals& intervals) {
+  const Vec3 line(std::cos(line_azimuth), std::sin(line_azimuth), 0.0);
+  for (const auto& [first, last] : intervals) {
+    const double length = last - first - 2 * kPlacementMargin;
+    if (length < 0) continue;
+    const int num_sigmas = static_cast<int>(std::floor(length / resolution_.distance_step)) + 1;
+    const double sigma_offset =
+        first + kPlacementMargin + (length - (num_sigmas - 1) * resolution_.distance_step) / 2;
+    for (int k = 0; k < num_sigmas; ++k) {
+      const double sigma = sigma_offset + k * resolution_.distance_step;
+      const Vec3 axis = p5_ - sigma * line;  // the joint-1 axis
+      sample_yaws(axis, families, {planar_fits(families[0], sigma), planar_fits(families[1], sigma)});
+    }
+  }
+}
+
+// The base yaw sampled at yaw_step over each usable family's window, centred in it; a yaw the
+// front family already covers is not repeated for the flipped one.
+void YouBot::PlacementSampler::sample_yaws(const Vec3& axis, const Families& families,
+                                           const std::array<bool, 2>& usable) {
+  const int num_yaws = static_cast<int>(std::floor(yaw_width_ / resolution_.yaw_step)) + 1;
+  const double yaw_offset = (yaw_width_ - (num_yaws - 1) * resolution_.yaw_step) / 2;
+  for (int f = 0; f < 2; ++f) {
+    if (!usable[static_cast<std::size_t>(f)]) continue;
+    const ReachFamily& family = families[static_cast<std::size_t>(f)];
+    for (int j = 0; j < num_yaws; ++j) {
+      const double yaw = family.yaw_low + yaw_offset + j * resolution_.yaw_step;
+      if (f == 1 && usable[0] && in_window(yaw, families[0])) continue;
+      const PlanarPose base{axis.x() - kJ1Axis.x() * std::cos(yaw),
+                            axis.y() - kJ1Axis.x() * std::sin(yaw), wrap_angle(yaw)};
+      if (robot_.reachable(X_WG_, base)) placements_.push_back(base);
+    }
+  }
+}
+
+std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
+                                                const BasePlacementResolution& resolution) const {
+  check_resolution(resolution);
+  return PlacementSampler(*this, X_WG, resolution).sample();
 }
 
 }  // namespace
