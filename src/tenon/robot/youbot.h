@@ -19,7 +19,7 @@ struct YouBotOptions {
 //
 // Floor and base: the model's floor is world z = 0. base_link is base_height() = 0.084 m above it,
 // so the base pose (x, y, yaw) puts base_link at X_WL = Trans(x, y, 0.084) * Rz(yaw). A scene
-// whose floor is at another height shifts the world before asking the model.
+// whose floor is at another height places the model with robot::RobotInWorld::on_floor.
 //
 // Grasp frame G: origin at the centre between the finger pads, (0.004, 0, 0.0564) m in
 // gripper_palm_link (= arm_link_5), axes equal to the palm axes (z approach, y closing axis).
