@@ -1,4 +1,4 @@
-add_executable(tenon main.cpp domain_report.cpp domains_command.cpp plan_command.cpp validate_command.cpp
+add_executable(tenon main.cpp domain_report.cpp parameter_flags.cpp domains_command.cpp plan_command.cpp validate_command.cpp
   generate_command.cpp bench_command.cpp)
 target_link_libraries(tenon PRIVATE tenon::experiments tenon::validate tenon::io tenon::domain CLI11::CLI11
   nlohmann_json::nlohmann_json tenon_warnings)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
 #include "tenon/experiments/bench.h"
 #include "tenon/experiments/plots.h"
@@ -17,7 +18,7 @@ namespace {
 
 struct BenchOptions {
   std::vector<std::string> problem_files;
-  std::vector<std::string> planners{"anytime"};
+  std::vector<std::string> planners{std::string(planners::default_planner().name)};
   int seeds = 1;
   int naive_seeds = -1;
   std::uint64_t first_seed = 1;
@@ -27,9 +28,14 @@ struct BenchOptions {
   bool plots = true;
   bool regrasp_plots = true;
   int threads = 0;
-  std::string value_order = "least-constraining";
-  std::string min_conflicts_start = "aligned";
+  std::shared_ptr<ParameterFlags> flags;  // the planner parameters
 };
+
+std::string planner_list() {
+  std::string list;
+  for (const auto& name : planners::planner_names()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
 
 int run_bench_command(const BenchOptions& options) {
   experiments::BenchConfig config;
@@ -41,8 +47,9 @@ int run_bench_command(const BenchOptions& options) {
   config.time_limit = options.time_limit;
   config.naive_time_limit = options.naive_time_limit;
   config.threads = options.threads;
-  config.planner_options.least_constraining_values = least_constraining(options.value_order);
-  config.planner_options.align_labels = aligned_start(options.min_conflicts_start);
+  planners::RunOptions run;
+  planners::apply_option_texts(run, options.flags->given(), "the command line");
+  config.planner_options = run.planner_options;
 
   const bool terminal = isatty(STDERR_FILENO) != 0;
   experiments::BenchProgress progress;
@@ -100,29 +107,30 @@ Command add_bench_command(CLI::App& app) {
       "bench", "Run planners over problem files for several seeds, validate every plan, and write "
                "a CSV and JSON row per run, the paper's Table I and plots");
   sub->add_option("problems", options->problem_files, "problem files (YAML)")->required();
-  sub->add_option("--planners", options->planners, "planners to run, e.g. anytime naive")
-      ->check(CLI::IsMember({"anytime", "naive"}))
+  sub->add_option("--planners", options->planners, "planners to run, of " + planner_list())
+      ->check(CLI::IsMember(planners::planner_names()))
       ->capture_default_str();
   sub->add_option("--seeds", options->seeds, "runs per planner and problem, seeds first-seed, +1, ...")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--naive-seeds", options->naive_seeds,
-                  "runs of the naive planner per problem (default: --seeds)")
+                  "runs per problem of each planner that is not anytime, such as naive (default: "
+                  "--seeds)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--first-seed", options->first_seed, "seed of the first run")->capture_default_str();
   sub->add_option("--time-limit", options->time_limit, "seconds per run at most")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--naive-time-limit", options->naive_time_limit,
-                  "seconds per naive run at most (default: --time-limit)")
+                  "seconds per run of a planner that is not anytime, such as naive, at most "
+                  "(default: --time-limit)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--out", options->out, "folder for runs.csv, runs.json, table.txt and plots")
       ->capture_default_str();
   sub->add_flag("!--no-plots", options->plots, "do not call gnuplot");
   sub->add_flag("!--no-regrasp-plots", options->regrasp_plots,
                 "only the transfers-over-time plots, not the Fig. 5 regrasp plots");
-  add_value_order_option(*sub, options->value_order);
-  add_min_conflicts_start_option(*sub, options->min_conflicts_start);
+  options->flags = std::make_shared<ParameterFlags>(*sub, planners::planner_parameters());
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return {sub, [options] { return run_bench_command(*options); }};

@@ -18,13 +18,6 @@ struct Command {
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
 
-// --value-order, shared by plan and bench: "least-constraining" (the default) or "shuffled".
-void add_value_order_option(CLI::App& command, std::string& value_order);
-bool least_constraining(const std::string& value_order);
-// --min-conflicts-start, shared by plan and bench: "aligned" (the default) or "best".
-void add_min_conflicts_start_option(CLI::App& command, std::string& start);
-bool aligned_start(const std::string& start);
-
 Command add_domains_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);

@@ -48,35 +48,6 @@ CLI::Validator number_check(bool allow_zero) {
 
 CLI::Validator positive_number() { return number_check(false); }
 
-namespace {
-
-// An option that takes one of a few words, its default shown in --help.
-void add_choice_option(CLI::App& command, const std::string& name, std::string& value,
-                       const std::string& help, const std::vector<std::string>& choices) {
-  command.add_option(name, value, help)->check(CLI::IsMember(choices))->capture_default_str();
-}
-
-}  // namespace
-
-void add_value_order_option(CLI::App& command, std::string& value_order) {
-  add_choice_option(command, "--value-order", value_order,
-                    "anytime's value order: least-constraining (configurations that collide with "
-                    "the fewest sampled configurations of the other robots first, also in "
-                    "min-conflicts) or shuffled (random, no preference)",
-                    {"shuffled", "least-constraining"});
-}
-
-bool least_constraining(const std::string& value_order) { return value_order == "least-constraining"; }
-
-void add_min_conflicts_start_option(CLI::App& command, std::string& start) {
-  add_choice_option(command, "--min-conflicts-start", start,
-                    "where each min-conflicts call starts: aligned (the best plan, with every "
-                    "chain of imposed transfers first moved onto one grasp) or best (the best plan "
-                    "as it is, the paper's)",
-                    {"aligned", "best"});
-}
-
-bool aligned_start(const std::string& start) { return start == "aligned"; }
 CLI::Validator non_negative_number() { return number_check(true); }
 
 }  // namespace tenon::cli

@@ -257,49 +257,129 @@ class Decomposer {
   }
 
   // Backtracking on one block, with every variable whose class matters restricted to the class's
-  // labels (to `label` for class via).
+  // labels (to `label` for class via). Answers are kept per call (memo_) and, for blocks no fixed
+  // variable touches, across calls (options_.cache).
   BlockAnswer solve_block(const State& state, std::size_t b, std::size_t via, std::int64_t label) {
-    std::vector<Labels> restriction(blocks_[b].size());
-    std::vector<char> restricted(blocks_[b].size(), 0);
-    for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
-      const std::size_t c = class_of_[blocks_[b][i].index()];
-      if (c == via) {
-        restriction[i] = {label};
-        restricted[i] = 1;
-      } else if (members_[c].size() > 1 || pinned_[c] != 0) {
-        restriction[i] = state.domain[c];
-        restricted[i] = 1;
-      }
-    }
+    const std::vector<Labels> restriction = block_restriction(state, b, via, label);
     auto key = std::make_pair(b, restriction);
     if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
+    const bool cached = options_.cache != nullptr && isolated_[b] != 0;
     DecomposedCache::Key cache_key;
-    if (options_.cache != nullptr && isolated_[b] != 0) {
-      cache_key = {blocks_[b], restriction, {}};
-      for (SoftConstraintId c : problem_.imposed) {
-        const SoftConstraint& constraint = model_.soft_constraint(c);
-        if (problem_.is_free[constraint.first.index()] != 0 && block_of_[constraint.first.index()] == b &&
-            problem_.is_free[constraint.second.index()] != 0 && block_of_[constraint.second.index()] == b) {
-          cache_key.imposed.push_back(c);
-        }
-      }
-      std::sort(cache_key.imposed.begin(), cache_key.imposed.end());
+    if (cached) {
+      cache_key = cache_key_of(b, restriction);
       if (const auto* kept = options_.cache->find(cache_key, options_.block_node_budget)) {
-        BlockAnswer answer;
-        answer.values = kept->values;
-        switch (kept->status) {
-          case SearchStatus::kSolved: answer.result = BlockResult::kSolved; break;
-          case SearchStatus::kInfeasible: answer.result = BlockResult::kInfeasible; break;
-          case SearchStatus::kStopped:
-            answer.result = BlockResult::kOutOfBlockBudget;
-            out_of_block_budget_ = true;
-            break;
-        }
+        const BlockAnswer answer = answer_from_cache(*kept);
         memo_.emplace(std::move(key), answer);
         return answer;
       }
     }
+    std::uint64_t block_used = 0;
+    const std::optional<BlockAnswer> answer = search_block(b, via, restriction, block_used);
+    if (!answer) return BlockAnswer{};  // stopped: kept nowhere
+    if (cached) options_.cache->store(std::move(cache_key), cache_answer(*answer, block_used));
+    memo_.emplace(std::move(key), *answer);
+    return *answer;
+  }
 
+  // Per variable of block b: the labels it may take, empty when its class does not matter (a
+  // class of one variable that no fixed neighbour pins).
+  [[nodiscard]] std::vector<Labels> block_restriction(const State& state, std::size_t b,
+                                                      std::size_t via, std::int64_t label) const {
+    std::vector<Labels> restriction(blocks_[b].size());
+    for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
+      const std::size_t c = class_of_[blocks_[b][i].index()];
+      if (c == via) {
+        restriction[i] = {label};
+      } else if (restricts(c)) {
+        restriction[i] = state.domain[c];
+      }
+    }
+    return restriction;
+  }
+
+  [[nodiscard]] bool restricts(std::size_t c) const { return members_[c].size() > 1 || pinned_[c] != 0; }
+
+  [[nodiscard]] DecomposedCache::Key cache_key_of(std::size_t b, const std::vector<Labels>& restriction) const {
+    DecomposedCache::Key key{blocks_[b], restriction, {}};
+    for (SoftConstraintId c : problem_.imposed) {
+      const SoftConstraint& constraint = model_.soft_constraint(c);
+      if (problem_.is_free[constraint.first.index()] != 0 && block_of_[constraint.first.index()] == b &&
+          problem_.is_free[constraint.second.index()] != 0 && block_of_[constraint.second.index()] == b) {
+        key.imposed.push_back(c);
+      }
+    }
+    std::sort(key.imposed.begin(), key.imposed.end());
+    return key;
+  }
+
+  BlockAnswer answer_from_cache(const DecomposedCache::Answer& kept) {
+    BlockAnswer answer;
+    answer.values = kept.values;
+    switch (kept.status) {
+      case SearchStatus::kSolved: answer.result = BlockResult::kSolved; break;
+      case SearchStatus::kInfeasible: answer.result = BlockResult::kInfeasible; break;
+      case SearchStatus::kStopped:
+        answer.result = BlockResult::kOutOfBlockBudget;
+        out_of_block_budget_ = true;
+        break;
+    }
+    return answer;
+  }
+
+  static DecomposedCache::Answer cache_answer(const BlockAnswer& answer, std::uint64_t block_used) {
+    DecomposedCache::Answer kept;
+    kept.values = answer.values;
+    kept.status = answer.result == BlockResult::kSolved       ? SearchStatus::kSolved
+                  : answer.result == BlockResult::kInfeasible ? SearchStatus::kInfeasible
+                                                              : SearchStatus::kStopped;
+    kept.nodes = block_used;
+    return kept;
+  }
+
+  // The block's backtracking, restarted with a doubling node budget within the overall and the
+  // block budgets. Empty when the search stopped (stop_reason_ says why); `block_used` counts
+  // the nodes it took.
+  std::optional<BlockAnswer> search_block(std::size_t b, std::size_t via,
+                                          const std::vector<Labels>& restriction,
+                                          std::uint64_t& block_used) {
+    SearchSpec part = block_spec(b, via, restriction);
+    BlockAnswer answer;
+    for (std::uint64_t restart = options_.restart_nodes;; restart *= 2) {
+      part.node_budget = block_search_budget(restart, block_used);
+      const SearchOutcome outcome = backtracking(model_, part, rng_);
+      stats_.nodes += outcome.stats.nodes;
+      stats_.backtracks += outcome.stats.backtracks;
+      stats_.oracle_checks += outcome.stats.oracle_checks;
+      block_used += outcome.stats.nodes;
+      if (outcome.status == SearchStatus::kSolved) {
+        answer.result = BlockResult::kSolved;
+        for (VariableId x : blocks_[b]) answer.values.push_back(outcome.assignment.value(x));
+        return answer;
+      }
+      if (outcome.status == SearchStatus::kInfeasible) {
+        answer.result = BlockResult::kInfeasible;
+        return answer;
+      }
+      if (outcome.stop_reason != StopReason::kBudget) return give_up(outcome.stop_reason);
+      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget) return give_up(StopReason::kBudget);
+      if (options_.block_node_budget && block_used >= *options_.block_node_budget) {
+        answer.result = BlockResult::kOutOfBlockBudget;
+        out_of_block_budget_ = true;
+        return answer;
+      }
+      // The caller's stop condition may read kBudget too: restart only while it has not fired.
+      if (poller_.poll()) return give_up(poller_.reason());
+      if (restart == 0) return answer;  // unreachable: an unlimited search does not run out of nodes
+    }
+  }
+
+  std::optional<BlockAnswer> give_up(StopReason reason) {
+    stopped(reason);
+    return std::nullopt;
+  }
+
+  [[nodiscard]] SearchSpec block_spec(std::size_t b, std::size_t via,
+                                      const std::vector<Labels>& restriction) const {
     SearchSpec part;
     part.free = blocks_[b];
     part.given = base_given_;
@@ -309,61 +389,25 @@ class Decomposer {
     part.value_scores = spec_.value_scores;
     part.label_arc_consistency = spec_.label_arc_consistency;
     for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
-      if (restricted[i] != 0) part.label_restrictions.push_back({blocks_[b][i], restriction[i]});
+      const std::size_t c = class_of_[blocks_[b][i].index()];
+      if (c == via || restricts(c)) part.label_restrictions.push_back({blocks_[b][i], restriction[i]});
     }
+    return part;
+  }
 
-    BlockAnswer answer;
+  // The nodes one restart of a block search may use: what is left of the overall and the block
+  // budgets, at most `restart` (0: no restart limit). Empty: unlimited.
+  [[nodiscard]] std::optional<std::uint64_t> block_search_budget(std::uint64_t restart,
+                                                                 std::uint64_t block_used) const {
     const std::uint64_t unlimited = std::numeric_limits<std::uint64_t>::max();
-    std::uint64_t block_used = 0;
-    for (std::uint64_t restart = options_.restart_nodes;; restart *= 2) {
-      const std::uint64_t overall_left =
-          spec_.node_budget ? *spec_.node_budget - std::min(*spec_.node_budget, stats_.nodes) : unlimited;
-      const std::uint64_t block_left =
-          options_.block_node_budget ? *options_.block_node_budget - std::min(*options_.block_node_budget, block_used)
-                                     : unlimited;
-      std::uint64_t budget = std::min(overall_left, block_left);
-      if (restart != 0) budget = std::min(budget, restart);
-      part.node_budget = budget == unlimited ? std::nullopt : std::optional<std::uint64_t>(budget);
-      const SearchOutcome outcome = backtracking(model_, part, rng_);
-      stats_.nodes += outcome.stats.nodes;
-      stats_.backtracks += outcome.stats.backtracks;
-      stats_.oracle_checks += outcome.stats.oracle_checks;
-      block_used += outcome.stats.nodes;
-      if (outcome.status == SearchStatus::kSolved) {
-        answer.result = BlockResult::kSolved;
-        for (VariableId x : blocks_[b]) answer.values.push_back(outcome.assignment.value(x));
-        break;
-      }
-      if (outcome.status == SearchStatus::kInfeasible) {
-        answer.result = BlockResult::kInfeasible;
-        break;
-      }
-      if (outcome.stop_reason != StopReason::kBudget) {
-        stopped(outcome.stop_reason);
-        return answer;
-      }
-      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget) {
-        stopped(StopReason::kBudget);
-        return answer;
-      }
-      if (options_.block_node_budget && block_used >= *options_.block_node_budget) {
-        answer.result = BlockResult::kOutOfBlockBudget;
-        out_of_block_budget_ = true;
-        break;
-      }
-      if (restart == 0) break;  // unreachable: an unlimited search does not run out of nodes
-    }
-    if (options_.cache != nullptr && isolated_[b] != 0) {
-      DecomposedCache::Answer kept;
-      kept.values = answer.values;
-      kept.status = answer.result == BlockResult::kSolved       ? SearchStatus::kSolved
-                    : answer.result == BlockResult::kInfeasible ? SearchStatus::kInfeasible
-                                                                : SearchStatus::kStopped;
-      kept.nodes = block_used;
-      options_.cache->store(std::move(cache_key), std::move(kept));
-    }
-    memo_.emplace(std::move(key), answer);
-    return answer;
+    const std::uint64_t overall_left =
+        spec_.node_budget ? *spec_.node_budget - std::min(*spec_.node_budget, stats_.nodes) : unlimited;
+    const std::uint64_t block_left =
+        options_.block_node_budget ? *options_.block_node_budget - std::min(*options_.block_node_budget, block_used)
+                                   : unlimited;
+    std::uint64_t budget = std::min(overall_left, block_left);
+    if (restart != 0) budget = std::min(budget, restart);
+    return budget == unlimited ? std::nullopt : std::optional<std::uint64_t>(budget);
   }
 
   Outcome stopped(StopReason reason) {

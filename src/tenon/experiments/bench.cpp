@@ -60,12 +60,6 @@ class RunStatus final : public planners::PlannerObserver {
   double last_ = -1e9;
 };
 
-std::string option_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 std::string improvements_text(const std::vector<planners::TracePoint>& points) {
   std::ostringstream text;
   text << std::fixed << std::setprecision(3);
@@ -86,26 +80,34 @@ std::string csv_field(const std::string& text) {
   return quoted + "\"";
 }
 
-RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains,
-                   const std::string& planner_name, std::uint64_t seed, double time_limit,
-                   const BenchConfig& config, const BenchProgress& progress,
-                   const std::string& label) {
-  RunRecord record;
-  record.instance = problem.name;
-  record.problem_file = problem.source_file;
-  record.planner = planner_name;
-  record.seed = seed;
-  record.time_limit = time_limit;
-  record.domain_values = domains.total_values();
+// The run's stop: its time limit, and the bench's work budget when it has one.
+StopConditionPtr run_stop(double time_limit, const planners::PlannerBudget& budget,
+                          std::shared_ptr<const planners::PlannerProgress> progress) {
+  if (!budget.solver_calls && !budget.search_nodes) return stop_after(time_limit);
+  return stop_any({stop_after(time_limit), planners::stop_on_budget(std::move(progress), budget)});
+}
 
-  auto planner = planners::make_planner(planner_name);
-  planners::PlannerOptions options = config.planner_options;
-  options.seed = seed;
-  planners::GraspCsp csp(problem, domains);  // fresh per run: no memo carried between runs
-  RunStatus status(progress, label);
-  const planners::PlannerResult result =
-      planner->solve(csp, options, stop_after(time_limit), &status);
+// The validator's verdict on the run's best plan, into the record.
+void validate_into(RunRecord& record, const scene::Problem& problem, const planners::GraspCsp& csp,
+                   const planners::PlannerResult& result) {
+  record.plan_found = true;
+  planners::RunOptions run;
+  run.planner = record.planner;
+  run.time_limit = record.time_limit;
+  run.planner_options = record.planner_options;
+  const auto document = io::make_plan_document(csp, result, record.planner, record.seed,
+                                               planners::option_texts(run));
+  const auto report = validate::validate_plan(problem, document);
+  record.plan_valid = report.valid();
+  std::ostringstream findings;
+  for (std::size_t i = 0; i < report.violations.size(); ++i) {
+    if (i > 0) findings << "; ";
+    findings << report.violations[i].kind << ": " << report.violations[i].message;
+  }
+  record.violations = findings.str();
+}
 
+void record_result(RunRecord& record, const planners::PlannerResult& result) {
   record.improvements = result.trace;
   if (!result.trace.empty()) record.all_regrasps_seconds = result.trace.front().seconds;
   record.final_regrasps = result.regrasps;
@@ -118,32 +120,79 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
   record.optimal = result.optimal;
   record.planner_seconds = result.seconds;
   record.solver_calls = result.solver_calls;
+}
+
+RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains,
+                   const std::string& planner_name, std::uint64_t seed, double time_limit,
+                   const BenchConfig& config, const BenchProgress& progress,
+                   const std::string& label) {
+  RunRecord record;
+  record.instance = problem.name;
+  record.problem_file = problem.source_file;
+  record.planner = planner_name;
+  record.seed = seed;
+  record.time_limit = time_limit;
+  record.planner_options = config.planner_options;
+  record.planner_options.seed = seed;
+  record.domain_values = domains.total_values();
+
+  auto planner = planners::make_planner(planner_name);
+  planners::GraspCsp csp(problem, domains);  // fresh per run: no memo carried between runs
+  RunStatus status(progress, label);
+  auto planner_progress = std::make_shared<planners::PlannerProgress>();
+  const planners::PlannerResult result =
+      planner->solve(csp, record.planner_options, run_stop(time_limit, config.budget, planner_progress),
+                     &status, planner_progress);
+  record_result(record, result);
   record.collision_queries = csp.collision_query().statistics().queries;
   record.narrow_phase_queries = csp.collision_query().statistics().narrow_phase_queries;
-
-  if (result.best) {
-    record.plan_found = true;
-    const std::map<std::string, std::string> recorded{
-        {"planner", planner_name},
-        {"time_limit", option_text(time_limit)},
-        {"seed", std::to_string(seed)},
-        {"local_search", std::string(planners::to_string(options.local_search))},
-        {"min_conflicts_steps", std::to_string(options.min_conflicts_steps_per_variable)},
-        {"min_conflicts_walk", option_text(options.min_conflicts_random_walk)},
-        {"value_order", options.least_constraining_values ? "least-constraining" : "shuffled"},
-        {"min_conflicts_start", options.align_labels ? "aligned" : "best"}};
-    const auto document = io::make_plan_document(csp, result, planner_name, seed, recorded);
-    const auto report = validate::validate_plan(problem, document);
-    record.plan_valid = report.valid();
-    std::ostringstream findings;
-    for (std::size_t i = 0; i < report.violations.size(); ++i) {
-      if (i > 0) findings << "; ";
-      findings << report.violations[i].kind << ": " << report.violations[i].message;
-    }
-    record.violations = findings.str();
-  }
+  if (result.best) validate_into(record, problem, csp, result);
   record.peak_rss_mib = peak_rss_mib();
   return record;
+}
+
+RunRecord infeasible_record(const scene::Problem& problem, const std::string& file,
+                            const std::string& planner, std::uint64_t seed, double time_limit,
+                            const BenchConfig& config) {
+  RunRecord record;
+  record.instance = problem.name;
+  record.problem_file = file;
+  record.planner = planner;
+  record.seed = seed;
+  record.time_limit = time_limit;
+  record.planner_options = config.planner_options;
+  record.planner_options.seed = seed;
+  record.stopped_by = "infeasible";
+  record.peak_rss_mib = peak_rss_mib();
+  return record;
+}
+
+void report_finished(const BenchProgress& progress, const std::string& label, const RunRecord& record) {
+  if (!progress.status) return;
+  std::ostringstream line;
+  line << label << ": " << record.transfers_solved << " of " << record.potential_transfers
+       << " transfers, stopped by " << record.stopped_by << " after " << std::fixed
+       << std::setprecision(1) << record.planner_seconds << " s"
+       << (record.plan_found ? (record.plan_valid ? ", plan valid" : ", PLAN INVALID") : ", no plan");
+  progress.status(line.str());
+}
+
+// A planner parameter's value in a run, as text and as JSON.
+std::string option_text(const planners::Parameter& parameter, const RunRecord& record) {
+  planners::RunOptions run;
+  run.planner_options = record.planner_options;
+  return parameter.get(run);
+}
+
+nlohmann::json option_json(const planners::Parameter& parameter, const RunRecord& record) {
+  const std::string text = option_text(parameter, record);
+  switch (parameter.type) {
+    case planners::ParameterType::kBool: return text == "on";
+    case planners::ParameterType::kInteger: return std::stoull(text);
+    case planners::ParameterType::kReal: return std::stod(text);
+    case planners::ParameterType::kChoice: return text;
+  }
+  return text;
 }
 
 }  // namespace
@@ -151,7 +200,8 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
 std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress& progress) {
   std::vector<RunRecord> runs;
   auto seeds_of = [&config](const std::string& planner) {
-    return planner == "naive" && config.naive_seeds >= 0 ? config.naive_seeds : config.seeds;
+    return !planners::is_anytime_planner(planner) && config.naive_seeds >= 0 ? config.naive_seeds
+                                                                              : config.seeds;
   };
   std::size_t total = 0;
   for (const auto& planner : config.planners) {
@@ -167,36 +217,22 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
     const domain::Domains domains = domain::build_domains(problem, domain_options);
     const double domain_seconds = clock.seconds();
     for (const auto& planner : config.planners) {
-      const double limit = planner == "naive" && config.naive_time_limit >= 0 ? config.naive_time_limit
-                                                                              : config.time_limit;
+      const double limit = !planners::is_anytime_planner(planner) && config.naive_time_limit >= 0
+                               ? config.naive_time_limit
+                               : config.time_limit;
       for (int i = 0; i < seeds_of(planner); ++i) {
         const std::uint64_t seed = config.first_seed + static_cast<std::uint64_t>(i);
         std::ostringstream label;
         label << "[" << done + 1 << "/" << total << "] " << problem.name << " " << planner << " seed "
               << seed;
-        RunRecord record;
-        if (!domains.empty_variables().empty()) {
-          // Nothing to plan: an empty domain makes the instance infeasible at this resolution.
-          record.instance = problem.name;
-          record.problem_file = file;
-          record.planner = planner;
-          record.seed = seed;
-          record.time_limit = limit;
-          record.stopped_by = "infeasible";
-          record.peak_rss_mib = peak_rss_mib();
-        } else {
-          record = run_once(problem, domains, planner, seed, limit, config, progress, label.str());
-        }
+        // Nothing to plan when a domain is empty: the instance is infeasible at this resolution.
+        RunRecord record =
+            domains.empty_variables().empty()
+                ? run_once(problem, domains, planner, seed, limit, config, progress, label.str())
+                : infeasible_record(problem, file, planner, seed, limit, config);
         record.domain_seconds = domain_seconds;
         ++done;
-        if (progress.status) {
-          std::ostringstream line;
-          line << label.str() << ": " << record.transfers_solved << " of " << record.potential_transfers
-               << " transfers, stopped by " << record.stopped_by << " after " << std::fixed
-               << std::setprecision(1) << record.planner_seconds << " s"
-               << (record.plan_found ? (record.plan_valid ? ", plan valid" : ", PLAN INVALID") : ", no plan");
-          progress.status(line.str());
-        }
+        report_finished(progress, label.str(), record);
         runs.push_back(std::move(record));
       }
     }
@@ -205,14 +241,19 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
 }
 
 std::vector<std::string> csv_columns() {
-  return {"instance",          "planner",           "seed",
-          "time_limit_s",      "domain_build_s",    "domain_values",
-          "all_regrasps_s",    "improvements",      "final_regrasps",
-          "transfers_solved",  "potential_transfers", "mean_s_per_transfer",
-          "stopped_by",        "optimal",           "planner_s",
-          "solver_calls",      "collision_queries", "narrow_phase_queries",
-          "peak_rss_mib_so_far", "plan_found",      "plan_valid",
-          "violations"};
+  std::vector<std::string> columns{
+      "instance",          "planner",           "seed",
+      "time_limit_s",      "domain_build_s",    "domain_values",
+      "all_regrasps_s",    "improvements",      "final_regrasps",
+      "transfers_solved",  "potential_transfers", "mean_s_per_transfer",
+      "stopped_by",        "optimal",           "planner_s",
+      "solver_calls",      "collision_queries", "narrow_phase_queries",
+      "peak_rss_mib_so_far", "plan_found",      "plan_valid",
+      "violations"};
+  for (const planners::Parameter* parameter : planners::planner_parameters()) {
+    columns.push_back(parameter->name);
+  }
+  return columns;
 }
 
 void write_csv(std::ostream& out, const std::vector<RunRecord>& runs) {
@@ -230,41 +271,54 @@ void write_csv(std::ostream& out, const std::vector<RunRecord>& runs) {
         << r.solver_calls << ',' << r.collision_queries << ',' << r.narrow_phase_queries << ','
         << r.peak_rss_mib << ',' << (r.plan_found ? "true" : "false") << ','
         << (r.plan_valid ? "true" : "false") << ',' << csv_field(r.violations);
+    for (const planners::Parameter* parameter : planners::planner_parameters()) {
+      row << ',' << csv_field(option_text(*parameter, r));
+    }
     out << row.str() << "\n";
   }
 }
 
+namespace {
+
+nlohmann::json run_json(const RunRecord& r) {
+  nlohmann::json improvements = nlohmann::json::array();
+  for (const auto& p : r.improvements) {
+    improvements.push_back({{"seconds", p.seconds}, {"regrasps", p.regrasps}, {"transfers_imposed", p.transfers_imposed}});
+  }
+  nlohmann::json row{{"instance", r.instance},
+                     {"problem_file", r.problem_file},
+                     {"planner", r.planner},
+                     {"seed", r.seed},
+                     {"time_limit_s", r.time_limit},
+                     {"domain_build_s", r.domain_seconds},
+                     {"domain_values", r.domain_values},
+                     {"all_regrasps_s", r.all_regrasps_seconds},
+                     {"improvements", improvements},
+                     {"final_regrasps", r.final_regrasps},
+                     {"transfers_solved", r.transfers_solved},
+                     {"potential_transfers", r.potential_transfers},
+                     {"mean_s_per_transfer", r.seconds_per_transfer},
+                     {"stopped_by", r.stopped_by},
+                     {"optimal", r.optimal},
+                     {"planner_s", r.planner_seconds},
+                     {"solver_calls", r.solver_calls},
+                     {"collision_queries", r.collision_queries},
+                     {"narrow_phase_queries", r.narrow_phase_queries},
+                     {"peak_rss_mib_so_far", r.peak_rss_mib},
+                     {"plan_found", r.plan_found},
+                     {"plan_valid", r.plan_valid},
+                     {"violations", r.violations}};
+  for (const planners::Parameter* parameter : planners::planner_parameters()) {
+    row[parameter->name] = option_json(*parameter, r);
+  }
+  return row;
+}
+
+}  // namespace
+
 std::string to_json(const std::vector<RunRecord>& runs) {
   nlohmann::json rows = nlohmann::json::array();
-  for (const auto& r : runs) {
-    nlohmann::json improvements = nlohmann::json::array();
-    for (const auto& p : r.improvements) {
-      improvements.push_back({{"seconds", p.seconds}, {"regrasps", p.regrasps}, {"transfers_imposed", p.transfers_imposed}});
-    }
-    rows.push_back({{"instance", r.instance},
-                    {"problem_file", r.problem_file},
-                    {"planner", r.planner},
-                    {"seed", r.seed},
-                    {"time_limit_s", r.time_limit},
-                    {"domain_build_s", r.domain_seconds},
-                    {"domain_values", r.domain_values},
-                    {"all_regrasps_s", r.all_regrasps_seconds},
-                    {"improvements", improvements},
-                    {"final_regrasps", r.final_regrasps},
-                    {"transfers_solved", r.transfers_solved},
-                    {"potential_transfers", r.potential_transfers},
-                    {"mean_s_per_transfer", r.seconds_per_transfer},
-                    {"stopped_by", r.stopped_by},
-                    {"optimal", r.optimal},
-                    {"planner_s", r.planner_seconds},
-                    {"solver_calls", r.solver_calls},
-                    {"collision_queries", r.collision_queries},
-                    {"narrow_phase_queries", r.narrow_phase_queries},
-                    {"peak_rss_mib_so_far", r.peak_rss_mib},
-                    {"plan_found", r.plan_found},
-                    {"plan_valid", r.plan_valid},
-                    {"violations", r.violations}});
-  }
+  for (const auto& r : runs) rows.push_back(run_json(r));
   return rows.dump(2) + "\n";
 }
 
@@ -279,7 +333,7 @@ std::vector<TableRow> table_one(const std::vector<RunRecord>& runs) {
     TableRow& row = rows[it->second];
     row.potential_transfers = std::max(row.potential_transfers, r.potential_transfers);
     if (r.plan_found && !r.plan_valid) ++row.invalid_plans;
-    if (r.planner == "naive") {
+    if (!planners::is_anytime_planner(r.planner)) {
       ++row.naive_runs;
       if (r.stopped_by == "completed" && r.plan_found) {
         ++row.naive_finished;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tenon/planners/parameters.h"
 #include "tenon/planners/planner.h"
 
 namespace tenon::experiments {
@@ -13,16 +14,22 @@ namespace tenon::experiments {
 // What to run: every planner on every instance for `seeds` seeds, one run after another in this
 // process. Domains are built once per instance and shared by all its runs; each run gets a fresh
 // GraspCsp, so the collision memo and the solver state never carry over from one run to the next.
+//
+// The naive_ settings apply to the planners that are not anytime (PlannerInfo::anytime false,
+// such as naive): they run to their one answer, so they get their own seeds and time limit.
 struct BenchConfig {
   std::vector<std::string> problem_files;
-  std::vector<std::string> planners{"anytime"};
+  std::vector<std::string> planners{std::string(planners::default_planner().name)};
   int seeds = 1;
-  int naive_seeds = -1;  // runs of the naive planner per problem; < 0: the same as seeds
+  int naive_seeds = -1;  // runs per problem of a planner that is not anytime; < 0: seeds
   std::uint64_t first_seed = 1;
   double time_limit = 60.0;        // s per run
-  double naive_time_limit = -1.0;  // s per naive run; < 0: the same as time_limit
+  double naive_time_limit = -1.0;  // s per run of a planner that is not anytime; < 0: time_limit
   planners::PlannerOptions planner_options;  // seed is overwritten per run
-  int threads = 0;                           // for building domains
+  // Work each run may do besides its time limit, counted by the planner: with a budget that ends
+  // every run first, the runs are the same on any machine. Empty: time limits only.
+  planners::PlannerBudget budget;
+  int threads = 0;  // for building domains
 };
 
 // One run. Times are seconds since the planner started (domain building excluded, reported apart).
@@ -32,6 +39,7 @@ struct RunRecord {
   std::string planner;
   std::uint64_t seed = 0;
   double time_limit = 0.0;
+  planners::PlannerOptions planner_options;  // of the run, seed included; one column each
   double domain_seconds = 0.0;           // building the instance's domains, once per instance
   std::size_t domain_values = 0;
   double all_regrasps_seconds = -1.0;    // the first plan; < 0 when none was found
@@ -62,14 +70,16 @@ struct BenchProgress {
 
 std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress& progress = {});
 
-// Column names of the CSV, in order.
+// Column names of the CSV, in order: the run's figures, then one per planner parameter
+// (planners::planner_parameters(), named as the plan file records them).
 std::vector<std::string> csv_columns();
 void write_csv(std::ostream& out, const std::vector<RunRecord>& runs);
 std::string to_json(const std::vector<RunRecord>& runs);
 
 // Table I of the paper: per instance, the anytime planner's average transfers solved of potential
 // and average time per transfer solution, and the naive planner's mean planning time ("—" unless
-// every naive run finished within its limit).
+// every naive run finished within its limit). "anytime" and "naive" stand for every planner that
+// is anytime and every one that is not (PlannerInfo::anytime).
 struct TableRow {
   std::string instance;
   int anytime_runs = 0;

@@ -52,7 +52,7 @@ std::vector<const RunRecord*> anytime_runs(const std::vector<RunRecord>& runs,
                                            const std::string& instance) {
   std::vector<const RunRecord*> selected;
   for (const auto& run : runs) {
-    if (run.instance == instance && run.planner == "anytime" && !run.improvements.empty()) {
+    if (run.instance == instance && planners::is_anytime_planner(run.planner) && !run.improvements.empty()) {
       selected.push_back(&run);
     }
   }

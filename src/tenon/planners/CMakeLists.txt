@@ -1,3 +1,3 @@
 tenon_module(planners
-  SOURCES grasp_csp.cpp planner.cpp combinations.cpp anytime.cpp naive.cpp
+  SOURCES grasp_csp.cpp planner.cpp registry.cpp parameters.cpp combinations.cpp anytime.cpp naive.cpp
   DEPENDS tenon::domain tenon::csp)

@@ -24,11 +24,7 @@ struct Choice {
 
 class AnytimePlanner final : public Planner {
  public:
-  std::string_view name() const override { return "anytime"; }
-  bool is_anytime() const override { return true; }
-  bool proves_optimality(const PlannerOptions& options) const override {
-    return options.local_search != LocalSearch::kMinConflicts;
-  }
+  AnytimePlanner() : Planner(anytime_planner_info()) {}
 
  protected:
   void run(Run& run) override {
@@ -69,63 +65,77 @@ class AnytimePlanner final : public Planner {
 
   // Lines 1-3: each operation's component by backtracking with MRV and forward checking.
   bool solve_operations_alone(Run& run) {
-    const auto& model = run.csp.model();
-    csp::Assignment plan(model.num_variables());
+    csp::Assignment plan(run.csp.model().num_variables());
     const auto& problem = run.csp.problem();
     for (std::size_t o = 0; o < problem.operations.size(); ++o) {
-      csp::SearchSpec spec;
-      spec.free = run.csp.operation_variables(OperationId(o));
-      spec.stop = run.stop();
-      spec.value_order = csp::ValueOrder::kShuffled;
-      // Least-constraining scores cost more than an easy operation's whole search, so they are
-      // computed only once the first, shuffled attempt has run out of nodes. They go straight into
-      // value_scores_, which min-conflicts uses later.
-      const auto order_by_scores = [&]() {
-        auto scores =
-            csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
-        if (!scores) {
-          run.result.stopped_by = run.stop_reason();
-          return false;
-        }
-        value_scores_.resize(model.num_variables());
-        for (VariableId x : spec.free) value_scores_[x.index()] = std::move((*scores)[x.index()]);
-        spec.value_order = csp::ValueOrder::kScored;
-        spec.value_scores = &value_scores_;
-        return true;
-      };
-      const bool least_constraining = run.options.least_constraining_values;
-      if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores()) return false;
-      // Restarts with a fresh value order and a doubling node budget: a tight operation (five
-      // robots around one cell) can leave one value order stuck for minutes where another
-      // succeeds at once. The budget grows without bound, so the search stays complete.
-      csp::SearchOutcome outcome;
-      for (std::uint64_t budget = run.options.restart_nodes;; budget *= 2) {
-        spec.node_budget = budget == 0 ? std::nullopt : std::optional<std::uint64_t>(budget);
-        outcome = csp::backtracking(model, spec, run.rng);
-        ++run.result.solver_calls;
-        if (budget == 0 || outcome.status != csp::SearchStatus::kStopped ||
-            outcome.stop_reason != StopReason::kBudget) {
-          break;
-        }
-        // New scores from new samples at every restart: one unlucky sample can rank a whole
-        // region of the cell badly, and reshuffling among equal scores would not undo that.
-        if (least_constraining && !order_by_scores()) return false;
-      }
-      if (outcome.status == csp::SearchStatus::kInfeasible) {
+      const auto& free = run.csp.operation_variables(OperationId(o));
+      const std::optional<csp::SearchOutcome> outcome = solve_operation(run, OperationId(o));
+      if (!outcome) return false;
+      if (outcome->status == csp::SearchStatus::kInfeasible) {
         run.result.status = PlannerResult::Status::kInfeasible;
         run.result.infeasible_reason =
             "operation " + problem.operations[o].name + ": no collision-free assignment of its " +
-            std::to_string(spec.free.size()) + " robots exists at this resolution";
+            std::to_string(free.size()) + " robots exists at this resolution";
         return false;
       }
-      if (outcome.status == csp::SearchStatus::kStopped) {
-        run.result.stopped_by = outcome.stop_reason;
+      if (outcome->status == csp::SearchStatus::kStopped) {
+        run.result.stopped_by = outcome->stop_reason;
         return false;
       }
-      for (VariableId x : spec.free) plan.assign(x, outcome.assignment.value(x));
+      for (VariableId x : free) plan.assign(x, outcome->assignment.value(x));
       run.progress(0);
     }
     run.offer(plan, 0);
+    return true;
+  }
+
+  // One operation's backtracking, with restarts; empty when the run stopped while scoring values.
+  std::optional<csp::SearchOutcome> solve_operation(Run& run, OperationId operation) {
+    csp::SearchSpec spec;
+    spec.free = run.csp.operation_variables(operation);
+    spec.stop = run.stop();
+    spec.value_order = csp::ValueOrder::kShuffled;
+    const bool least_constraining = run.options.least_constraining_values;
+    if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores(run, spec)) {
+      return std::nullopt;
+    }
+    // Restarts with a fresh value order and a doubling node budget: a tight operation (five
+    // robots around one cell) can leave one value order stuck for a long time where another
+    // succeeds at once. The budget grows without bound, so the search stays complete.
+    for (std::uint64_t budget = run.options.restart_nodes;; budget *= 2) {
+      spec.node_budget = budget == 0 ? std::nullopt : std::optional<std::uint64_t>(budget);
+      csp::SearchOutcome outcome = csp::backtracking(run.csp.model(), spec, run.rng);
+      run.count_solver_call(outcome.stats.nodes);
+      const bool out_of_nodes = outcome.status == csp::SearchStatus::kStopped &&
+                                outcome.stop_reason == StopReason::kBudget;
+      if (budget == 0 || !out_of_nodes) return outcome;
+      // The run's own stop condition may read kBudget too (a planner-level budget): restart only
+      // while it has not fired.
+      if (const StopReason reason = run.stop_reason(); reason != StopReason::kNone) {
+        outcome.stop_reason = reason;
+        return outcome;
+      }
+      // New scores from new samples at every restart: one unlucky sample can rank a whole
+      // region of the cell badly, and reshuffling among equal scores would not undo that.
+      if (least_constraining && !order_by_scores(run, spec)) return std::nullopt;
+    }
+  }
+
+  // Least-constraining scores cost more than an easy operation's whole search, so they are
+  // computed only once the first, shuffled attempt has run out of nodes. They go straight into
+  // value_scores_, which min-conflicts uses later. False when the run stopped meanwhile.
+  bool order_by_scores(Run& run, csp::SearchSpec& spec) {
+    const auto& model = run.csp.model();
+    auto scores =
+        csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
+    if (!scores) {
+      run.result.stopped_by = run.stop_reason();
+      return false;
+    }
+    value_scores_.resize(model.num_variables());
+    for (VariableId x : spec.free) value_scores_[x.index()] = std::move((*scores)[x.index()]);
+    spec.value_order = csp::ValueOrder::kScored;
+    spec.value_scores = &value_scores_;
     return true;
   }
 
@@ -182,26 +192,43 @@ class AnytimePlanner final : public Planner {
 
   // SOLVECSPLOCAL(T, h, seed): local search from the best plan with the neighbourhood free.
   std::optional<csp::Assignment> solve_local(Run& run, const std::vector<Choice>& choices,
-                                                    const std::vector<VariableId>& free,
-                                                    bool& stopped) {
-    const auto& csp = run.csp;
+                                             const std::vector<VariableId>& free, bool& stopped) {
     csp::SearchSpec spec;
     spec.free = free;
     spec.given = *run.best();
     spec.stop = run.stop();
     for (const auto& choice : choices) {
-      spec.imposed.push_back(csp.slots()[choice.slot].candidates[choice.candidate].constraint);
+      spec.imposed.push_back(run.csp.slots()[choice.slot].candidates[choice.candidate].constraint);
     }
+    const std::optional<csp::SearchOutcome> outcome = local_search(run, spec);
+    if (!outcome) return std::nullopt;
+    if (outcome->solved()) return outcome->assignment;
+    if (outcome->status == csp::SearchStatus::kStopped) {
+      // kBudget from the call's own node budget is a failed attempt, unless the run's stop
+      // condition has fired as well (a planner-level budget reads kBudget too).
+      const StopReason reason =
+          outcome->stop_reason == StopReason::kBudget ? run.stop_reason() : outcome->stop_reason;
+      if (reason != StopReason::kNone) {
+        stopped = true;
+        run.result.stopped_by = reason;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // The chosen local search on spec; empty when grasp labels alone refute it.
+  std::optional<csp::SearchOutcome> local_search(Run& run, csp::SearchSpec& spec) {
+    const auto& model = run.csp.model();
     csp::SearchOutcome outcome;
     if (run.options.local_search == LocalSearch::kMinConflicts) {
       // Min-conflicts cannot prove failure, and without this filter spends its whole budget on
       // combinations whose grasp labels alone already rule them out.
-      if (csp::refuted_by_propagation(csp.model(), spec, /*labels_only=*/true)) {
-        ++run.result.solver_calls;
+      if (csp::refuted_by_propagation(model, spec, /*labels_only=*/true)) {
+        run.count_solver_call(0);
         return std::nullopt;
       }
-      spec.node_budget = run.options.min_conflicts_steps_per_variable * free.size();
-      outcome = csp::min_conflicts(csp.model(), spec, run.rng,
+      spec.node_budget = run.options.min_conflicts_steps_per_variable * spec.free.size();
+      outcome = csp::min_conflicts(model, spec, run.rng,
                                    {.random_walk = run.options.min_conflicts_random_walk,
                                     .preference = value_scores_.empty() ? nullptr : &value_scores_,
                                     .align_labels = run.options.align_labels});
@@ -210,15 +237,10 @@ class AnytimePlanner final : public Planner {
       outcome = decomposed(run, spec);
     } else {
       spec.label_arc_consistency = run.options.label_arc_consistency;
-      outcome = csp::complete_local_search(csp.model(), spec, run.rng);
+      outcome = csp::complete_local_search(model, spec, run.rng);
     }
-    ++run.result.solver_calls;
-    if (outcome.solved()) return outcome.assignment;
-    if (outcome.status == csp::SearchStatus::kStopped && outcome.stop_reason != StopReason::kBudget) {
-      stopped = true;
-      run.result.stopped_by = outcome.stop_reason;
-    }
-    return std::nullopt;
+    run.count_solver_call(outcome.stats.nodes);
+    return outcome;
   }
 
   // Tries one combination in every neighbourhood; true when it improved the plan.
@@ -235,22 +257,42 @@ class AnytimePlanner final : public Planner {
   static std::size_t max_levels() { return 4; }
 
   // SOLVETRANSFERCONSTRAINTS(n, best): combinations that extend the transfers already holding
-  // come first, then all n-combinations; within each group the neighbourhood grows.
+  // come first, then re-routed ones, then all n-combinations; within each group the
+  // neighbourhood grows.
   SearchResult solve_transfer_constraints(Run& run, const std::vector<Choice>& holding,
                                           std::size_t n) {
     const auto& slots = run.csp.slots();
     std::set<std::size_t> held_slots;
     for (const auto& c : holding) held_slots.insert(c.slot);
-    bool stopped = false;
-
-    // Prioritized: the holding transfers plus one more. Transfers that failed less often in
-    // earlier rounds come first: a plan that improves tends to keep its hard transfers hard, and
-    // retrying them first would cost a failed local search each before the easy ones.
     std::vector<Choice> extensions;
     for (std::size_t s = 0; s < slots.size(); ++s) {
       if (held_slots.count(s)) continue;
       for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) extensions.push_back({s, c});
     }
+    bool stopped = false;
+    SearchResult found = try_extensions(run, holding, extensions, n, stopped);
+    if (found != SearchResult::kExhausted) return found;
+    std::set<std::vector<Choice>> rerouted;
+    found = try_rerouted(run, holding, extensions, n, rerouted, stopped);
+    if (found != SearchResult::kExhausted) return found;
+    return try_all_combinations(run, holding, rerouted, n, stopped);
+  }
+
+  // One combination in one neighbourhood, once the stop has been checked: kImproved, kStopped,
+  // or kExhausted when it failed.
+  SearchResult attempt(Run& run, const std::vector<Choice>& choices, std::size_t level,
+                       std::size_t n, bool& stopped) {
+    run.progress(static_cast<int>(n));
+    if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
+    return stopped ? SearchResult::kStopped : SearchResult::kExhausted;
+  }
+
+  // Prioritized: the holding transfers plus one more. Transfers that failed less often in
+  // earlier rounds come first: a plan that improves tends to keep its hard transfers hard, and
+  // retrying them first would cost a failed local search each before the easy ones. Leaves
+  // `extensions` in the order of the last level.
+  SearchResult try_extensions(Run& run, const std::vector<Choice>& holding,
+                              std::vector<Choice>& extensions, std::size_t n, bool& stopped) {
     for (std::size_t level = 0; level < max_levels(); ++level) {
       std::stable_sort(extensions.begin(), extensions.end(), [&](const Choice& a, const Choice& b) {
         return failures(a, level) < failures(b, level);
@@ -260,56 +302,84 @@ class AnytimePlanner final : public Planner {
         auto choices = holding;
         choices.push_back(extension);
         std::sort(choices.begin(), choices.end());
-        run.progress(static_cast<int>(n));
-        if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
-        if (stopped) return SearchResult::kStopped;
+        const SearchResult found = attempt(run, choices, level, n, stopped);
+        if (found != SearchResult::kExhausted) return found;
         ++failures_[{extension, level}];
       }
     }
-    // Re-routed: the holding transfers plus one more, with one holding transfer next to the new
-    // one (then two) kept through another input of its producer. A transfer that holds can block
-    // the next one by the grasp it carries (on Grid-2x2, the grid kept by its anchor plate cannot
-    // be held the same way one row down, while the grid kept by a cell wall can); these are the
-    // closest combinations that change such grasps, which the full enumeration below reaches only
-    // after most of the other n-combinations.
-    std::set<std::vector<Choice>> rerouted;
+    return SearchResult::kExhausted;
+  }
+
+  // Re-routed: the holding transfers plus one more, with one holding transfer next to the new
+  // one (then two) kept through another input of its producer. A transfer that holds can block
+  // the next one by the grasp it carries (that grasp may be impossible to keep in the next
+  // operation, where a grasp kept through another input of the same producer is not); these are
+  // the closest combinations that change such grasps, which the full enumeration reaches only
+  // after most of the other n-combinations. Every combination tried goes into `rerouted`.
+  SearchResult try_rerouted(Run& run, const std::vector<Choice>& holding,
+                            const std::vector<Choice>& extensions, std::size_t n,
+                            std::set<std::vector<Choice>>& rerouted, bool& stopped) {
     for (std::size_t reroutes = 1; reroutes <= run.options.max_reroutes; ++reroutes) {
       for (std::size_t level = 0; level < max_levels(); ++level) {
         for (const Choice& extension : extensions) {
-          std::vector<std::size_t> next_to;  // indices into holding
-          for (std::size_t h = 0; h < holding.size(); ++h) {
-            if (slots[holding[h].slot].candidates.size() > 1 &&
-                share_an_operation(run, holding[h].slot, extension.slot)) {
-              next_to.push_back(h);
-            }
-          }
-          if (next_to.size() < reroutes) continue;
-          for (SubsetCursor which(next_to.size(), reroutes); which.valid(); which.advance()) {
-            // Every other candidate of each chosen holding transfer.
-            std::vector<std::size_t> radices;
-            for (std::size_t i : which.subset()) {
-              radices.push_back(slots[holding[next_to[i]].slot].candidates.size() - 1);
-            }
-            for (ProductCursor product(radices); product.valid(); product.advance()) {
-              if (stopped_now(run, stopped)) return SearchResult::kStopped;
-              auto choices = holding;
-              for (std::size_t k = 0; k < reroutes; ++k) {
-                Choice& held = choices[next_to[which.subset()[k]]];
-                const std::size_t other = product.digits()[k];
-                held.candidate = other < held.candidate ? other : other + 1;
-              }
-              choices.push_back(extension);
-              std::sort(choices.begin(), choices.end());
-              rerouted.insert(choices);
-              run.progress(static_cast<int>(n));
-              if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
-              if (stopped) return SearchResult::kStopped;
-            }
-          }
+          const SearchResult found =
+              try_rerouted_around(run, holding, extension, {reroutes, level, n}, rerouted, stopped);
+          if (found != SearchResult::kExhausted) return found;
         }
       }
     }
-    // All other n-combinations.
+    return SearchResult::kExhausted;
+  }
+
+  struct Reroute {
+    std::size_t reroutes = 0;  // holding transfers moved to another producer input
+    std::size_t level = 0;     // the neighbourhood
+    std::size_t n = 0;         // transfers imposed
+  };
+
+  // The holding transfers plus `extension`, with every choice of `reroutes` holding transfers
+  // that share an operation with it moved to each of their other candidates.
+  SearchResult try_rerouted_around(Run& run, const std::vector<Choice>& holding,
+                                   const Choice& extension, const Reroute& how,
+                                   std::set<std::vector<Choice>>& rerouted, bool& stopped) {
+    const auto& slots = run.csp.slots();
+    std::vector<std::size_t> next_to;  // indices into holding
+    for (std::size_t h = 0; h < holding.size(); ++h) {
+      if (slots[holding[h].slot].candidates.size() > 1 &&
+          share_an_operation(run, holding[h].slot, extension.slot)) {
+        next_to.push_back(h);
+      }
+    }
+    if (next_to.size() < how.reroutes) return SearchResult::kExhausted;
+    for (SubsetCursor which(next_to.size(), how.reroutes); which.valid(); which.advance()) {
+      // Every other candidate of each chosen holding transfer.
+      std::vector<std::size_t> radices;
+      for (std::size_t i : which.subset()) {
+        radices.push_back(slots[holding[next_to[i]].slot].candidates.size() - 1);
+      }
+      for (ProductCursor product(radices); product.valid(); product.advance()) {
+        if (stopped_now(run, stopped)) return SearchResult::kStopped;
+        auto choices = holding;
+        for (std::size_t k = 0; k < how.reroutes; ++k) {
+          Choice& held = choices[next_to[which.subset()[k]]];
+          const std::size_t other = product.digits()[k];
+          held.candidate = other < held.candidate ? other : other + 1;
+        }
+        choices.push_back(extension);
+        std::sort(choices.begin(), choices.end());
+        rerouted.insert(choices);
+        const SearchResult found = attempt(run, choices, how.level, how.n, stopped);
+        if (found != SearchResult::kExhausted) return found;
+      }
+    }
+    return SearchResult::kExhausted;
+  }
+
+  // All other n-combinations.
+  SearchResult try_all_combinations(Run& run, const std::vector<Choice>& holding,
+                                    const std::set<std::vector<Choice>>& rerouted, std::size_t n,
+                                    bool& stopped) {
+    const auto& slots = run.csp.slots();
     for (std::size_t level = 0; level < max_levels(); ++level) {
       for (SubsetCursor subsets(slots.size(), n); subsets.valid(); subsets.advance()) {
         std::vector<std::size_t> radices;
@@ -321,9 +391,8 @@ class AnytimePlanner final : public Planner {
             choices.push_back({subsets.subset()[i], product.digits()[i]});
           }
           if (extends(choices, holding) || rerouted.count(choices) != 0) continue;  // tried above
-          run.progress(static_cast<int>(n));
-          if (try_combination(run, choices, level, stopped)) return SearchResult::kImproved;
-          if (stopped) return SearchResult::kStopped;
+          const SearchResult found = attempt(run, choices, level, n, stopped);
+          if (found != SearchResult::kExhausted) return found;
         }
       }
     }
@@ -391,6 +460,24 @@ class AnytimePlanner final : public Planner {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_anytime_planner() { return std::make_unique<AnytimePlanner>(); }
+const PlannerInfo& anytime_planner_info() {
+  static const PlannerInfo info{
+      .name = kAnytimePlanner,
+      .help = "Algorithm 1 of the paper: the all-regrasps plan, then more and more transfers "
+              "imposed by local search in growing neighbourhoods",
+      .anytime = true,
+      // Proposition 4.2: with a complete local search, a finished run has tried every
+      // combination of one more transfer with the whole CSP free.
+      .proves_optimality =
+          [](const PlannerOptions& options) {
+            return options.local_search != LocalSearch::kMinConflicts;
+          },
+      .parameters = {"local_search", "min_conflicts_steps", "min_conflicts_walk",
+                     "label_arc_consistency", "value_order", "min_conflicts_start",
+                     "restart_nodes", "max_reroutes", "min_conflicts_passes"},
+      .make = [] { return std::make_unique<AnytimePlanner>(); },
+  };
+  return info;
+}
 
 }  // namespace tenon::planners

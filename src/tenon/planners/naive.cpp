@@ -11,9 +11,7 @@ namespace {
 
 class NaivePlanner final : public Planner {
  public:
-  std::string_view name() const override { return "naive"; }
-  bool is_anytime() const override { return false; }
-  bool proves_optimality(const PlannerOptions&) const override { return true; }
+  NaivePlanner() : Planner(naive_planner_info()) {}
 
  protected:
   void run(Run& run) override {
@@ -39,7 +37,7 @@ class NaivePlanner final : public Planner {
           }
           run.progress(static_cast<int>(kept));
           const auto outcome = csp::backtracking(model, spec, run.rng);
-          ++run.result.solver_calls;
+          run.count_solver_call(outcome.stats.nodes);
           if (outcome.solved()) {
             run.offer(outcome.assignment, static_cast<int>(kept));
             run.result.optimal = true;
@@ -60,6 +58,17 @@ class NaivePlanner final : public Planner {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_naive_planner() { return std::make_unique<NaivePlanner>(); }
+const PlannerInfo& naive_planner_info() {
+  static const PlannerInfo info{
+      .name = kNaivePlanner,
+      .help = "the baseline of Section IV: the coupled CSP solved whole, dropping transfers one "
+              "at a time; its first plan is optimal",
+      .anytime = false,
+      .proves_optimality = [](const PlannerOptions&) { return true; },
+      .parameters = {"label_arc_consistency"},
+      .make = [] { return std::make_unique<NaivePlanner>(); },
+  };
+  return info;
+}
 
 }  // namespace tenon::planners

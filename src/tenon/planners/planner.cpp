@@ -32,6 +32,14 @@ StopConditionPtr stop_on_regrasp_cost(std::shared_ptr<const PlannerProgress> pro
   });
 }
 
+StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress, PlannerBudget budget) {
+  return stop_when([progress = std::move(progress), budget] {
+    const bool calls_spent = budget.solver_calls && progress->solver_calls() >= *budget.solver_calls;
+    const bool nodes_spent = budget.search_nodes && progress->search_nodes() >= *budget.search_nodes;
+    return calls_spent || nodes_spent ? StopReason::kBudget : StopReason::kNone;
+  });
+}
+
 Planner::Run::Run(GraspCsp& csp_in, const PlannerOptions& options_in, StopConditionPtr stop,
                   PlannerObserver* observer, std::shared_ptr<PlannerProgress> progress)
     : csp(csp_in),
@@ -60,9 +68,19 @@ void Planner::Run::progress(int transfers_imposed) {
   if (observer_) observer_->on_progress(result.regrasps, transfers_imposed, seconds());
 }
 
+void Planner::Run::count_solver_call(std::uint64_t nodes) {
+  ++result.solver_calls;
+  if (progress_) progress_->record_solver_call(nodes);
+}
+
 PlannerResult Planner::solve(GraspCsp& csp, const PlannerOptions& options,
                              const StopConditionPtr& stop, PlannerObserver* observer,
                              std::shared_ptr<PlannerProgress> progress) {
+  if (!csp.domains().complete) {
+    throw Error("planner " + std::string(name()) +
+                ": the domains are incomplete (their building was stopped); build them to the end "
+                "before planning");
+  }
   if (!progress) progress = std::make_shared<PlannerProgress>();
   progress->start();
   Run state(csp, options, stop, observer, progress);
@@ -78,14 +96,5 @@ PlannerResult Planner::solve(GraspCsp& csp, const PlannerOptions& options,
   }
   return result;
 }
-
-std::unique_ptr<Planner> make_planner(std::string_view name) {
-  if (name == "anytime") return make_anytime_planner();
-  if (name == "naive") return make_naive_planner();
-  throw Error("unknown planner '" + std::string(name) + "': choose anytime or naive",
-              ExitCode::kInvalidInput);
-}
-
-std::vector<std::string> planner_names() { return {"anytime", "naive"}; }
 
 }  // namespace tenon::planners

@@ -12,50 +12,10 @@
 #include "tenon/core/stop.h"
 #include "tenon/csp/assignment.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/options.h"
+#include "tenon/planners/registry.h"
 
 namespace tenon::planners {
-
-enum class LocalSearch {
-  kMinConflicts,  // the paper's choice: fast, greedy, may miss improvements
-  kComplete,      // backtracking in the neighbourhood: Algorithm 1 becomes optimal (Prop. 4.2)
-  // Also complete, but the neighbourhood is solved operation by operation: fixing the label a
-  // chain of transfers carries decouples the operations it joins (csp::decomposed_search).
-  kDecomposed,
-};
-
-// Options of every planner, with their defaults. Each planner reads the ones it needs.
-struct PlannerOptions {
-  std::uint64_t seed = 1;
-  LocalSearch local_search = LocalSearch::kMinConflicts;
-  // Repair steps allowed per min-conflicts call, per free variable of its neighbourhood.
-  std::uint64_t min_conflicts_steps_per_variable = 50;
-  // Probability of a random-walk step in min-conflicts; 0 is the paper's plain algorithm, which
-  // can stay in a local minimum for a whole run (one transfer short of the optimum on the stairs).
-  double min_conflicts_random_walk = 0.02;
-  // Anytime with min-conflicts: how many times all n-combinations are tried for one n before the
-  // planner gives up on fewer regrasps (each pass draws new random choices). The stop condition
-  // usually ends the run first; 1 is the paper's single pass.
-  std::uint64_t min_conflicts_passes = 16;
-  // Backtracking (naive; anytime with complete local search) also keeps the imposed transfer
-  // constraints arc consistent on grasp labels. Off is the paper's MRV with forward checking.
-  bool label_arc_consistency = false;
-  // Anytime's all-regrasps plan: each operation's backtracking restarts with a new value order
-  // after this many nodes, the budget doubling at every restart. 0: no restarts.
-  std::uint64_t restart_nodes = 32;
-  // Anytime: each operation's backtracking for the all-regrasps plan tries first the
-  // configurations that collide with the fewest sampled configurations of the operation's other
-  // robots, and min-conflicts prefers them among its fewest-conflicts values. Off: values in a
-  // random order (the paper names no order).
-  bool least_constraining_values = true;
-  // Anytime: before all n-combinations, the holding transfers plus one more with up to this many
-  // holding transfers next to the new one kept through another input of their producer
-  // ("re-routed"). 0: off, the paper's order.
-  std::size_t max_reroutes = 2;
-  // Anytime with min-conflicts: each call starts from the best plan with every chain of imposed
-  // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
-  // paper's start, the best plan as it is.
-  bool align_labels = true;
-};
 
 // Every improvement of the best plan, as seconds since the planner started.
 struct TracePoint {
@@ -96,24 +56,48 @@ class PlannerObserver {
 };
 
 // Shared, thread-safe view of a run's progress, for stop conditions that depend on it (target
-// regrasps, the regrasp-cost rule) and for other threads.
+// regrasps, the regrasp-cost rule, work budgets) and for other threads.
 class PlannerProgress {
  public:
   void record_best(int regrasps, double seconds) {
     best_regrasps_.store(regrasps);
     last_improvement_.store(seconds);
   }
-  void start() { clock_.restart(); started_.store(true); }
+  // One finished call of a CSP solver and the search nodes it used (values tried or repair steps).
+  void record_solver_call(std::uint64_t nodes) {
+    search_nodes_.fetch_add(nodes);
+    solver_calls_.fetch_add(1);
+  }
+  // Called by Planner::solve: the work counters count one run.
+  void start() {
+    solver_calls_.store(0);
+    search_nodes_.store(0);
+    clock_.restart();
+    started_.store(true);
+  }
   [[nodiscard]] int best_regrasps() const { return best_regrasps_.load(); }
   [[nodiscard]] double last_improvement_seconds() const { return last_improvement_.load(); }
   [[nodiscard]] double seconds() const { return clock_.seconds(); }
   [[nodiscard]] bool has_plan() const { return best_regrasps_.load() >= 0; }
+  [[nodiscard]] std::uint64_t solver_calls() const { return solver_calls_.load(); }
+  [[nodiscard]] std::uint64_t search_nodes() const { return search_nodes_.load(); }
 
  private:
   std::atomic<int> best_regrasps_{-1};
   std::atomic<double> last_improvement_{0.0};
+  std::atomic<std::uint64_t> solver_calls_{0};
+  std::atomic<std::uint64_t> search_nodes_{0};
   std::atomic<bool> started_{false};
   Stopwatch clock_;
+};
+
+// Work a run may do, counted by the planner itself: the same run stops at the same point on any
+// machine, so tests can stop on it instead of on wall time. Empty: no limit.
+struct PlannerBudget {
+  std::optional<std::uint64_t> solver_calls;
+  // Summed over finished solver calls: a run stops at the first check after the call that went
+  // over, not inside that call.
+  std::optional<std::uint64_t> search_nodes;
 };
 
 // Stops once the best plan has at most `regrasps` regrasps.
@@ -122,15 +106,23 @@ StopConditionPtr stop_on_target(std::shared_ptr<const PlannerProgress> progress,
 // best plan's remaining regrasps would take (regrasps x seconds_per_regrasp).
 StopConditionPtr stop_on_regrasp_cost(std::shared_ptr<const PlannerProgress> progress,
                                       double seconds_per_regrasp);
+// Stops with StopReason::kBudget once the run has used up the budget.
+StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress, PlannerBudget budget);
 
-// A grasp planner. solve() is the non-virtual front door: it starts the clock and the trace,
-// combines the caller's stop condition with the planner's bookkeeping, and calls run().
+// A grasp planner. solve() is the non-virtual front door: it refuses domains whose building was
+// stopped (Domains::complete == false: a plan on them could miss values, so it proves nothing)
+// by throwing Error, starts the clock and the trace, combines the caller's stop condition with
+// the planner's bookkeeping, and calls run(). What a planner is and can do is its PlannerInfo.
 class Planner {
  public:
+  explicit Planner(const PlannerInfo& info) : info_(info) {}
   virtual ~Planner() = default;
-  [[nodiscard]] virtual std::string_view name() const = 0;
-  [[nodiscard]] virtual bool is_anytime() const = 0;
-  [[nodiscard]] virtual bool proves_optimality(const PlannerOptions& options) const = 0;
+  [[nodiscard]] const PlannerInfo& info() const { return info_; }
+  [[nodiscard]] std::string_view name() const { return info_.name; }
+  [[nodiscard]] bool is_anytime() const { return info_.anytime; }
+  [[nodiscard]] bool proves_optimality(const PlannerOptions& options) const {
+    return info_.proves_optimality(options);
+  }
 
   PlannerResult solve(GraspCsp& csp, const PlannerOptions& options, const StopConditionPtr& stop,
                       PlannerObserver* observer = nullptr,
@@ -153,6 +145,8 @@ class Planner {
     // Offers a full assignment; becomes the best when it has fewer regrasps. Returns true then.
     bool offer(const csp::Assignment& assignment, int transfers_imposed);
     void progress(int transfers_imposed);
+    // Counts one finished solver call (PlannerResult::solver_calls and the shared progress).
+    void count_solver_call(std::uint64_t nodes);
     [[nodiscard]] const std::optional<csp::Assignment>& best() const { return result.best; }
 
     PlannerResult result;
@@ -165,14 +159,9 @@ class Planner {
   };
 
   virtual void run(Run& run) = 0;
+
+ private:
+  const PlannerInfo& info_;
 };
-
-std::unique_ptr<Planner> make_anytime_planner();
-std::unique_ptr<Planner> make_naive_planner();
-// "anytime" or "naive"; throws Error naming the choices otherwise.
-std::unique_ptr<Planner> make_planner(std::string_view name);
-std::vector<std::string> planner_names();
-
-std::string_view to_string(LocalSearch local_search);
 
 }  // namespace tenon::planners

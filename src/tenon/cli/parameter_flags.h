@@ -1,0 +1,35 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tenon/planners/parameters.h"
+
+namespace tenon::cli {
+
+// Command-line flags generated from the planners' parameter descriptions: one per parameter,
+// named Parameter::flag(), with its help, default and check. A bool parameter is a flag without
+// a value. Keep the object alive while the command line is parsed and read.
+class ParameterFlags {
+ public:
+  ParameterFlags(CLI::App& command, std::vector<const planners::Parameter*> parameters);
+  ParameterFlags(const ParameterFlags&) = delete;
+  ParameterFlags& operator=(const ParameterFlags&) = delete;
+
+  // The values given on the command line (not the defaults), as texts by parameter name.
+  [[nodiscard]] std::map<std::string, std::string> given() const;
+
+ private:
+  std::vector<const planners::Parameter*> parameters_;
+  std::map<std::string, CLI::Option*> options_;
+  std::map<std::string, std::string> texts_;  // map nodes stay put: CLI11 writes into them
+  std::map<std::string, bool> switches_;
+};
+
+// Every parameter, run-level and planner ones, for `tenon plan`.
+std::vector<const planners::Parameter*> all_parameters();
+
+}  // namespace tenon::cli
