@@ -1,6 +1,6 @@
 // The chair of examples/chair.yaml: its known structure (one sequential pair with no shared grasp,
 // so at least one regrasp), the anytime planner reaching that minimum, and the naive baseline
-// agreeing where it finishes.
+// proving it.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "planners/budget.h"
 #include "planners/small_problems.h"
 #include "tenon/io/plan_file.h"
 #include "tenon/planners/grasp_csp.h"
@@ -23,6 +24,12 @@ namespace {
 const std::string kChair = std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml";
 
 const tenon::testing::LoadedProblem& chair() { return tenon::testing::loaded(kChair); }
+
+using tenon::testing::solve_within;
+
+// The backtracking calls the naive planner with label arc consistency needs on the chair: one per
+// combination of transfers it drops, far fewer than this.
+constexpr std::uint64_t kNaiveChairCalls = 5000;
 
 using GraspSet = std::set<std::pair<int, int>>;
 
@@ -68,77 +75,67 @@ TEST(Chair, ExactlyOnePairSharesNoGraspSoOneRegraspIsTheLowerBound) {
   EXPECT_EQ(pairs_without_shared_grasps(), std::vector<std::string>{"pick_side_a -> attach_back"});
 }
 
-TEST(Chair, AnytimeReachesAtMostTwoRegraspsAndThePlanValidates) {
+// The anytime planner with its defaults reaches the one-regrasp minimum within this many solver
+// calls for the seeds below; the budget makes the run the same on any machine.
+constexpr std::uint64_t kChairCalls = 1000;
+
+TEST(Chair, AnytimeReachesTheOneRegraspMinimumAndThePlanValidates) {
   const auto& p = chair();
   GraspCsp csp(p.problem, p.domains);
-  auto progress = std::make_shared<PlannerProgress>();
   const std::uint64_t seed = 1;
   SCOPED_TRACE("tenon plan " + kChair + " --target-regrasps 1 --seed " + std::to_string(seed));
-  // Target: one regrasp, the minimum; the time limit is only a safety net.
-  const auto result = make_planner("anytime")->solve(
-      csp, {.seed = seed}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr,
-      progress);
+  const auto planner = make_planner(kAnytimePlanner);
+  const auto result = solve_within(*planner, csp, {.seed = seed},
+                                   {.budget = {.solver_calls = kChairCalls}, .target_regrasps = 1});
   ASSERT_TRUE(result.best.has_value());
   std::cout << "[ figures  ] chair anytime (min-conflicts): " << result.regrasps
             << " regrasps after " << result.seconds << " s, stopped by "
             << to_string(result.stopped_by) << ", " << result.trace.size() << " trace points, "
             << result.solver_calls << " solver calls\n";
-  EXPECT_LE(result.regrasps, 2);
-  EXPECT_GE(result.regrasps, 1);  // the lower bound of the structure test
-  EXPECT_NE(result.stopped_by, StopReason::kTimeLimit) << "the safety net fired";
-  if (result.stopped_by == StopReason::kTarget) {
-    EXPECT_EQ(result.regrasps, 1);
-  }
-  const auto document = io::make_plan_document(csp, result, "anytime", seed, {});
+  EXPECT_EQ(result.stopped_by, StopReason::kTarget);
+  EXPECT_EQ(result.regrasps, 1);  // the lower bound of the structure test
+  const auto document = io::make_plan_document(csp, result, std::string(kAnytimePlanner), seed, {});
   const auto report = validate::validate_plan(p.problem, document);
   EXPECT_TRUE(report.valid()) << describe(report.violations);
   EXPECT_EQ(report.configurations_checked, 18);
   EXPECT_EQ(report.transfers_checked, result.transfers);
 }
 
-// The minimum is one regrasp: the structure gives the lower bound and anytime reaches it. (Anytime
-// with the complete local search does not finish on the chair within minutes, so it is not the
-// reference here.) Naive agrees where it finishes: within its budget it either returns a plan
-// with that minimum, proved optimal, or reports that it has none.
-TEST(Chair, NaiveAgreesWithTheMinimumWhereItFinishes) {
+// The minimum is one regrasp: the structure gives the lower bound and anytime reaches it. The
+// naive baseline agrees: with label arc consistency it runs to its end on the chair and proves
+// that minimum. (With the paper's plain forward checking it does not finish in any time a test
+// can wait for; docs/results.md.)
+TEST(Chair, NaiveWithLabelArcConsistencyProvesTheMinimumAnytimeReaches) {
   const auto& p = chair();
   ASSERT_EQ(pairs_without_shared_grasps().size(), 1u);  // lower bound: one regrasp
   int minimum = -1;
   {
     GraspCsp csp(p.problem, p.domains);
-    auto progress = std::make_shared<PlannerProgress>();
-    const auto result = make_planner("anytime")->solve(
-        csp, {.seed = 2}, stop_any({stop_on_target(progress, 1), stop_after(300.0)}), nullptr,
-        progress);
+    const auto planner = make_planner(kAnytimePlanner);
+    const auto result = solve_within(*planner, csp, {.seed = 2},
+                                     {.budget = {.solver_calls = kChairCalls}, .target_regrasps = 1});
     ASSERT_TRUE(result.best.has_value());
     ASSERT_EQ(result.regrasps, 1) << "anytime (seed 2) did not reach the lower bound";
-    EXPECT_TRUE(
-        validate::validate_plan(p.problem, io::make_plan_document(csp, result, "anytime", 2, {}))
-            .valid());
+    EXPECT_TRUE(validate::validate_plan(
+                    p.problem, io::make_plan_document(csp, result, std::string(kAnytimePlanner), 2, {}))
+                    .valid());
     minimum = result.regrasps;
   }
   GraspCsp csp(p.problem, p.domains);
-  const double budget = 5.0;  // seconds for the naive baseline
-  const auto naive = make_planner("naive")->solve(csp, {.seed = 1}, stop_after(budget));
-  std::cout << "[ figures  ] chair naive within " << budget << " s: "
-            << (naive.best ? "finished with " + std::to_string(naive.regrasps) + " regrasps"
-                           : std::string("no plan"))
+  const auto planner = make_planner(kNaivePlanner);
+  const auto naive = solve_within(*planner, csp, {.seed = 1, .label_arc_consistency = true},
+                                  {.budget = {.solver_calls = kNaiveChairCalls}});
+  std::cout << "[ figures  ] chair naive with label arc consistency: "
+            << (naive.best ? std::to_string(naive.regrasps) + " regrasps" : std::string("no plan"))
             << ", stopped by " << to_string(naive.stopped_by) << " after " << naive.seconds
             << " s, " << naive.solver_calls << " backtracking calls\n";
-  ::testing::Test::RecordProperty("naive_outcome", naive.best ? "finished" : "budget");
-  if (naive.stopped_by == StopReason::kCompleted) {
-    ASSERT_TRUE(naive.best.has_value());
-    EXPECT_TRUE(naive.optimal);
-    EXPECT_EQ(naive.regrasps, minimum);
-    const auto report =
-        validate::validate_plan(p.problem, io::make_plan_document(csp, naive, "naive", 1, {}));
-    EXPECT_TRUE(report.valid()) << describe(report.violations);
-  } else {
-    EXPECT_EQ(naive.stopped_by, StopReason::kTimeLimit);
-    EXPECT_EQ(naive.status, PlannerResult::Status::kNoPlan);
-    EXPECT_FALSE(naive.best.has_value());
-    EXPECT_FALSE(naive.optimal);
-  }
+  ASSERT_EQ(naive.stopped_by, StopReason::kCompleted);
+  ASSERT_TRUE(naive.best.has_value());
+  EXPECT_TRUE(naive.optimal);
+  EXPECT_EQ(naive.regrasps, minimum);
+  const auto report = validate::validate_plan(
+      p.problem, io::make_plan_document(csp, naive, std::string(kNaivePlanner), 1, {}));
+  EXPECT_TRUE(report.valid()) << describe(report.violations);
 }
 
 }  // namespace

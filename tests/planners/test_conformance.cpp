@@ -1,4 +1,4 @@
-// The conformance suite every planner of planners::planner_names() must pass, on small problems
+// The conformance suite every planner of the registry must pass, on small problems
 // where every planner runs to its end: stopping at once, stopping from another thread, the same
 // plan for the same seed, valid plans, a trace that never gets worse, consistent status fields.
 
@@ -12,9 +12,11 @@
 #include <thread>
 #include <vector>
 
+#include "planners/budget.h"
 #include "planners/small_problems.h"
 #include "tenon/io/plan_file.h"
 #include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/parameters.h"
 #include "tenon/planners/planner.h"
 #include "tenon/validate/validate.h"
 
@@ -23,43 +25,71 @@ namespace {
 
 using tenon::testing::data_file;
 using tenon::testing::loaded;
+using tenon::testing::solve_within;
 
-// One planner with one choice of options.
+// Solver calls within which every variant finishes on every small problem.
+constexpr std::uint64_t kRunToEndCalls = 2000;
+
+// One planner with one choice of options: its defaults, or one parameter it reads at another
+// value than the default.
 struct PlannerVariant {
-  std::string name;
-  LocalSearch local_search = LocalSearch::kMinConflicts;
-  bool least_constraining_values = true;
-  bool align_labels = true;
+  std::string planner;
+  std::string parameter;  // empty: every option at its default
+  std::string value;
+
+  [[nodiscard]] const Parameter* described() const { return find_parameter(parameter); }
+  [[nodiscard]] bool is_switch() const { return described()->type == ParameterType::kBool; }
 
   [[nodiscard]] std::string label() const {
-    std::string s = name;
-    if (make_planner(name)->proves_optimality({.local_search = LocalSearch::kMinConflicts}) !=
-        make_planner(name)->proves_optimality({.local_search = LocalSearch::kComplete})) {
-      s += '_';
-      s += to_string(local_search);
-      std::replace(s.begin(), s.end(), '-', '_');
-    }
-    if (!least_constraining_values) s += "_shuffled";
-    if (!align_labels) s += "_best_start";
+    std::string s = planner;
+    if (!parameter.empty()) s.append("_").append(parameter);
+    if (!parameter.empty() && !is_switch()) s.append("_").append(value);
+    std::replace(s.begin(), s.end(), '-', '_');
     return s;
+  }
+
+  [[nodiscard]] PlannerOptions options(std::uint64_t seed) const {
+    RunOptions run;
+    if (!parameter.empty()) apply_option_texts(run, {{parameter, value}}, label());
+    run.planner_options.seed = seed;
+    return run.planner_options;
+  }
+
+  // The flags of `tenon plan` that make this variant.
+  [[nodiscard]] std::string flags() const {
+    std::string text = "--planner " + planner;
+    if (!parameter.empty()) text.append(" ").append(described()->flag());
+    if (!parameter.empty() && !is_switch()) text.append(" ").append(value);
+    return text;
   }
 };
 
-// Every planner; a planner whose guarantees depend on the local search appears once per choice.
+// The values of a parameter other than its default: every other choice, or the other of on/off.
+std::vector<std::string> other_values(const Parameter& parameter) {
+  std::vector<std::string> values;
+  if (parameter.type == ParameterType::kBool) {
+    values.push_back(parameter.default_text() == "on" ? "off" : "on");
+  } else if (parameter.type == ParameterType::kChoice) {
+    for (const auto& choice : parameter.choices) {
+      if (choice != parameter.default_text()) values.push_back(choice);
+    }
+  }
+  return values;
+}
+
+// Every planner of the registry with its defaults, and once more for every other value of each
+// choice or on/off parameter it reads (numbers are budgets and rates, not behaviours to switch).
 std::vector<PlannerVariant> all_variants() {
   std::vector<PlannerVariant> variants;
-  for (const auto& name : planner_names()) {
-    const auto planner = make_planner(name);
-    variants.push_back({name, LocalSearch::kMinConflicts});
-    if (planner->proves_optimality({.local_search = LocalSearch::kComplete}) !=
-        planner->proves_optimality({.local_search = LocalSearch::kMinConflicts})) {
-      variants.push_back({name, LocalSearch::kComplete});
-      variants.push_back({name, LocalSearch::kDecomposed});
+  for (const PlannerInfo& info : planner_registry()) {
+    variants.push_back({std::string(info.name), "", ""});
+    for (const std::string_view name : info.parameters) {
+      const Parameter* parameter = find_parameter(name);
+      if (parameter == nullptr) continue;  // test_registry fails on it
+      for (const auto& value : other_values(*parameter)) {
+        variants.push_back({std::string(info.name), parameter->name, value});
+      }
     }
-    // The anytime planner's value order is an option of its own (the paper names none).
-    if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, false});
-    // So is where its min-conflicts calls start (the paper's: the best plan as it is).
-    if (planner->is_anytime()) variants.push_back({name, LocalSearch::kMinConflicts, true, false});
   }
   return variants;
 }
@@ -133,35 +163,23 @@ class PlannerConformance : public ::testing::TestWithParam<Case> {
     domains_ = &loaded_problem.domains;
     ASSERT_TRUE(domains_->empty_variables().empty())
         << GetParam().problem << " has an empty domain";
-    planner_ = make_planner(GetParam().planner.name);
+    planner_ = make_planner(GetParam().planner.planner);
   }
 
   [[nodiscard]] PlannerOptions options(std::uint64_t seed) const {
-    PlannerOptions o;
-    o.seed = seed;
-    o.local_search = GetParam().planner.local_search;
-    o.least_constraining_values = GetParam().planner.least_constraining_values;
-    o.align_labels = GetParam().planner.align_labels;
-    return o;
+    return GetParam().planner.options(seed);
   }
 
   // Reproduces a failure: the planner, its options and the problem.
   [[nodiscard]] std::string context(std::uint64_t seed) const {
-    std::ostringstream out;
-    out << "planner " << GetParam().planner.name << ", local search "
-        << to_string(GetParam().planner.local_search) << ", seed " << seed << ", problem "
-        << data_file(GetParam().problem + ".yaml") << " (reproduce: tenon plan <problem> --planner "
-        << GetParam().planner.name << " --local-search "
-        << to_string(GetParam().planner.local_search) << " --value-order "
-        << (GetParam().planner.least_constraining_values ? "least-constraining" : "shuffled")
-        << " --min-conflicts-start " << (GetParam().planner.align_labels ? "aligned" : "best")
-        << " --seed " << seed << ")";
-    return out.str();
+    return "reproduce: tenon plan " + data_file(GetParam().problem + ".yaml") + " " +
+           GetParam().planner.flags() + " --seed " + std::to_string(seed);
   }
 
-  // A run to the planner's end; the time limit is only a safety net.
+  // A run to the planner's end: the small problems need far fewer solver calls than this.
   PlannerResult run_to_end(GraspCsp& csp, std::uint64_t seed, PlannerObserver* observer = nullptr) {
-    return planner_->solve(csp, options(seed), stop_after(120.0), observer);
+    return solve_within(*planner_, csp, options(seed),
+                        {.budget = {.solver_calls = kRunToEndCalls}, .observer = observer});
   }
 
   [[nodiscard]] std::vector<validate::Violation> violations_of(const GraspCsp& csp,
@@ -221,8 +239,10 @@ TEST_P(PlannerConformance, StopsWhenAnotherThreadRaisesTheFlagAfterTheFirstPlan)
     flag->request();
     observer.raised().set_value();
   });
-  const auto result = planner_->solve(csp, options(1),
-                                      stop_any({stop_on_flag(flag), stop_after(120.0)}), &observer);
+  const auto result = solve_within(*planner_, csp, options(1),
+                                   {.budget = {.solver_calls = kRunToEndCalls},
+                                    .also = {stop_on_flag(flag)},
+                                    .observer = &observer});
   raiser.join();
   ASSERT_TRUE(observer.fired) << "no plan was reported to the observer";
   ASSERT_TRUE(result.best.has_value());
@@ -256,8 +276,10 @@ TEST_P(PlannerConformance, StopsWhenAnotherThreadRaisesTheFlagBeforeAnyPlan) {
     flag->request();
     observer.raised().set_value();
   });
-  const auto result = planner_->solve(csp, options(1),
-                                      stop_any({stop_on_flag(flag), stop_after(120.0)}), &observer);
+  const auto result = solve_within(*planner_, csp, options(1),
+                                   {.budget = {.solver_calls = kRunToEndCalls},
+                                    .also = {stop_on_flag(flag)},
+                                    .observer = &observer});
   raiser.join();
   ASSERT_TRUE(observer.fired) << "the planner reported no progress";
   EXPECT_EQ(result.stopped_by, StopReason::kInterrupt);
@@ -376,12 +398,13 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()),
                          case_name);
 
-TEST(PlannerRegistry, ListsTheFiveVariantsTheSuiteRuns) {
+TEST(PlannerRegistry, TheSuiteRunsEveryPlannerAndEveryChoiceOfItsSwitches) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
-  EXPECT_EQ(labels, (std::vector<std::string>{"anytime_min_conflicts", "anytime_complete",
-                                              "anytime_decomposed", "anytime_min_conflicts_shuffled",
-                                              "anytime_min_conflicts_best_start", "naive"}));
+  EXPECT_EQ(labels, (std::vector<std::string>{
+                        "anytime", "anytime_local_search_complete", "anytime_local_search_decomposed",
+                        "anytime_label_arc_consistency", "anytime_value_order_shuffled",
+                        "anytime_min_conflicts_start_best", "naive", "naive_label_arc_consistency"}));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "planners/budget.h"
 #include "planners/small_problems.h"
 #include "tenon/csp/enumerate.h"
 #include "tenon/domain/robot_collision.h"
@@ -30,6 +31,10 @@ namespace {
 
 using tenon::testing::data_file;
 using tenon::testing::loaded;
+using tenon::testing::solve_within;
+
+// Solver calls far above what the optimal planners need to finish on the small problems.
+constexpr std::uint64_t kFinishCalls = 2000;
 
 using GraspIdentity = std::pair<int, int>;      // (part, grasp index)
 using GraspTuple = std::vector<GraspIdentity>;  // one per input of an operation
@@ -186,18 +191,22 @@ TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {
   std::cout << "[ figures  ] " << GetParam() << ": brute-force minimum " << minimum << " of "
             << p().problem.sequential_pairs.size() << " potential transfers\n";
   struct Optimal {
-    std::string planner;
+    std::string_view planner;
     LocalSearch local_search;
   };
-  for (const Optimal& which :
-       {Optimal{"naive", LocalSearch::kMinConflicts}, Optimal{"anytime", LocalSearch::kComplete},
-        Optimal{"anytime", LocalSearch::kDecomposed}}) {
+  for (const Optimal& which : {Optimal{kNaivePlanner, LocalSearch::kMinConflicts},
+                               Optimal{kAnytimePlanner, LocalSearch::kComplete},
+                               Optimal{kAnytimePlanner, LocalSearch::kDecomposed}}) {
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
-      SCOPED_TRACE(reproduce(GetParam(), which.planner, which.local_search, seed));
+      SCOPED_TRACE(reproduce(GetParam(), std::string(which.planner), which.local_search, seed));
       GraspCsp csp(p().problem, p().domains);
       const auto planner = make_planner(which.planner);
-      const auto result = planner->solve(csp, {.seed = seed, .local_search = which.local_search},
-                                         stop_after(120.0));
+      ASSERT_TRUE(planner->proves_optimality({.local_search = which.local_search}));
+      const auto result = solve_within(*planner, csp, {.seed = seed, .local_search = which.local_search},
+                                       {.budget = {.solver_calls = kFinishCalls}});
+      std::cout << "[ figures  ] " << GetParam() << " " << which.planner << " "
+                << to_string(which.local_search) << " seed " << seed << ": " << result.solver_calls
+                << " solver calls\n";
       ASSERT_EQ(result.stopped_by, StopReason::kCompleted);
       ASSERT_TRUE(result.best.has_value());
       EXPECT_TRUE(result.optimal);
@@ -210,10 +219,13 @@ TEST_P(Exactness, MinConflictsNeverBeatsTheMinimum) {
   const int minimum = brute_force_of(GetParam()).minimum_regrasps;
   ASSERT_GE(minimum, 0);
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    SCOPED_TRACE(reproduce(GetParam(), "anytime", LocalSearch::kMinConflicts, seed));
+    SCOPED_TRACE(reproduce(GetParam(), std::string(kAnytimePlanner), LocalSearch::kMinConflicts, seed));
     GraspCsp csp(p().problem, p().domains);
-    const auto result = make_planner("anytime")->solve(
-        csp, {.seed = seed, .local_search = LocalSearch::kMinConflicts}, stop_after(120.0));
+    const auto planner = make_planner(kAnytimePlanner);
+    const auto result = solve_within(*planner, csp, {.seed = seed, .local_search = LocalSearch::kMinConflicts},
+                                     {.budget = {.solver_calls = kFinishCalls}});
+    std::cout << "[ figures  ] " << GetParam() << " " << kAnytimePlanner << " min-conflicts seed " << seed << ": "
+              << result.solver_calls << " solver calls, stopped by " << to_string(result.stopped_by) << "\n";
     ASSERT_TRUE(result.best.has_value());
     EXPECT_GE(result.regrasps, minimum);
     for (const auto& point : result.trace) EXPECT_GE(point.regrasps, minimum);

@@ -1,7 +1,5 @@
 #include "tenon/cli/parameter_flags.h"
 
-#include <charconv>
-
 namespace tenon::cli {
 namespace {
 
@@ -11,15 +9,6 @@ std::string type_name(const planners::Parameter& parameter) {
     case planners::ParameterType::kReal: return "FLOAT";
     default: return "TEXT";
   }
-}
-
-// The default as --help shows it: reals in their shortest form ("60", not "60.000000").
-std::string shown_default(const planners::Parameter& parameter) {
-  const std::string text = parameter.default_text();
-  if (parameter.type != planners::ParameterType::kReal) return text;
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, std::stod(text));
-  return error == std::errc() ? std::string(buffer, end) : text;
 }
 
 CLI::Validator check_of(const planners::Parameter& parameter) {
@@ -43,7 +32,7 @@ ParameterFlags::ParameterFlags(CLI::App& command, std::vector<const planners::Pa
     }
     CLI::Option* option = command.add_option(parameter->flag(), texts_[parameter->name], parameter->help);
     option->type_name(type_name(*parameter))->check(check_of(*parameter));
-    if (!parameter->can_be_off) option->default_str(shown_default(*parameter));
+    if (!parameter->can_be_off) option->default_str(parameter->default_shown());
     options_[parameter->name] = option;
   }
 }

@@ -211,8 +211,8 @@ Parameter planner_parameter() {
   const auto& registry = planner_registry();
   for (std::size_t i = 0; i < registry.size(); ++i) {
     parameter.help += (i == 0 ? "" : i + 1 == registry.size() ? " or " : ", ") +
-                      std::string(registry[i].name) + " (" + registry[i].help + ")";
-    parameter.choices.emplace_back(registry[i].name);
+                      std::string(registry[i].get().name) + " (" + registry[i].get().help + ")";
+    parameter.choices.emplace_back(registry[i].get().name);
   }
   parameter.get = [](const RunOptions& run) { return run.planner; };
   parameter.set = [](RunOptions& run, const std::string& text) { run.planner = text; };
@@ -312,6 +312,14 @@ std::string Parameter::flag() const {
   return flag;
 }
 
+std::string Parameter::default_shown() const {
+  const std::string text = default_text();
+  if (type != ParameterType::kReal || text == "off") return text;
+  char buffer[64];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, std::stod(text));
+  return error == std::errc() ? std::string(buffer, end) : text;
+}
+
 std::string Parameter::check(const std::string& text) const {
   if (can_be_off && text == "off") return {};
   return value_check(*this, text);
@@ -407,9 +415,8 @@ std::string options_table_markdown() {
   for (const Parameter& parameter : parameters()) {
     std::string readers;
     for (const auto& name : planners_reading(parameter)) readers += (readers.empty() ? "" : ", ") + name;
-    const std::string default_text = parameter.can_be_off ? "off" : parameter.default_text();
     table << "| `" << parameter.flag() << "` | `" << parameter.name << "` | "
-          << to_string(parameter.type) << " | `" << default_text << "` | "
+          << to_string(parameter.type) << " | `" << parameter.default_shown() << "` | "
           << markdown_cell(parameter.range_text()) << (parameter.can_be_off ? " or off" : "")
           << " | " << (parameter.run_level ? "every planner" : readers) << " | "
           << markdown_cell(parameter.help) << " |\n";

@@ -15,8 +15,8 @@ namespace tenon::planners {
 struct RunOptions {
   std::string planner{default_planner().name};
   double time_limit = 60.0;              // s of planning, after the domains are built
-  std::optional<double> regrasp_cost;    // s per regrasp: the paper's stop rule; empty: off
-  std::optional<int> target_regrasps;    // stop once a plan has at most this many; empty: off
+  std::optional<double> regrasp_cost{};  // s per regrasp: the paper's stop rule; empty: off
+  std::optional<int> target_regrasps{};  // stop once a plan has at most this many; empty: off
   PlannerOptions planner_options;        // the seed is here
 };
 
@@ -53,6 +53,9 @@ struct Parameter {
   // The command-line flag: "--" and the name with '-' for '_'.
   [[nodiscard]] std::string flag() const;
   [[nodiscard]] std::string default_text() const { return get(RunOptions{}); }
+  // The default as --help and docs show it: "off" for an optional value, reals in their shortest
+  // form ("60", where the recorded text is "60.000000").
+  [[nodiscard]] std::string default_shown() const;
   // Empty when `text` is a value of this parameter; otherwise why not, e.g. "must be more than
   // zero, not 0".
   [[nodiscard]] std::string check(const std::string& text) const;

@@ -94,10 +94,10 @@ class PlannerProgress {
 // Work a run may do, counted by the planner itself: the same run stops at the same point on any
 // machine, so tests can stop on it instead of on wall time. Empty: no limit.
 struct PlannerBudget {
-  std::optional<std::uint64_t> solver_calls;
+  std::optional<std::uint64_t> solver_calls{};
   // Summed over finished solver calls: a run stops at the first check after the call that went
   // over, not inside that call.
-  std::optional<std::uint64_t> search_nodes;
+  std::optional<std::uint64_t> search_nodes{};
 };
 
 // Stops once the best plan has at most `regrasps` regrasps.

@@ -11,8 +11,9 @@ bool PlannerInfo::reads(std::string_view parameter) const {
   return std::find(parameters.begin(), parameters.end(), parameter) != parameters.end();
 }
 
-const std::vector<PlannerInfo>& planner_registry() {
-  static const std::vector<PlannerInfo> registry{anytime_planner_info(), naive_planner_info()};
+const std::vector<std::reference_wrapper<const PlannerInfo>>& planner_registry() {
+  static const std::vector<std::reference_wrapper<const PlannerInfo>> registry{
+      anytime_planner_info(), naive_planner_info()};
   return registry;
 }
 

@@ -31,9 +31,9 @@ struct PlannerInfo {
   [[nodiscard]] bool reads(std::string_view parameter) const;
 };
 
-// Every planner, the default first. Adding a planner: declare its PlannerInfo next to it and list
-// it in registry.cpp.
-const std::vector<PlannerInfo>& planner_registry();
+// Every planner, the default first: the planners' own PlannerInfo objects. Adding a planner:
+// declare its PlannerInfo next to it and list it in registry.cpp.
+const std::vector<std::reference_wrapper<const PlannerInfo>>& planner_registry();
 const PlannerInfo& default_planner();
 // Null when no planner has this name.
 const PlannerInfo* find_planner(std::string_view name);
