@@ -19,6 +19,7 @@
 
 #include "cli/run_tenon.h"
 #include "tenon/io/plan_file.h"
+#include "tenon/planners/parameters.h"
 
 namespace tenon::cli {
 namespace {
@@ -31,6 +32,7 @@ using tenon::testing::TempFolder;
 const std::string kSource = TENON_SOURCE_DIR;
 const std::string kChair = kSource + "/examples/chair.yaml";
 const std::string kSmallPair = kSource + "/tests/data/small_pair.yaml";
+const std::string kSmallChain = kSource + "/tests/data/small_chain.yaml";
 
 // `tenon args...` with standard error on a pipe read line by line; SIGINT is sent once a line
 // contains `trigger`. Returns the exit code and everything written to standard error.
@@ -107,13 +109,20 @@ TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
 TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
   TempFolder folder;
   const std::string out = folder.file("plan.json");
-  const std::vector<std::string> args{"plan", kChair, "--out", out, "--time-limit", "600"};
+  // The naive planner with the paper's forward checking first imposes every transfer of the
+  // chair, which cannot all hold; it cannot prove that in any time this test waits, so no plan
+  // exists while it runs. The progress line comes from the planner, after the SIGINT handler is
+  // installed and the domains are built: the interrupt arrives during planning, before any plan,
+  // however slowly either process runs.
+  const std::vector<std::string> args{"plan", kChair, "--out", out, "--planner", "naive",
+                                      "--time-limit", "600"};
   SCOPED_TRACE(command_line(args));
-  // The domains of the chair take seconds to build; the interrupt arrives while they are built.
-  const auto run = interrupt_when(args, "building");
+  const auto run = interrupt_when(args, "no plan yet");
   ASSERT_TRUE(run.triggered) << run.err;
   EXPECT_EQ(run.exit_code, 5) << run.err;
-  EXPECT_NE(run.err.find("no plan written"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("stopped (interrupt) before any plan was found; no plan written"),
+            std::string::npos)
+      << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
 }
@@ -130,6 +139,94 @@ TEST(Plan, WritesAPlanThatValidates) {
   EXPECT_EQ(plan.problem_sha256, io::sha256_of_file(kSmallPair));
   const auto validated = run_tenon({"validate", kSmallPair, out});
   EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+// The plan file records every option of the run under its flag's name, and --options-from takes
+// them back: the second run is the first one again.
+TEST(Plan, OptionsFromAPlanFileRepeatTheRun) {
+  TempFolder folder;
+  const std::string first = folder.file("first.json");
+  const std::string again = folder.file("again.json");
+  const std::vector<std::string> chosen{"--seed", "3", "--min-conflicts-walk", "0.1",
+                                        "--restart-nodes", "8", "--max-reroutes", "1",
+                                        "--min-conflicts-passes", "2", "--value-order", "shuffled",
+                                        "--label-arc-consistency", "--target-regrasps", "0"};
+  std::vector<std::string> args{"plan", kSmallChain, "--out", first, "--quiet"};
+  args.insert(args.end(), chosen.begin(), chosen.end());
+  ASSERT_EQ(run_tenon(args).exit_code, 0);
+  const auto run = run_tenon({"plan", kSmallChain, "--options-from", first, "--out", again, "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto a = io::read_plan_file(first);
+  const auto b = io::read_plan_file(again);
+  EXPECT_EQ(a.options, b.options);
+  EXPECT_EQ(b.options.at("seed"), "3");
+  EXPECT_EQ(b.options.at("restart_nodes"), "8");
+  EXPECT_EQ(b.options.at("label_arc_consistency"), "on");
+  EXPECT_EQ(b.options.at("target_regrasps"), "0");
+  EXPECT_EQ(b.seed, 3u);
+  // The same plan, but for the times.
+  const auto without_times = [](io::PlanDocument plan) {
+    plan.seconds = 0.0;
+    for (auto& point : plan.trace) point.seconds = 0.0;
+    return io::to_json(plan);
+  };
+  EXPECT_EQ(without_times(a), without_times(b));
+  // A flag given beside --options-from wins over the file.
+  const std::string third = folder.file("third.json");
+  ASSERT_EQ(run_tenon({"plan", kSmallChain, "--options-from", first, "--seed", "4", "--out", third,
+                       "--quiet"})
+                .exit_code,
+            0);
+  const auto c = io::read_plan_file(third);
+  EXPECT_EQ(c.options.at("seed"), "4");
+  EXPECT_EQ(c.options.at("restart_nodes"), "8");
+}
+
+TEST(Plan, RecordsEveryOptionAndTheDiscretization) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  ASSERT_EQ(run_tenon({"plan", kSmallPair, "--out", out, "--quiet"}).exit_code, 0);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : io::read_plan_file(out).options) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "base_distance_step", "base_yaw_step", "grasp_step", "label_arc_consistency",
+                      "local_search", "max_reroutes", "min_conflicts_passes", "min_conflicts_start",
+                      "min_conflicts_steps", "min_conflicts_walk", "planner", "regrasp_cost",
+                      "restart_nodes", "seed", "target_regrasps", "time_limit", "value_order"}));
+}
+
+// The flags come from the parameter descriptions, checks included; a bad value is invalid input.
+TEST(Plan, RefusesOptionValuesOutOfRange) {
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--min-conflicts-passes", "0"},
+        {"--min-conflicts-steps", "0"},
+        {"--min-conflicts-walk", "2"},
+        {"--restart-nodes", "-1"},
+        {"--max-reroutes", "many"},
+        {"--time-limit", "0"},
+        {"--local-search", "tabu"},
+        {"--planner", "greedy"}}) {
+    std::vector<std::string> args{"plan", kSmallPair, "--quiet"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    SCOPED_TRACE(command_line(args));
+    const auto run = run_tenon(args);
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_TRUE(run.out.empty());
+  }
+}
+
+TEST(Help, PlanAndBenchListEveryOptionOfTheRegistry) {
+  const auto plan = run_tenon({"plan", "--help"});
+  const auto bench = run_tenon({"bench", "--help"});
+  ASSERT_EQ(plan.exit_code, 0);
+  ASSERT_EQ(bench.exit_code, 0);
+  for (const planners::Parameter& parameter : planners::parameters()) {
+    EXPECT_NE(plan.out.find(parameter.flag()), std::string::npos) << parameter.flag();
+    if (!parameter.run_level) {
+      EXPECT_NE(bench.out.find(parameter.flag()), std::string::npos) << parameter.flag();
+    }
+  }
+  EXPECT_NE(plan.out.find("--options-from"), std::string::npos);
 }
 
 // A bad problem file: the text of small_pair.yaml with one edit, and the line the error is on.

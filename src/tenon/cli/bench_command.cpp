@@ -37,7 +37,7 @@ std::string planner_list() {
   return list;
 }
 
-int run_bench_command(const BenchOptions& options) {
+experiments::BenchConfig bench_config(const BenchOptions& options) {
   experiments::BenchConfig config;
   config.problem_files = options.problem_files;
   config.planners = options.planners;
@@ -50,7 +50,40 @@ int run_bench_command(const BenchOptions& options) {
   planners::RunOptions run;
   planners::apply_option_texts(run, options.flags->given(), "the command line");
   config.planner_options = run.planner_options;
+  return config;
+}
 
+// runs.csv, runs.json and table.txt into the output folder; the table also on standard output.
+void write_results(const BenchOptions& options, const std::vector<experiments::RunRecord>& runs,
+                   const std::vector<experiments::TableRow>& table) {
+  const std::filesystem::path folder(options.out);
+  std::filesystem::create_directories(folder);
+  std::ostringstream csv;
+  experiments::write_csv(csv, runs);
+  io::write_file_atomically((folder / "runs.csv").string(), csv.str());
+  io::write_file_atomically((folder / "runs.json").string(), experiments::to_json(runs));
+  std::ostringstream text;
+  experiments::print_table_one(text, table);
+  io::write_file_atomically((folder / "table.txt").string(), text.str());
+  std::cout << text.str();
+}
+
+void draw_plots(const BenchOptions& options, const std::vector<experiments::RunRecord>& runs,
+                const std::vector<experiments::TableRow>& table) {
+  for (const auto& row : table) {
+    std::string error;
+    if (options.regrasp_plots &&
+        !experiments::plot_regrasps(runs, row.instance, options.out, row.instance + "-regrasps", error)) {
+      std::cerr << "bench: warning: " << error << "\n";
+    }
+    if (!experiments::plot_transfers(runs, row.instance, options.out, row.instance + "-transfers", error)) {
+      std::cerr << "bench: warning: " << error << "\n";
+    }
+  }
+}
+
+int run_bench_command(const BenchOptions& options) {
+  const experiments::BenchConfig config = bench_config(options);
   const bool terminal = isatty(STDERR_FILENO) != 0;
   experiments::BenchProgress progress;
   progress.status = [terminal](const std::string& line) {
@@ -63,31 +96,9 @@ int run_bench_command(const BenchOptions& options) {
   const auto runs = experiments::run_bench(config, progress);
   if (terminal) std::cerr << "\n";
 
-  std::filesystem::create_directories(options.out);
-  std::ostringstream csv;
-  experiments::write_csv(csv, runs);
-  io::write_file_atomically((std::filesystem::path(options.out) / "runs.csv").string(), csv.str());
-  io::write_file_atomically((std::filesystem::path(options.out) / "runs.json").string(),
-                            experiments::to_json(runs));
-
   const auto table = experiments::table_one(runs);
-  std::ostringstream text;
-  experiments::print_table_one(text, table);
-  io::write_file_atomically((std::filesystem::path(options.out) / "table.txt").string(), text.str());
-  std::cout << text.str();
-
-  if (options.plots) {
-    for (const auto& row : table) {
-      std::string error;
-      if (options.regrasp_plots &&
-          !experiments::plot_regrasps(runs, row.instance, options.out, row.instance + "-regrasps", error)) {
-        std::cerr << "bench: warning: " << error << "\n";
-      }
-      if (!experiments::plot_transfers(runs, row.instance, options.out, row.instance + "-transfers", error)) {
-        std::cerr << "bench: warning: " << error << "\n";
-      }
-    }
-  }
+  write_results(options, runs, table);
+  if (options.plots) draw_plots(options, runs, table);
   std::cerr << "bench: " << runs.size() << " runs; results in " << options.out << "/runs.csv, runs.json, table.txt"
             << (options.plots ? " and the plots there" : "") << "\n";
   int invalid = 0;

@@ -35,71 +35,67 @@ std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a, cons
   return both;
 }
 
-SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
-  SearchProblem problem;
-  problem.model = &model;
-  const std::size_t n = model.num_variables();
-  problem.given = spec.given.size() == 0 ? Assignment(n) : spec.given;
-  check_fits(model, problem.given);
+namespace {
 
+template <typename... Parts>
+[[noreturn]] void misuse(const Parts&... parts) {
+  std::ostringstream message;
+  (message << ... << parts);
+  throw Error(message.str());
+}
+
+// The free variables, each once and in the model, with the scores kScored needs.
+void add_free(SearchProblem& problem, const Model& model, const SearchSpec& spec) {
+  const std::size_t n = model.num_variables();
   problem.is_free.assign(n, 0);
   for (VariableId x : spec.free) {
     if (!x.valid() || x.index() >= n) {
-      std::ostringstream message;
-      message << "search: expected free variables in [0, " << n << "); got " << x;
-      throw Error(message.str());
+      misuse("search: expected free variables in [0, ", n, "); got ", x);
     }
     if (problem.is_free[x.index()] != 0) {
-      std::ostringstream message;
-      message << "search: expected each free variable once; got " << x << " twice";
-      throw Error(message.str());
+      misuse("search: expected each free variable once; got ", x, " twice");
     }
     problem.is_free[x.index()] = 1;
     problem.free.push_back(x);
-    if (spec.value_order == ValueOrder::kScored) {
-      if (spec.value_scores == nullptr || spec.value_scores->size() <= x.index() ||
-          (*spec.value_scores)[x.index()].size() != model.domain_size(x)) {
-        std::ostringstream message;
-        message << "search: ValueOrder::kScored needs one score per value of free variable " << x;
-        throw Error(message.str());
-      }
+    if (spec.value_order == ValueOrder::kScored &&
+        (spec.value_scores == nullptr || spec.value_scores->size() <= x.index() ||
+         (*spec.value_scores)[x.index()].size() != model.domain_size(x))) {
+      misuse("search: ValueOrder::kScored needs one score per value of free variable ", x);
     }
   }
+}
 
+void add_imposed(SearchProblem& problem, const Model& model, const SearchSpec& spec) {
   std::vector<char> seen_imposed(model.num_soft_constraints(), 0);
   for (SoftConstraintId c : spec.imposed) {
     if (!c.valid() || c.index() >= model.num_soft_constraints()) {
-      std::ostringstream message;
-      message << "search: expected imposed soft constraints in [0, "
-              << model.num_soft_constraints() << "); got " << c;
-      throw Error(message.str());
+      misuse("search: expected imposed soft constraints in [0, ", model.num_soft_constraints(),
+             "); got ", c);
     }
     // Imposing a constraint twice means the same as once; keep it once so counts stay honest.
     if (seen_imposed[c.index()] != 0) continue;
     seen_imposed[c.index()] = 1;
     problem.imposed.push_back(c);
   }
+}
 
+// Label restrictions on free variables, at most one each, their labels sorted without repeats.
+void add_label_restrictions(SearchProblem& problem, const Model& model, const SearchSpec& spec) {
+  const std::size_t n = model.num_variables();
   problem.allowed.resize(n);
   problem.restricted.assign(n, 0);
   for (const LabelRestriction& restriction : spec.label_restrictions) {
     const VariableId x = restriction.variable;
     if (!x.valid() || x.index() >= n || problem.is_free[x.index()] == 0) {
-      std::ostringstream message;
-      message << "search: expected label restrictions on free variables only; got " << x;
-      throw Error(message.str());
+      misuse("search: expected label restrictions on free variables only; got ", x);
     }
     if (problem.restricted[x.index()] != 0) {
-      std::ostringstream message;
-      message << "search: expected at most one label restriction per variable; got two for " << x;
-      throw Error(message.str());
+      misuse("search: expected at most one label restriction per variable; got two for ", x);
     }
     if (!std::is_sorted(restriction.labels.begin(), restriction.labels.end()) ||
         std::adjacent_find(restriction.labels.begin(), restriction.labels.end()) !=
             restriction.labels.end()) {
-      std::ostringstream message;
-      message << "search: expected the restricted labels of " << x << " sorted, without repeats";
-      throw Error(message.str());
+      misuse("search: expected the restricted labels of ", x, " sorted, without repeats");
     }
     problem.restricted[x.index()] = 1;
     auto& allowed = problem.allowed[x.index()];
@@ -108,8 +104,11 @@ SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
       allowed.insert(allowed.end(), values.begin(), values.end());
     }
   }
+}
 
-  problem.arcs.resize(n);
+// Per free variable, the hard constraints to present neighbours, then the imposed soft ones.
+void add_arcs(SearchProblem& problem, const Model& model) {
+  problem.arcs.resize(model.num_variables());
   for (VariableId x : problem.free) {
     for (const Neighbour& neighbour : model.neighbours(x)) {
       if (problem.present(neighbour.variable)) {
@@ -127,6 +126,19 @@ SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
       problem.arcs[constraint.second.index()].push_back({constraint.first, {}, c});
     }
   }
+}
+
+}  // namespace
+
+SearchProblem make_search_problem(const Model& model, const SearchSpec& spec) {
+  SearchProblem problem;
+  problem.model = &model;
+  problem.given = spec.given.size() == 0 ? Assignment(model.num_variables()) : spec.given;
+  check_fits(model, problem.given);
+  add_free(problem, model, spec);
+  add_imposed(problem, model, spec);
+  add_label_restrictions(problem, model, spec);
+  add_arcs(problem, model);
   return problem;
 }
 

@@ -230,6 +230,12 @@ PlanDocument parse_plan(const std::string& text, const std::string& name) {
   const json& seed = r.member(planner, "seed", "$.planner");
   if (!seed.is_number_unsigned() && !seed.is_number_integer()) fail(name, "$.planner.seed", "expected an integer");
   plan.seed = seed.get<std::uint64_t>();
+  if (const auto options = planner.find("options"); options != planner.end()) {  // optional
+    if (!options->is_object()) fail(name, "$.planner.options", "expected an object");
+    for (const auto& [key, value] : options->items()) {
+      plan.options[key] = r.text(value, "$.planner.options." + key);
+    }
+  }
   const json& operations = r.array(r.member(document, "operations", "$"), "$.operations");
   for (std::size_t o = 0; o < operations.size(); ++o) {
     const std::string path = "$.operations[" + std::to_string(o) + "]";
