@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -132,9 +133,13 @@ INSTANTIATE_TEST_SUITE_P(Examples, SmallInstance, ::testing::Values("stairs-4", 
 TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   BenchConfig config;
   config.problem_files = {example_path("stairs-4")};
-  config.planners = {"anytime"};
+  config.planners = {std::string(planners::kAnytimePlanner)};
   config.seeds = 2;
-  config.time_limit = 30.0;  // a budget: the all-regrasps plan takes about a second here
+  // The runs stop on solver calls, the same on any machine; the time limit is a net for a run that
+  // has gone wrong, beyond the ctest timeout.
+  config.budget = {.solver_calls = 20};  // fewer than a run to its end takes (28)
+  config.time_limit = 3600.0;
+  config.planner_options.min_conflicts_steps_per_variable = 40;  // recorded in its column
   int status_lines = 0;
   BenchProgress progress{[&status_lines](const std::string&) { ++status_lines; }};
   const auto runs = run_bench(config, progress);
@@ -153,6 +158,9 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
     EXPECT_EQ(run.transfers_solved, 12 - run.final_regrasps);
     EXPECT_GT(run.peak_rss_mib, 0.0);
     EXPECT_GT(run.domain_values, 0u);
+    EXPECT_EQ(run.stopped_by, "budget");
+    EXPECT_GE(run.solver_calls, 20u);
+    EXPECT_EQ(run.planner_options.seed, run.seed);
   }
   EXPECT_EQ(runs[0].seed + 1, runs[1].seed);
 
@@ -172,6 +180,17 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   const auto json = nlohmann::json::parse(to_json(runs));
   ASSERT_EQ(json.size(), 2u);
   for (const auto& column : csv_columns()) EXPECT_TRUE(json[0].contains(column)) << column;
+  // One column per planner option, typed in the JSON.
+  for (const planners::Parameter* parameter : planners::planner_parameters()) {
+    EXPECT_NE(std::find(csv_columns().begin(), csv_columns().end(), parameter->name),
+              csv_columns().end())
+        << parameter->name;
+  }
+  EXPECT_EQ(json[0]["min_conflicts_steps"], 40);
+  EXPECT_EQ(json[0]["min_conflicts_walk"], 0.02);
+  EXPECT_EQ(json[0]["label_arc_consistency"], false);
+  EXPECT_EQ(json[0]["local_search"], "min-conflicts");
+  EXPECT_EQ(json[0]["value_order"], "least-constraining");
 
   const auto table = table_one(runs);
   ASSERT_EQ(table.size(), 1u);
@@ -184,10 +203,11 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   EXPECT_NE(printed.str().find("stairs-4"), std::string::npos);
 }
 
-RunRecord synthetic_run(std::uint64_t seed, std::vector<planners::TracePoint> trace) {
+RunRecord synthetic_run(std::uint64_t seed, std::vector<planners::TracePoint> trace,
+                        std::string_view planner = planners::kAnytimePlanner) {
   RunRecord run;
   run.instance = "chair";
-  run.planner = "anytime";
+  run.planner = std::string(planner);
   run.seed = seed;
   run.potential_transfers = 10;
   run.final_regrasps = trace.back().regrasps;
@@ -216,6 +236,24 @@ TEST(Plots, RegraspSeriesSplitRunsByFinalRegraspsWithMeanAndDeviation) {
   EXPECT_DOUBLE_EQ(series[0].levels[5].mean_seconds, 3.0);  // 5 regrasps: reached with 2
   EXPECT_DOUBLE_EQ(series[1].levels.back().mean_seconds, 5.0);
   EXPECT_DOUBLE_EQ(series[1].levels.back().stddev_seconds, 0.0);
+}
+
+// Table I's naive column holds the planners that are not anytime, as the registry declares them.
+TEST(Bench, TableOneSplitsRunsByWhetherThePlannerIsAnytime) {
+  RunRecord naive = synthetic_run(1, {{3.0, 1, 9}}, planners::kNaivePlanner);
+  naive.stopped_by = "completed";
+  naive.plan_found = true;
+  naive.planner_seconds = 3.0;
+  const auto table = table_one({synthetic_run(1, {{1.0, 10, 0}, {2.0, 1, 9}}), naive});
+  ASSERT_EQ(table.size(), 1u);
+  EXPECT_EQ(table[0].anytime_runs, 1);
+  EXPECT_EQ(table[0].naive_runs, 1);
+  EXPECT_EQ(table[0].naive_finished, 1);
+  EXPECT_DOUBLE_EQ(table[0].naive_seconds, 3.0);
+  // Fig. 5 is drawn from the anytime runs only.
+  const auto series = regrasp_series({synthetic_run(1, {{1.0, 10, 0}, {2.0, 1, 9}}), naive}, "chair");
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].runs, 1);
 }
 
 }  // namespace
