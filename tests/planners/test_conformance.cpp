@@ -64,21 +64,20 @@ struct PlannerVariant {
   }
 };
 
-// The values of a parameter other than its default: every other choice, or the other of on/off.
-std::vector<std::string> other_values(const Parameter& parameter) {
+// The choices of a parameter other than its default; none for a number or an on/off switch.
+std::vector<std::string> other_choices(const Parameter& parameter) {
   std::vector<std::string> values;
-  if (parameter.type == ParameterType::kBool) {
-    values.push_back(parameter.default_text() == "on" ? "off" : "on");
-  } else if (parameter.type == ParameterType::kChoice) {
-    for (const auto& choice : parameter.choices) {
-      if (choice != parameter.default_text()) values.push_back(choice);
-    }
+  if (parameter.type != ParameterType::kChoice) return values;
+  for (const auto& choice : parameter.choices) {
+    if (choice != parameter.default_text()) values.push_back(choice);
   }
   return values;
 }
 
-// Every planner of the registry with its defaults, and once more for every other value of each
-// choice or on/off parameter it reads (numbers are budgets and rates, not behaviours to switch).
+// Every planner of the registry with its defaults, and once more for every other choice of each
+// choice parameter it reads: the choices pick among algorithms, each with its own guarantees.
+// (Numbers are budgets and rates; the label arc consistency switch changes the propagation, not
+// what a run may claim, and test_chair.cpp runs the naive planner with it.)
 std::vector<PlannerVariant> all_variants() {
   std::vector<PlannerVariant> variants;
   for (const PlannerInfo& info : planner_registry()) {
@@ -86,7 +85,7 @@ std::vector<PlannerVariant> all_variants() {
     for (const std::string_view name : info.parameters) {
       const Parameter* parameter = find_parameter(name);
       if (parameter == nullptr) continue;  // test_registry fails on it
-      for (const auto& value : other_values(*parameter)) {
+      for (const auto& value : other_choices(*parameter)) {
         variants.push_back({std::string(info.name), parameter->name, value});
       }
     }
@@ -398,13 +397,12 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(all_cases()),
                          case_name);
 
-TEST(PlannerRegistry, TheSuiteRunsEveryPlannerAndEveryChoiceOfItsSwitches) {
+TEST(PlannerRegistry, TheSuiteRunsEveryPlannerAndEveryChoiceOfItsOptions) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
   EXPECT_EQ(labels, (std::vector<std::string>{
                         "anytime", "anytime_local_search_complete", "anytime_local_search_decomposed",
-                        "anytime_label_arc_consistency", "anytime_value_order_shuffled",
-                        "anytime_min_conflicts_start_best", "naive", "naive_label_arc_consistency"}));
+                        "anytime_value_order_shuffled", "anytime_min_conflicts_start_best", "naive"}));
 }
 
 }  // namespace
