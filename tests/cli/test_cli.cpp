@@ -141,7 +141,7 @@ TEST(Plan, WritesAPlanThatValidates) {
   EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
 }
 
-// The plan file records every option of the run under its flag's name, and --options-from takes
+// The plan file records every option of the run by name, and --options-from takes
 // them back: the second run is the first one again.
 TEST(Plan, OptionsFromAPlanFileRepeatTheRun) {
   TempFolder folder;
