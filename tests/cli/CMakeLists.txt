@@ -1,2 +1,2 @@
-tenon_test(cli SOURCES test_cli.cpp DEPENDS tenon::io)
+tenon_test(cli SOURCES test_cli.cpp DEPENDS tenon::io tenon::planners)
 add_dependencies(test_cli tenon)

@@ -114,8 +114,8 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
   // exists while it runs. The progress line comes from the planner, after the SIGINT handler is
   // installed and the domains are built: the interrupt arrives during planning, before any plan,
   // however slowly either process runs.
-  const std::vector<std::string> args{"plan", kChair, "--out", out, "--planner", "naive",
-                                      "--time-limit", "600"};
+  const std::vector<std::string> args{"plan",      kChair, "--out", out, "--planner",
+                                      std::string(planners::kNaivePlanner), "--time-limit", "600"};
   SCOPED_TRACE(command_line(args));
   const auto run = interrupt_when(args, "no plan yet");
   ASSERT_TRUE(run.triggered) << run.err;

@@ -214,5 +214,33 @@ TEST(LabelRestrictions, MisuseIsAnError) {
   EXPECT_EQ(outcome.assignment.value(a).value(), 1);
 }
 
+// Regression: a caller's stop condition that reads kBudget (a planner-level work budget) was
+// taken for a block's own node budget running out, so the block search restarted until its
+// restart budget overflowed and the search ended kStopped with no reason. It must stop at once
+// with the caller's reason.
+TEST(Decomposed, ACallerStopThatReadsBudgetStopsItWithThatReason) {
+  int stopped = 0;
+  for (int seed = 0; seed < 200; ++seed) {
+    for (const int checks_before_stop : {1, 3, 10, 40}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", stop after " +
+                   std::to_string(checks_before_stop) + " checks");
+      Rng rng(static_cast<std::uint64_t>(seed));
+      auto csp = make_random_csp(rng, kBlocky);
+      csp->spec.value_order = ValueOrder::kShuffled;
+      auto checks = std::make_shared<int>(0);
+      csp->spec.stop = stop_when([checks, checks_before_stop] {
+        return ++*checks > checks_before_stop ? StopReason::kBudget : StopReason::kNone;
+      });
+      const SearchOutcome outcome =
+          decomposed_search(csp->model, csp->spec, rng, {.restart_nodes = 1, .block_node_budget = std::nullopt});
+      if (outcome.status != SearchStatus::kStopped) continue;
+      ++stopped;
+      EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+      EXPECT_LE(*checks, checks_before_stop + 8) << "went on long after the stop";
+    }
+  }
+  EXPECT_GT(stopped, 100);
+}
+
 }  // namespace
 }  // namespace tenon::csp
