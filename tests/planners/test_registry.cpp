@@ -231,6 +231,28 @@ TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
   }
 }
 
+// A complete local search cut short by the run's budget has proved nothing: whatever the point
+// at which the budget stops it, the run does not claim optimality (small_tight needs a regrasp).
+TEST(Budget, ARunStoppedByItsBudgetNeverClaimsOptimality) {
+  const auto& p = loaded(data_file("small_tight.yaml"));
+  const auto planner = make_planner(kAnytimePlanner);
+  for (const LocalSearch local_search : {LocalSearch::kComplete, LocalSearch::kDecomposed}) {
+    SCOPED_TRACE(std::string(to_string(local_search)));
+    GraspCsp whole_csp(p.problem, p.domains);
+    const PlannerOptions options{.seed = 2, .local_search = local_search};
+    const auto whole = solve_within(*planner, whole_csp, options, {.budget = {.solver_calls = 1000}});
+    ASSERT_EQ(whole.stopped_by, StopReason::kCompleted);
+    ASSERT_TRUE(whole.optimal);
+    for (std::uint64_t calls = 1; calls < whole.solver_calls; ++calls) {
+      SCOPED_TRACE("budget " + std::to_string(calls));
+      GraspCsp csp(p.problem, p.domains);
+      const auto cut = solve_within(*planner, csp, options, {.budget = {.solver_calls = calls}});
+      EXPECT_EQ(cut.stopped_by, StopReason::kBudget);
+      EXPECT_FALSE(cut.optimal);
+    }
+  }
+}
+
 TEST(Budget, SearchNodesAreCountedAndStopARun) {
   const auto& p = loaded(data_file("small_chain.yaml"));
   GraspCsp csp(p.problem, p.domains);
