@@ -158,6 +158,12 @@ void read_header(const Reader& r, const json& document, PlanDocument& plan) {
   const json& seed = r.member(planner, "seed", "$.planner");
   if (!seed.is_number_unsigned() && !seed.is_number_integer()) r.reject("$.planner.seed", "expected an integer");
   plan.seed = seed.get<std::uint64_t>();
+  if (const auto options = planner.find("options"); options != planner.end()) {  // optional
+    if (!options->is_object()) r.reject("$.planner.options", "expected an object");
+    for (const auto& [key, value] : options->items()) {
+      plan.options[key] = r.text(value, "$.planner.options." + key);
+    }
+  }
 }
 
 PlannedInput read_input(const Reader& r, const json& value, const std::string& path) {
