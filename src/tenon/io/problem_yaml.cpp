@@ -15,17 +15,16 @@
 #include <utility>
 
 #include "tenon/geometry/mesh.h"
-#include "tenon/robot/youbot.h"
-#include "tenon/scene/grasps.h"
+#include "tenon/io/problem_text.h"
+#include "tenon/scene/problem_builder.h"
 
 namespace tenon::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kFormatVersion = 1;
+using problem_text::kFormatVersion;
 constexpr double kUnitQuaternionTolerance = 1e-6;
-constexpr const char* kKnownRobotModels = "youbot";
 
 std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
 
@@ -75,14 +74,21 @@ class Source {
   fs::path base_dir_;
 };
 
+void require_map(const Source& source, const YAML::Node& node, const std::string& what) {
+  if (!node.IsMap()) source.fail(node, "expected a map for " + what + ", got " + describe(node));
+}
+
 // A YAML map whose keys were checked against the allowed ones.
 class MapView {
  public:
   MapView(const Source& source, const YAML::Node& node, std::string what,
           std::initializer_list<const char*> allowed)
+      : MapView(source, node, std::move(what), std::vector<std::string>(allowed.begin(), allowed.end())) {}
+
+  MapView(const Source& source, const YAML::Node& node, std::string what,
+          const std::vector<std::string>& allowed_names)
       : source_(source), node_(node), what_(std::move(what)) {
-    if (!node.IsMap()) source.fail(node, "expected a map for " + what_ + ", got " + describe(node));
-    std::vector<std::string> allowed_names(allowed.begin(), allowed.end());
+    require_map(source, node, what_);
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node key = it->first;
       if (!key.IsScalar()) {
@@ -193,6 +199,21 @@ const YAML::Node& require_nonempty_list(const Source& source, const YAML::Node& 
   return node;
 }
 
+Mat3 read_quaternion(const Source& source, const YAML::Node& node, const std::string& what) {
+  const std::string field = "quaternion of " + what;
+  if (!node.IsSequence() || node.size() != 4) {
+    source.fail(node, "expected a list of 4 numbers [w, x, y, z] for " + field + ", got " +
+                          describe(node));
+  }
+  const Quat q(read_number(source, node[0], field + "[0]"), read_number(source, node[1], field + "[1]"),
+               read_number(source, node[2], field + "[2]"), read_number(source, node[3], field + "[3]"));
+  if (std::abs(q.norm() - 1.0) > kUnitQuaternionTolerance) {
+    source.fail(node, field + " has norm " + number_text(q.norm()) +
+                          "; expected a unit quaternion [w, x, y, z] (norm 1 within 1e-6)");
+  }
+  return problem_text::rotation_from_quaternion(q);
+}
+
 // xyz (m) plus at most one of rpy (rad), rpy_deg (degrees), quaternion [w, x, y, z].
 Pose read_pose(const Source& source, const YAML::Node& node, const std::string& what) {
   const MapView map(source, node, what, {"xyz", "rpy", "rpy_deg", "quaternion"});
@@ -207,26 +228,11 @@ Pose read_pose(const Source& source, const YAML::Node& node, const std::string& 
   }
   Mat3 rotation = Mat3::Identity();
   if (auto value = map.get("rpy")) {
-    const Vec3 rpy = read_vec3(source, *value, "rpy of " + what);
-    rotation = rot_rpy(rpy[0], rpy[1], rpy[2]);
+    rotation = problem_text::rotation_from_rpy(read_vec3(source, *value, "rpy of " + what));
   } else if (auto value = map.get("rpy_deg")) {
-    const Vec3 rpy = read_vec3(source, *value, "rpy_deg of " + what) * (kPi / 180.0);
-    rotation = rot_rpy(rpy[0], rpy[1], rpy[2]);
+    rotation = problem_text::rotation_from_rpy_deg(read_vec3(source, *value, "rpy_deg of " + what));
   } else if (auto value = map.get("quaternion")) {
-    const std::string field = "quaternion of " + what;
-    if (!value->IsSequence() || value->size() != 4) {
-      source.fail(*value, "expected a list of 4 numbers [w, x, y, z] for " + field + ", got " +
-                              describe(*value));
-    }
-    const Quat q(read_number(source, (*value)[0], field + "[0]"),
-                 read_number(source, (*value)[1], field + "[1]"),
-                 read_number(source, (*value)[2], field + "[2]"),
-                 read_number(source, (*value)[3], field + "[3]"));
-    if (std::abs(q.norm() - 1.0) > kUnitQuaternionTolerance) {
-      source.fail(*value, field + " has norm " + number_text(q.norm()) +
-                              "; expected a unit quaternion [w, x, y, z] (norm 1 within 1e-6)");
-    }
-    rotation = q.normalized().toRotationMatrix();
+    rotation = read_quaternion(source, *value, what);
   }
   return make_pose(xyz, rotation);
 }
@@ -236,8 +242,61 @@ Pose read_optional_pose(const Source& source, const MapView& map, const std::str
   return Pose::Identity();
 }
 
-geometry::Primitive read_primitive(const Source& source, const YAML::Node& node,
-                                   const std::string& what) {
+geometry::Shape read_box(const Source& source, const YAML::Node& node, const std::string& what) {
+  const Vec3 size = read_vec3(source, node, "box size of " + what);
+  if ((size.array() <= 0.0).any()) {
+    source.fail(node, "box size of " + what + " must be positive along x, y and z, got [" +
+                          number_text(size.x()) + ", " + number_text(size.y()) + ", " +
+                          number_text(size.z()) + "] (m)");
+  }
+  return geometry::Box{size};
+}
+
+geometry::Shape read_cylinder(const Source& source, const YAML::Node& node,
+                              const std::string& what) {
+  const MapView fields(source, node, "cylinder of " + what, {"radius", "length"});
+  return geometry::Cylinder{
+      .radius = read_positive(source, fields.require("radius"), "cylinder radius of " + what),
+      .length = read_positive(source, fields.require("length"), "cylinder length of " + what)};
+}
+
+// A mesh primitive and the file it came from, as written.
+struct ReadMesh {
+  geometry::Shape shape;
+  scene::MeshFile file;
+};
+
+ReadMesh read_mesh(const Source& source, const YAML::Node& node, const std::string& what) {
+  const MapView fields(source, node, "mesh of " + what, {"file", "scale"});
+  const YAML::Node file_node = fields.require("file");
+  ReadMesh mesh;
+  mesh.file.path = read_text(source, file_node, "mesh file of " + what);
+  if (auto value = fields.get("scale")) {
+    mesh.file.scale = read_positive(source, *value, "mesh scale of " + what);
+  }
+  const fs::path path = source.resolve(mesh.file.path);
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) {
+    source.fail(file_node, "mesh file " + in_quotes(mesh.file.path) + " of " + what +
+                               " not found (looked for " + path.string() +
+                               "); mesh paths are relative to the problem file");
+  }
+  try {
+    mesh.shape = geometry::load_mesh(path.string(), mesh.file.scale);
+  } catch (const Error& e) {
+    source.fail(file_node, std::string(e.what()) + " (mesh of " + what + ")");
+  }
+  return mesh;
+}
+
+// The primitives of a part or an obstacle, with the files its meshes came from.
+struct ReadShapes {
+  geometry::CompositeShape shape;
+  scene::MeshFiles mesh_files;  // one per primitive
+};
+
+void read_primitive(const Source& source, const YAML::Node& node, const std::string& what,
+                    ReadShapes& shapes) {
   const MapView map(source, node, what, {"box", "cylinder", "mesh", "pose", "name"});
   int kinds = 0;
   for (const char* key : {"box", "cylinder", "mesh"}) kinds += map.has(key) ? 1 : 0;
@@ -248,101 +307,48 @@ geometry::Primitive read_primitive(const Source& source, const YAML::Node& node,
   geometry::Primitive primitive;
   primitive.X_FS = read_optional_pose(source, map, "pose of " + what);
   if (auto name = map.get("name")) primitive.name = read_text(source, *name, "name of " + what);
-
+  std::optional<scene::MeshFile> mesh_file;
   if (auto box = map.get("box")) {
-    const Vec3 size = read_vec3(source, *box, "box size of " + what);
-    if ((size.array() <= 0.0).any()) {
-      source.fail(*box, "box size of " + what + " must be positive along x, y and z, got [" +
-                            number_text(size.x()) + ", " + number_text(size.y()) + ", " +
-                            number_text(size.z()) + "] (m)");
-    }
-    primitive.shape = geometry::Box{size};
+    primitive.shape = read_box(source, *box, what);
   } else if (auto cylinder = map.get("cylinder")) {
-    const MapView fields(source, *cylinder, "cylinder of " + what, {"radius", "length"});
-    primitive.shape = geometry::Cylinder{
-        .radius = read_positive(source, fields.require("radius"), "cylinder radius of " + what),
-        .length = read_positive(source, fields.require("length"), "cylinder length of " + what)};
+    primitive.shape = read_cylinder(source, *cylinder, what);
   } else {
-    const YAML::Node mesh_node = *map.get("mesh");
-    const MapView fields(source, mesh_node, "mesh of " + what, {"file", "scale"});
-    const YAML::Node file_node = fields.require("file");
-    const std::string file = read_text(source, file_node, "mesh file of " + what);
-    double scale = 1.0;
-    if (auto value = fields.get("scale")) {
-      scale = read_positive(source, *value, "mesh scale of " + what);
-    }
-    const fs::path path = source.resolve(file);
-    std::error_code error;
-    if (!fs::is_regular_file(path, error)) {
-      source.fail(file_node, "mesh file " + in_quotes(file) + " of " + what + " not found (looked for " +
-                                 path.string() + "); mesh paths are relative to the problem file");
-    }
-    try {
-      primitive.shape = geometry::load_mesh(path.string(), scale);
-    } catch (const Error& e) {
-      source.fail(file_node, std::string(e.what()) + " (mesh of " + what + ")");
-    }
+    ReadMesh mesh = read_mesh(source, *map.get("mesh"), what);
+    primitive.shape = std::move(mesh.shape);
+    mesh_file = std::move(mesh.file);
   }
-  return primitive;
+  shapes.shape.primitives.push_back(std::move(primitive));
+  shapes.mesh_files.push_back(std::move(mesh_file));
 }
 
-std::vector<geometry::Primitive> read_shapes(const Source& source, const YAML::Node& node,
-                                             const std::string& owner) {
+ReadShapes read_shapes(const Source& source, const YAML::Node& node, const std::string& owner) {
   require_nonempty_list(source, node, "shapes of " + owner);
-  std::vector<geometry::Primitive> primitives;
+  ReadShapes shapes;
   for (std::size_t index = 0; index < node.size(); ++index) {
-    primitives.push_back(read_primitive(
-        source, node[index], "shape " + std::to_string(index + 1) + " of " + owner));
+    read_primitive(source, node[index], "shape " + std::to_string(index + 1) + " of " + owner,
+                   shapes);
   }
-  return primitives;
+  return shapes;
 }
 
-// Names must be unique within their kind; the first definition is cited in the message.
-class NameRegistry {
- public:
-  NameRegistry(const Source& source, std::string kind) : source_(source), kind_(std::move(kind)) {}
-  void add(const std::string& name, const YAML::Node& node, const std::string& defined_as = "") {
-    const auto [found, inserted] = first_.emplace(name, std::make_pair(source_.where(node), defined_as));
-    if (!inserted) {
-      const std::string earlier = found->second.second.empty() ? "" : " as " + found->second.second;
-      source_.fail(node, "duplicate " + kind_ + " name " + in_quotes(name) + ": already defined" +
-                             earlier + " at " + found->second.first.str() + "; names must be unique");
-    }
+// The value of a robot model option, read as the model declares it; its bound is the registry's
+// to check.
+robot::OptionValue read_robot_option(const Source& source, const YAML::Node& node,
+                                     const robot::RobotOptionSpec& spec) {
+  switch (spec.kind) {
+    case robot::OptionKind::kNumber: return read_number(source, node, spec.label());
+    case robot::OptionKind::kFlag: return read_bool(source, node, spec.label());
+    case robot::OptionKind::kText: return read_text(source, node, spec.label());
   }
+  source.fail(node, "option " + in_quotes(spec.name) + " has a kind this reader does not know");
+}
 
- private:
-  const Source& source_;
-  std::string kind_;
-  std::map<std::string, std::pair<SourceLocation, std::string>> first_;
-};
-
-struct ParsedPart {
-  scene::Part part;
-  YAML::Node node;
-  std::vector<std::pair<Pose, YAML::Node>> explicit_grasps;  // X_PG and where it was given
-};
-
-struct ParsedInput {
-  std::string assembly;
-  YAML::Node assembly_node;
-  Pose X_OI = Pose::Identity();
-};
-
-struct ParsedOperation {
-  std::string name;
-  YAML::Node node;
-  std::optional<std::string> pick;  // the part, for a pick operation
-  YAML::Node pick_node;
-  std::string output;  // the new assembly, for an assembly operation
-  YAML::Node output_node;
-  Pose X_WO = Pose::Identity();
-  std::vector<ParsedInput> inputs;
-  std::vector<std::size_t> needs;  // file indices of operations producing its inputs
-};
-
+// Reads a problem file into a scene::ProblemBuilder, passing the location of every entity and
+// field; the builder does the modelling and its errors point at those locations.
 class ProblemLoader {
  public:
-  explicit ProblemLoader(const Source& source) : source_(source) {}
+  ProblemLoader(const Source& source, const robot::RobotRegistry& robots)
+      : source_(source), robots_(robots) {}
 
   scene::Problem load(const std::string& text) {
     YAML::Node root;
@@ -365,83 +371,82 @@ class ProblemLoader {
   }
 
  private:
-  scene::Problem load_root(const YAML::Node& root) {
+  scene::Problem load_root(const YAML::Node& root) const {
     const MapView top(source_, root, "the problem file",
                       {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles",
                        "operations"});
-    const YAML::Node version = top.require("tenon");
+    check_format_version(top.require("tenon"));
+    scene::ProblemBuilder builder(problem_name(top));
+    builder.set_source_file(source_.file());
+    read_robots(top.require("robots"), builder);
+    if (auto floor = top.get("floor")) read_floor(*floor, builder);
+    if (auto discretization = top.get("discretization")) {
+      read_discretization(*discretization, builder);
+    }
+    read_parts(top.require("parts"), builder);
+    if (auto obstacles = top.get("obstacles"); obstacles && !obstacles->IsNull()) {
+      read_obstacles(*obstacles, builder);
+    }
+    read_operations(top.require("operations"), builder);
+    return builder.build();
+  }
+
+  void check_format_version(const YAML::Node& version) const {
     if (read_positive_integer(source_, version, "format version 'tenon'") != kFormatVersion) {
       source_.fail(version, "unsupported format version " + version.Scalar() +
                                 "; this build reads 'tenon: " + std::to_string(kFormatVersion) + "'");
     }
-
-    scene::Problem problem;
-    problem.source_file = source_.file();
-    problem.name = fs::path(source_.file()).stem().string();
-    if (auto name = top.get("name")) problem.name = read_text(source_, *name, "problem name");
-
-    read_robots(top.require("robots"), problem);
-    if (auto floor = top.get("floor")) {
-      const MapView map(source_, *floor, "floor", {"height"});
-      if (auto height = map.get("height")) {
-        problem.floor_height = read_number(source_, *height, "floor height");
-      }
-    }
-    if (auto discretization = top.get("discretization")) {
-      read_discretization(*discretization, problem.discretization);
-    }
-
-    std::vector<ParsedPart> parts = read_parts(top.require("parts"));
-    if (auto obstacles = top.get("obstacles"); obstacles && !obstacles->IsNull()) {
-      problem.obstacles = read_obstacles(*obstacles);
-    }
-    std::vector<ParsedOperation> operations =
-        read_operations(top.require("operations"), parts, problem.team.count);
-    const std::vector<std::size_t> order = operation_order(operations);
-
-    for (ParsedPart& parsed : parts) problem.parts.push_back(std::move(parsed.part));
-    build_assemblies_and_operations(operations, order, problem);
-    attach_grasps(parts, problem);
-    return problem;
   }
 
-  void read_robots(const YAML::Node& node, scene::Problem& problem) const {
-    const MapView map(source_, node, "robots",
-                      {"model", "count", "max_gripper_opening", "hardware_joint_limits",
-                       "collision_padding"});
-    std::string model = "youbot";
-    YAML::Node model_node = node;
-    if (auto value = map.get("model")) {
-      model_node = *value;
-      model = read_text(source_, model_node, "robot model");
-    }
-    if (model != "youbot") {
-      source_.fail(model_node, "unknown robot model " + in_quotes(model) + "; known models: " +
-                                   kKnownRobotModels);
-    }
-    problem.team.count = read_positive_integer(source_, map.require("count"), "robot count");
-
-    robot::YouBotOptions options;
-    if (auto value = map.get("max_gripper_opening")) {
-      options.max_gripper_opening = read_positive(source_, *value, "max_gripper_opening (m)");
-    }
-    if (auto value = map.get("hardware_joint_limits")) {
-      options.hardware_joint_limits = read_bool(source_, *value, "hardware_joint_limits");
-    }
-    if (auto value = map.get("collision_padding")) {
-      options.collision_padding = read_number(source_, *value, "collision_padding (m)");
-      if (options.collision_padding < 0.0) {
-        source_.fail(*value, "collision_padding must be zero or positive, got " +
-                                 number_text(options.collision_padding));
-      }
-    }
-    problem.team.model = robot::make_youbot(options);
-    problem.team.model_name = model;
+  // The `name` field, or the file name without folder and extension.
+  std::string problem_name(const MapView& top) const {
+    if (auto name = top.get("name")) return read_text(source_, *name, "problem name");
+    return fs::path(source_.file()).stem().string();
   }
 
-  void read_discretization(const YAML::Node& node, scene::Discretization& discretization) const {
+  // The model comes first: it decides which other keys `robots` may hold.
+  const robot::RobotModelType& robot_model(const YAML::Node& node) const {
+    require_map(source_, node, "robots");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == "model") {
+        const YAML::Node value = it->second;
+        return robots_.require(read_text(source_, value, "robot model"), source_.where(value));
+      }
+    }
+    return robots_.require(problem_text::kDefaultRobotModel, source_.where(node));
+  }
+
+  void read_robots(const YAML::Node& node, scene::ProblemBuilder& builder) const {
+    const robot::RobotModelType& type = robot_model(node);
+    std::vector<std::string> keys{"model", "count"};
+    for (const std::string& option : type.option_names()) keys.push_back(option);
+    const MapView map(source_, node, "robots", keys);
+
+    scene::RobotTeam team;
+    team.model_name = type.name;
+    team.count = read_positive_integer(source_, map.require("count"), "robot count");
+    for (auto it = node.begin(); it != node.end(); ++it) {  // in file order, as given
+      if (const robot::RobotOptionSpec* spec = type.find_option(it->first.Scalar())) {
+        team.options.set(spec->name, read_robot_option(source_, it->second, *spec),
+                         source_.where(it->second));
+      }
+    }
+    team.model = robots_.make(type.name, team.options);
+    builder.set_team(std::move(team), source_.where(node));
+  }
+
+  void read_floor(const YAML::Node& node, scene::ProblemBuilder& builder) const {
+    const MapView map(source_, node, "floor", {"height"});
+    if (auto height = map.get("height")) {
+      builder.set_floor_height(read_number(source_, *height, "floor height"),
+                               source_.where(*height));
+    }
+  }
+
+  void read_discretization(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     const MapView map(source_, node, "discretization",
                       {"base_distance_step", "base_yaw_step", "base_yaw_step_deg", "grasp_step"});
+    scene::Discretization discretization;
     if (auto value = map.get("base_distance_step")) {
       discretization.base_distance_step = read_positive(source_, *value, "base_distance_step (m)");
     }
@@ -453,362 +458,153 @@ class ProblemLoader {
       discretization.base_yaw_step = read_positive(source_, *value, "base_yaw_step (rad)");
     }
     if (auto value = map.get("base_yaw_step_deg")) {
-      discretization.base_yaw_step =
-          read_positive(source_, *value, "base_yaw_step_deg (degrees)") * kPi / 180.0;
+      discretization.base_yaw_step = problem_text::radians_from_degrees(
+          read_positive(source_, *value, "base_yaw_step_deg (degrees)"));
     }
     if (auto value = map.get("grasp_step")) {
       discretization.grasp_step = read_positive(source_, *value, "grasp_step (m)");
     }
+    builder.set_discretization(discretization, source_.where(node));
   }
 
-  std::vector<ParsedPart> read_parts(const YAML::Node& node) const {
+  void read_parts(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     require_nonempty_list(source_, node, "parts");
-    NameRegistry names(source_, "part");
-    std::vector<ParsedPart> parts;
     for (std::size_t index = 0; index < node.size(); ++index) {
-      const YAML::Node entry = node[index];
-      const MapView map(source_, entry, "part " + std::to_string(index + 1),
-                        {"name", "shapes", "grasps"});
-      ParsedPart parsed;
-      parsed.node = entry;
-      scene::Part& part = parsed.part;
-      const YAML::Node name_node = map.require("name");
-      part.name = read_text(source_, name_node, "part name");
-      names.add(part.name, name_node);
-      const std::string what = "part " + in_quotes(part.name);
-      part.where = source_.where(entry);
-      part.shape.primitives = read_shapes(source_, map.require("shapes"), what);
-      part.body = geometry::CollisionBody(part.name, part.shape.primitives);
-
-      if (auto grasps = map.get("grasps")) {
-        if (grasps->IsScalar()) {
-          if (grasps->Scalar() != "generated") {
-            source_.fail(*grasps, "grasps of " + what + " must be 'generated' or a list of "
-                                  "explicit grasps [{pose: ...}], got " + describe(*grasps));
-          }
-        } else {
-          require_nonempty_list(source_, *grasps, "grasps of " + what);
-          for (std::size_t g = 0; g < grasps->size(); ++g) {
-            const YAML::Node grasp = (*grasps)[g];
-            const std::string grasp_what = "grasp " + std::to_string(g + 1) + " of " + what;
-            const MapView grasp_map(source_, grasp, grasp_what, {"pose"});
-            parsed.explicit_grasps.emplace_back(
-                read_pose(source_, grasp_map.require("pose"), "pose of " + grasp_what), grasp);
-          }
-        }
-      }
-      parts.push_back(std::move(parsed));
+      builder.add_part(read_part(node[index], index));
     }
-    return parts;
   }
 
-  std::vector<scene::Obstacle> read_obstacles(const YAML::Node& node) const {
+  scene::PartSpec read_part(const YAML::Node& entry, std::size_t index) const {
+    const MapView map(source_, entry, "part " + std::to_string(index + 1),
+                      {"name", "shapes", "grasps"});
+    scene::PartSpec part;
+    part.where = source_.where(entry);
+    const YAML::Node name_node = map.require("name");
+    part.name = read_text(source_, name_node, "part name");
+    part.name_where = source_.where(name_node);
+    const std::string what = "part " + in_quotes(part.name);
+    ReadShapes shapes = read_shapes(source_, map.require("shapes"), what);
+    part.shape = std::move(shapes.shape);
+    part.mesh_files = std::move(shapes.mesh_files);
+    if (auto grasps = map.get("grasps")) read_grasps(*grasps, what, part);
+    return part;
+  }
+
+  // `generated`, or a non-empty list of explicit grasps {pose: X_PG}.
+  void read_grasps(const YAML::Node& node, const std::string& what, scene::PartSpec& part) const {
+    if (node.IsScalar()) {
+      if (node.Scalar() != "generated") {
+        source_.fail(node, "grasps of " + what + " must be 'generated' or a list of explicit "
+                           "grasps [{pose: ...}], got " + describe(node));
+      }
+      return;
+    }
+    require_nonempty_list(source_, node, "grasps of " + what);
+    for (std::size_t g = 0; g < node.size(); ++g) {
+      const YAML::Node grasp = node[g];
+      const std::string grasp_what = "grasp " + std::to_string(g + 1) + " of " + what;
+      const MapView grasp_map(source_, grasp, grasp_what, {"pose"});
+      part.grasps.push_back(read_pose(source_, grasp_map.require("pose"), "pose of " + grasp_what));
+      part.grasp_where.push_back(source_.where(grasp));
+    }
+  }
+
+  void read_obstacles(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     require_list(source_, node, "obstacles");
-    NameRegistry names(source_, "obstacle");
-    std::vector<scene::Obstacle> obstacles;
     for (std::size_t index = 0; index < node.size(); ++index) {
       const YAML::Node entry = node[index];
       const MapView map(source_, entry, "obstacle " + std::to_string(index + 1),
                         {"name", "shapes", "pose"});
-      scene::Obstacle obstacle;
+      scene::ObstacleSpec obstacle;
+      obstacle.where = source_.where(entry);
       const YAML::Node name_node = map.require("name");
       obstacle.name = read_text(source_, name_node, "obstacle name");
-      names.add(obstacle.name, name_node);
+      obstacle.name_where = source_.where(name_node);
       const std::string what = "obstacle " + in_quotes(obstacle.name);
-      obstacle.body = geometry::CollisionBody(obstacle.name,
-                                              read_shapes(source_, map.require("shapes"), what));
+      ReadShapes shapes = read_shapes(source_, map.require("shapes"), what);
+      obstacle.shape = std::move(shapes.shape);
+      obstacle.mesh_files = std::move(shapes.mesh_files);
       obstacle.X_WB = read_optional_pose(source_, map, "pose of " + what);
-      obstacle.where = source_.where(entry);
-      obstacles.push_back(std::move(obstacle));
+      builder.add_obstacle(std::move(obstacle));
     }
-    return obstacles;
   }
 
-  std::vector<ParsedOperation> read_operations(const YAML::Node& node,
-                                               const std::vector<ParsedPart>& parts,
-                                               int robot_count) const {
+  void read_operations(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     require_nonempty_list(source_, node, "operations");
-    NameRegistry operation_names(source_, "operation");
-    NameRegistry assembly_names(source_, "assembly");
-    std::map<std::string, std::size_t> part_index;
-    for (std::size_t p = 0; p < parts.size(); ++p) {
-      part_index.emplace(parts[p].part.name, p);
-      assembly_names.add(parts[p].part.name, parts[p].node, "part " + in_quotes(parts[p].part.name));
-    }
-
-    std::vector<ParsedOperation> operations;
-    std::map<std::string, std::size_t> picked_by;    // part name -> operation
-    std::map<std::string, std::size_t> produced_by;  // output name -> operation
     for (std::size_t index = 0; index < node.size(); ++index) {
-      const YAML::Node entry = node[index];
-      const MapView map(source_, entry, "operation " + std::to_string(index + 1),
-                        {"name", "pick", "output", "inputs", "pose"});
-      ParsedOperation op;
-      op.node = entry;
-      const YAML::Node name_node = map.require("name");
-      op.name = read_text(source_, name_node, "operation name");
-      operation_names.add(op.name, name_node);
-      const std::string what = "operation " + in_quotes(op.name);
-      op.X_WO = read_optional_pose(source_, map, "pose of " + what);
-
-      if (auto pick = map.get("pick")) {
-        if (map.has("inputs") || map.has("output")) {
-          source_.fail(entry, what + " has 'pick' together with 'inputs'/'output'; a pick "
-                                 "operation names one part, an assembly operation lists its "
-                                 "inputs and its output");
-        }
-        op.pick = read_text(source_, *pick, "part picked by " + what);
-        op.pick_node = *pick;
-        if (part_index.count(*op.pick) == 0) {
-          source_.fail(*pick, "unknown part " + in_quotes(*op.pick) + " picked by " + what +
-                                  "; parts in this file: " + join(names_of(parts)));
-        }
-        const auto [earlier, inserted] = picked_by.emplace(*op.pick, index);
-        if (!inserted) {
-          source_.fail(*pick, "part " + in_quotes(*op.pick) + " is picked twice: already by operation " +
-                                  in_quotes(operations[earlier->second].name) + " at " +
-                                  source_.where(operations[earlier->second].node).str() +
-                                  "; a part is grasped where it lies once");
-        }
-      } else {
-        if (!map.has("inputs")) {
-          source_.fail(entry, what + " has neither 'pick' (a part grasped where it lies) nor "
-                                 "'inputs' (assemblies joined into 'output')");
-        }
-        op.output_node = map.require("output");
-        op.output = read_text(source_, op.output_node, "output of " + what);
-        assembly_names.add(op.output, op.output_node, "the output of " + what);
-        produced_by.emplace(op.output, index);
-
-        const YAML::Node inputs = map.get("inputs").value();
-        require_nonempty_list(source_, inputs, "inputs of " + what);
-        if (static_cast<int>(inputs.size()) > robot_count) {
-          source_.fail(inputs, what + " has " + std::to_string(inputs.size()) +
-                                   " inputs but the team has only " + std::to_string(robot_count) +
-                                   " robots; every input needs a robot to hold it (raise "
-                                   "robots.count or split the operation)");
-        }
-        for (std::size_t k = 0; k < inputs.size(); ++k) {
-          const std::string input_what = "input " + std::to_string(k + 1) + " of " + what;
-          const MapView input_map(source_, inputs[k], input_what, {"assembly", "pose"});
-          ParsedInput input;
-          input.assembly_node = input_map.require("assembly");
-          input.assembly = read_text(source_, input.assembly_node, "assembly of " + input_what);
-          input.X_OI = read_optional_pose(source_, input_map, "pose of " + input_what);
-          op.inputs.push_back(std::move(input));
-        }
-      }
-      operations.push_back(std::move(op));
-    }
-
-    // Every input names a known assembly, used by one operation only.
-    std::map<std::string, std::size_t> used_by;
-    for (std::size_t index = 0; index < operations.size(); ++index) {
-      ParsedOperation& op = operations[index];
-      for (std::size_t k = 0; k < op.inputs.size(); ++k) {
-        const ParsedInput& input = op.inputs[k];
-        const bool is_part = part_index.count(input.assembly) != 0;
-        const bool is_output = produced_by.count(input.assembly) != 0;
-        if (!is_part && !is_output) {
-          std::vector<std::string> outputs;
-          for (const ParsedOperation& other : operations) {
-            if (!other.pick) outputs.push_back(other.output);
-          }
-          source_.fail(input.assembly_node,
-                       "unknown assembly " + in_quotes(input.assembly) + " in input " +
-                           std::to_string(k + 1) + " of operation " + in_quotes(op.name) +
-                           "; an input is a part (" + join(names_of(parts)) +
-                           ") or the output of an operation (" + join(outputs) + ")");
-        }
-        const auto [earlier, inserted] = used_by.emplace(input.assembly, index);
-        if (!inserted) {
-          const ParsedOperation& first = operations[earlier->second];
-          source_.fail(input.assembly_node,
-                       "assembly " + in_quotes(input.assembly) + " is an input of operation " +
-                           in_quotes(op.name) + " but already an input of operation " +
-                           in_quotes(first.name) + " at " + source_.where(first.node).str() +
-                           "; an assembly can be used by one operation only (after that it is "
-                           "part of that operation's output)");
-        }
-        if (is_output) {
-          op.needs.push_back(produced_by.at(input.assembly));
-        } else if (auto picker = picked_by.find(input.assembly); picker != picked_by.end()) {
-          op.needs.push_back(picker->second);
-        }
-      }
-    }
-    return operations;
-  }
-
-  static std::vector<std::string> names_of(const std::vector<ParsedPart>& parts) {
-    std::vector<std::string> names;
-    for (const ParsedPart& part : parts) names.push_back(part.part.name);
-    return names;
-  }
-
-  // Operations in an order where each comes after the operations producing its inputs; among
-  // operations free to go, file order decides.
-  std::vector<std::size_t> operation_order(const std::vector<ParsedOperation>& operations) const {
-    const std::size_t n = operations.size();
-    std::vector<int> waiting_on(n, 0);
-    std::vector<std::vector<std::size_t>> needed_by(n);
-    for (std::size_t index = 0; index < n; ++index) {
-      for (const std::size_t producer : operations[index].needs) {
-        ++waiting_on[index];
-        needed_by[producer].push_back(index);
-      }
-    }
-    std::set<std::size_t> ready;
-    for (std::size_t index = 0; index < n; ++index) {
-      if (waiting_on[index] == 0) ready.insert(index);
-    }
-    std::vector<std::size_t> order;
-    std::vector<bool> placed(n, false);
-    while (!ready.empty()) {
-      const std::size_t next = *ready.begin();
-      ready.erase(ready.begin());
-      order.push_back(next);
-      placed[next] = true;
-      for (const std::size_t consumer : needed_by[next]) {
-        if (--waiting_on[consumer] == 0) ready.insert(consumer);
-      }
-    }
-    if (order.size() == n) return order;
-
-    // Every operation left waits on another one left: walk back until an operation repeats.
-    std::size_t current = 0;
-    while (placed[current]) ++current;
-    std::vector<std::size_t> walk;
-    std::vector<int> position(n, -1);
-    while (position[current] < 0) {
-      position[current] = static_cast<int>(walk.size());
-      walk.push_back(current);
-      for (const std::size_t producer : operations[current].needs) {
-        if (!placed[producer]) {
-          current = producer;
-          break;
-        }
-      }
-    }
-    std::string cycle;
-    for (std::size_t step = static_cast<std::size_t>(position[current]); step < walk.size(); ++step) {
-      cycle += in_quotes(operations[walk[step]].name) +
-               (cycle.empty() ? " needs the output of " : ", which needs the output of ");
-    }
-    cycle += in_quotes(operations[current].name);
-    source_.fail(operations[current].node,
-                 "operations form a cycle: " + cycle +
-                     "; every assembly must be produced before it is used");
-  }
-
-  void build_assemblies_and_operations(const std::vector<ParsedOperation>& parsed,
-                                       const std::vector<std::size_t>& order,
-                                       scene::Problem& problem) const {
-    std::map<std::string, AssemblyId> assembly_by_name;
-    for (std::size_t p = 0; p < problem.parts.size(); ++p) {
-      const scene::Part& part = problem.parts[p];
-      scene::Assembly assembly;
-      assembly.name = part.name;
-      assembly.parts.push_back({.part = PartId(p), .X_AP = Pose::Identity()});
-      assembly.simple_part = PartId(p);
-      assembly.where = part.where;
-      assembly_by_name.emplace(part.name, AssemblyId(p));
-      problem.assemblies.push_back(std::move(assembly));
-    }
-
-    for (const std::size_t file_index : order) {
-      const ParsedOperation& source_op = parsed[file_index];
-      const OperationId id(problem.operations.size());
-      scene::Operation op;
-      op.name = source_op.name;
-      op.X_WO = source_op.X_WO;
-      op.where = source_.where(source_op.node);
-      if (source_op.pick) {
-        const AssemblyId part_assembly = assembly_by_name.at(*source_op.pick);
-        op.inputs.push_back({.assembly = part_assembly, .X_OI = Pose::Identity()});
-        op.output = part_assembly;
-        problem.assemblies[part_assembly.index()].producer = id;
-      } else {
-        scene::Assembly output;
-        output.name = source_op.output;
-        output.producer = id;
-        output.where = source_.where(source_op.output_node);
-        for (const ParsedInput& input : source_op.inputs) {
-          const AssemblyId input_id = assembly_by_name.at(input.assembly);
-          problem.assemblies[input_id.index()].consumer = id;
-          op.inputs.push_back({.assembly = input_id, .X_OI = input.X_OI});
-          for (const scene::PartPlacement& placement :
-               problem.assemblies[input_id.index()].parts) {
-            output.parts.push_back({.part = placement.part, .X_AP = input.X_OI * placement.X_AP});
-          }
-        }
-        op.output = AssemblyId(problem.assemblies.size());
-        assembly_by_name.emplace(output.name, op.output);
-        problem.assemblies.push_back(std::move(output));
-      }
-      problem.operations.push_back(std::move(op));
-    }
-
-    for (std::size_t o = 0; o < problem.operations.size(); ++o) {
-      const scene::Operation& op = problem.operations[o];
-      const bool is_pick = op.inputs.size() == 1 && op.inputs[0].assembly == op.output;
-      if (is_pick) continue;
-      for (std::size_t k = 0; k < op.inputs.size(); ++k) {
-        const OperationId producer = problem.assembly(op.inputs[k].assembly).producer;
-        if (producer.valid()) {
-          problem.sequential_pairs.push_back(
-              {.producer = producer, .consumer = OperationId(o), .consumer_input = static_cast<int>(k)});
-        }
-      }
+      read_operation(node[index], index, builder);
     }
   }
 
-  void attach_grasps(const std::vector<ParsedPart>& parsed, scene::Problem& problem) const {
-    const robot::GripperGeometry& gripper = problem.team.model->gripper();
-    scene::GraspGenerationOptions options;
-    options.step = problem.discretization.grasp_step;
-    for (std::size_t p = 0; p < parsed.size(); ++p) {
-      scene::Part& part = problem.parts[p];
-      const std::string what = "part " + in_quotes(part.name);
-      if (parsed[p].explicit_grasps.empty()) {
-        part.grasps = scene::generate_grasps(part.shape, part.body, gripper, options);
-        if (part.grasps.empty()) {
-          source_.fail(parsed[p].node,
-                       what + " has no grasps: no box or cylinder of it has two opposite faces at "
-                              "most " + number_text(gripper.max_opening) +
-                           " m apart (the gripper's opening) with room for the fingers; list "
-                           "explicit grasps under 'grasps:' or change the shapes");
-        }
-        continue;
+  // A pick names one part; an assembly operation lists its inputs and its output.
+  void read_operation(const YAML::Node& entry, std::size_t index,
+                      scene::ProblemBuilder& builder) const {
+    const MapView map(source_, entry, "operation " + std::to_string(index + 1),
+                      {"name", "pick", "output", "inputs", "pose"});
+    const YAML::Node name_node = map.require("name");
+    const std::string name = read_text(source_, name_node, "operation name");
+    const std::string what = "operation " + in_quotes(name);
+    const Pose X_WO = read_optional_pose(source_, map, "pose of " + what);
+    if (auto pick = map.get("pick")) {
+      if (map.has("inputs") || map.has("output")) {
+        source_.fail(entry, what + " has 'pick' together with 'inputs'/'output'; a pick "
+                               "operation names one part, an assembly operation lists its "
+                               "inputs and its output");
       }
-      for (std::size_t g = 0; g < parsed[p].explicit_grasps.size(); ++g) {
-        const auto& [X_PG, node] = parsed[p].explicit_grasps[g];
-        const scene::GraspMeasurement measured =
-            scene::measure_grasp(X_PG, part.body, gripper, options);
-        if (!measured.problem.empty()) {
-          source_.fail(node, "grasp " + std::to_string(g + 1) + " of " + what +
-                                 " cannot be executed: " + measured.problem);
-        }
-        part.grasps.push_back({.X_PG = X_PG,
-                               .width = measured.width,
-                               .primitive = measured.primitive,
-                               .explicit_grasp = true});
-      }
+      builder.add_pick({.name = name,
+                        .part = read_text(source_, *pick, "part picked by " + what),
+                        .X_WP = X_WO,
+                        .where = source_.where(entry),
+                        .name_where = source_.where(name_node),
+                        .part_where = source_.where(*pick)});
+      return;
+    }
+    if (!map.has("inputs")) {
+      source_.fail(entry, what + " has neither 'pick' (a part grasped where it lies) nor "
+                             "'inputs' (assemblies joined into 'output')");
+    }
+    scene::AssemblyOperationSpec op;
+    op.name = name;
+    op.X_WO = X_WO;
+    op.where = source_.where(entry);
+    op.name_where = source_.where(name_node);
+    read_output_and_inputs(map, what, op);
+    builder.add_assembly_operation(std::move(op));
+  }
+
+  void read_output_and_inputs(const MapView& map, const std::string& what,
+                              scene::AssemblyOperationSpec& op) const {
+    const YAML::Node output_node = map.require("output");
+    op.output = read_text(source_, output_node, "output of " + what);
+    op.output_where = source_.where(output_node);
+    const YAML::Node inputs = map.get("inputs").value();
+    require_nonempty_list(source_, inputs, "inputs of " + what);
+    op.inputs_where = source_.where(inputs);
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      const std::string input_what = "input " + std::to_string(k + 1) + " of " + what;
+      const MapView input_map(source_, inputs[k], input_what, {"assembly", "pose"});
+      const YAML::Node assembly_node = input_map.require("assembly");
+      op.inputs.push_back(
+          {.assembly = read_text(source_, assembly_node, "assembly of " + input_what),
+           .X_OI = read_optional_pose(source_, input_map, "pose of " + input_what),
+           .assembly_where = source_.where(assembly_node)});
     }
   }
 
   const Source& source_;
+  const robot::RobotRegistry& robots_;
 };
 
-scene::Problem load_with_source(const std::string& text, const std::string& file) {
+scene::Problem load_with_source(const std::string& text, const std::string& file,
+                                const robot::RobotRegistry& robots) {
   const fs::path parent = fs::path(file).parent_path();
   const Source source(file, parent.empty() ? fs::path(".") : parent);
-  return ProblemLoader(source).load(text);
+  return ProblemLoader(source, robots).load(text);
 }
 
 }  // namespace
 
-scene::Problem load_problem(const std::string& path) {
+scene::Problem load_problem(const std::string& path, const robot::RobotRegistry& robots) {
   std::ifstream in(path, std::ios::binary);
   std::error_code error;
   if (!in || fs::is_directory(path, error)) {
@@ -817,11 +613,12 @@ scene::Problem load_problem(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return load_with_source(text.str(), path);
+  return load_with_source(text.str(), path, robots);
 }
 
-scene::Problem load_problem_from_string(const std::string& text, const std::string& name) {
-  return load_with_source(text, name);
+scene::Problem load_problem_from_string(const std::string& text, const std::string& name,
+                                        const robot::RobotRegistry& robots) {
+  return load_with_source(text, name, robots);
 }
 
 }  // namespace tenon::io

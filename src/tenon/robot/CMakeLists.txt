@@ -1,3 +1,3 @@
 tenon_module(robot
-  SOURCES robot_model.cpp youbot.cpp
+  SOURCES robot_model.cpp youbot.cpp registry.cpp
   DEPENDS tenon::geometry)

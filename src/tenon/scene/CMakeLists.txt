@@ -1,3 +1,3 @@
 tenon_module(scene
-  SOURCES problem.cpp grasps.cpp
+  SOURCES problem.cpp grasps.cpp problem_builder.cpp
   DEPENDS tenon::robot)

@@ -8,6 +8,7 @@
 #include "tenon/core/ids.h"
 #include "tenon/core/math.h"
 #include "tenon/geometry/collision.h"
+#include "tenon/robot/registry.h"
 #include "tenon/robot/robot_model.h"
 
 namespace tenon::scene {
@@ -21,12 +22,26 @@ struct Grasp {
   bool explicit_grasp = false;  // given in the problem file rather than generated
 };
 
+// The file a mesh primitive was read from, as the problem gave it (relative to the problem
+// file's folder, or absolute), so that a writer can refer to the file instead of the triangles.
+struct MeshFile {
+  std::string path;
+  double scale = 1.0;  // every vertex of the file was multiplied by it
+
+  friend bool operator==(const MeshFile&, const MeshFile&) = default;
+};
+
+// Per primitive of a shape: the mesh file it came from, if it is a mesh read from a file. Either
+// empty or one entry per primitive.
+using MeshFiles = std::vector<std::optional<MeshFile>>;
+
 struct Part {
   std::string name;
   geometry::CompositeShape shape;  // in the part frame P
   geometry::CollisionBody body;    // built from shape
-  std::vector<Grasp> grasps;
+  std::vector<Grasp> grasps;       // all explicit or all generated
   SourceLocation where;
+  MeshFiles mesh_files;            // of shape's primitives
 };
 
 // A part at its pose in an assembly frame A.
@@ -66,6 +81,7 @@ struct Obstacle {
   geometry::CollisionBody body;  // in the obstacle frame B
   Pose X_WB = Pose::Identity();
   SourceLocation where;
+  MeshFiles mesh_files;          // of body's primitives
 };
 
 // o produces an assembly that o' consumes as its input number consumer_input.
@@ -82,14 +98,20 @@ struct Discretization {
   double grasp_step = 0.02;                  // m, between generated grasp positions on a face
 };
 
+// `count` identical robots of one model. The model was made from `model_name` and `options` (by a
+// robot::RobotRegistry when read from a file); the options are kept as given, for writers.
 struct RobotTeam {
   robot::RobotModelPtr model;
   std::string model_name;
   int count = 0;
+  robot::RobotModelOptions options;
 };
 
-// A loaded problem. Immutable after loading; operations are in an order in which every input is
-// produced before it is used.
+// A problem, consistent only when made by ProblemBuilder (problem_builder.h): names unique,
+// every input known and used once, operations in an order in which every input is produced
+// before it is used, assemblies, producer/consumer links and sequential pairs derived, every part
+// with at least one executable grasp. Hold it as const: nothing here keeps it consistent when a
+// field changes.
 struct Problem {
   std::string name;
   std::string source_file;
