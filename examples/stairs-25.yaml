@@ -2,73 +2,73 @@
 # `tenon generate stairs 25`; do not edit by hand.
 #
 # A staircase of 25 steps of square panels (0.20 x 0.20 x 0.015 m), built top-down:
-# step k is riser_k standing on tread_k, below and in front of tread_(k-1). Each assembly
-# operation holds three inputs (the staircase so far and the next riser and tread, or for
-# the first one the landing tread_0 and step 1) with the newest tread at the assembly
-# station, the older steps rising away at 45 degrees. 51 picks and 25 assembly operations;
-# 75 potential transfers; three robots.
+# step k is riser_k standing on tread_k, below and in front of tread_(k-1). Each panel is
+# first grasped where it lies, flat on its stand (pick_*). Each assembly operation holds
+# three inputs (the staircase so far and the next riser and tread, or for the first one
+# the landing tread_0 and step 1) with the newest tread at the assembly station, the older
+# steps rising away at 45 degrees. 51 picks and 25 assembly operations; 75 potential transfers;
+# three robots.
 #
 # Staircase frame S: x along the run (down the stairs), z up, tread_0 centred on the origin;
 # tread_k is centred at (0.2 k, 0, -0.2 k).
 tenon: 1
 name: stairs-25
 robots: {model: youbot, count: 3, max_gripper_opening: 0.023}
-floor: {height: 0.0}
+floor: {height: 0}
+discretization: {base_distance_step: 0.04, base_yaw_step_deg: 20, grasp_step: 0.02}
 
 parts:
-  - name: tread_0
-    shapes: &square
-      - {box: [0.2, 0.2, 0.015]}
-  - {name: riser_1, shapes: *square}
-  - {name: tread_1, shapes: *square}
-  - {name: riser_2, shapes: *square}
-  - {name: tread_2, shapes: *square}
-  - {name: riser_3, shapes: *square}
-  - {name: tread_3, shapes: *square}
-  - {name: riser_4, shapes: *square}
-  - {name: tread_4, shapes: *square}
-  - {name: riser_5, shapes: *square}
-  - {name: tread_5, shapes: *square}
-  - {name: riser_6, shapes: *square}
-  - {name: tread_6, shapes: *square}
-  - {name: riser_7, shapes: *square}
-  - {name: tread_7, shapes: *square}
-  - {name: riser_8, shapes: *square}
-  - {name: tread_8, shapes: *square}
-  - {name: riser_9, shapes: *square}
-  - {name: tread_9, shapes: *square}
-  - {name: riser_10, shapes: *square}
-  - {name: tread_10, shapes: *square}
-  - {name: riser_11, shapes: *square}
-  - {name: tread_11, shapes: *square}
-  - {name: riser_12, shapes: *square}
-  - {name: tread_12, shapes: *square}
-  - {name: riser_13, shapes: *square}
-  - {name: tread_13, shapes: *square}
-  - {name: riser_14, shapes: *square}
-  - {name: tread_14, shapes: *square}
-  - {name: riser_15, shapes: *square}
-  - {name: tread_15, shapes: *square}
-  - {name: riser_16, shapes: *square}
-  - {name: tread_16, shapes: *square}
-  - {name: riser_17, shapes: *square}
-  - {name: tread_17, shapes: *square}
-  - {name: riser_18, shapes: *square}
-  - {name: tread_18, shapes: *square}
-  - {name: riser_19, shapes: *square}
-  - {name: tread_19, shapes: *square}
-  - {name: riser_20, shapes: *square}
-  - {name: tread_20, shapes: *square}
-  - {name: riser_21, shapes: *square}
-  - {name: tread_21, shapes: *square}
-  - {name: riser_22, shapes: *square}
-  - {name: tread_22, shapes: *square}
-  - {name: riser_23, shapes: *square}
-  - {name: tread_23, shapes: *square}
-  - {name: riser_24, shapes: *square}
-  - {name: tread_24, shapes: *square}
-  - {name: riser_25, shapes: *square}
-  - {name: tread_25, shapes: *square}
+  - {name: tread_0, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_1, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_1, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_2, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_2, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_3, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_3, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_4, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_4, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_5, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_5, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_6, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_6, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_7, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_7, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_8, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_8, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_9, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_9, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_10, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_10, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_11, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_11, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_12, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_12, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_13, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_13, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_14, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_14, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_15, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_15, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_16, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_16, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_17, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_17, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_18, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_18, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_19, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_19, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_20, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_20, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_21, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_21, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_22, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_22, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_23, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_23, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_24, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_24, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: riser_25, shapes: [{box: [0.2, 0.2, 0.015]}]}
+  - {name: tread_25, shapes: [{box: [0.2, 0.2, 0.015]}]}
 
 obstacles:
   - name: stands_0
@@ -131,12 +131,9 @@ obstacles:
       - {box: [0.08, 0.08, 0.16], pose: {xyz: [12, -9, 0.08]}}
       - {box: [0.08, 0.08, 0.16], pose: {xyz: [13.5, -9, 0.08]}}
       - {box: [0.08, 0.08, 0.16], pose: {xyz: [15, -9, 0.08]}}
-  - name: stands_5
-    shapes:
-      - {box: [0.08, 0.08, 0.16], pose: {xyz: [1.5, -10.5, 0.08]}}
+  - {name: stands_5, shapes: [{box: [0.08, 0.08, 0.16], pose: {xyz: [1.5, -10.5, 0.08]}}]}
 
 operations:
-  # Each panel grasped where it lies, flat on its stand.
   - {name: pick_tread_0, pick: tread_0, pose: {xyz: [1.5, -3, 0.1675]}}
   - {name: pick_riser_1, pick: riser_1, pose: {xyz: [3, -3, 0.1675]}}
   - {name: pick_tread_1, pick: tread_1, pose: {xyz: [4.5, -3, 0.1675]}}
@@ -188,13 +185,11 @@ operations:
   - {name: pick_tread_24, pick: tread_24, pose: {xyz: [13.5, -9, 0.1675]}}
   - {name: pick_riser_25, pick: riser_25, pose: {xyz: [15, -9, 0.1675]}}
   - {name: pick_tread_25, pick: tread_25, pose: {xyz: [1.5, -10.5, 0.1675]}}
-
-  # Step k: the staircase so far + riser_k + tread_k, tread_k at the assembly station.
   - name: step_1
     output: stairs_1
     pose: {xyz: [-0.2, 0, 0.45]}
     inputs:
-      - {assembly: tread_0, pose: {xyz: [0, 0, 0]}}
+      - {assembly: tread_0}
       - {assembly: riser_1, pose: {xyz: [0.1075, 0, -0.0925], rpy_deg: [0, 90, 0]}}
       - {assembly: tread_1, pose: {xyz: [0.2, 0, -0.2]}}
   - name: step_2

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/same_problem.h"
 #include "tenon/domain/domain.h"
 #include "tenon/experiments/bench.h"
 #include "tenon/experiments/collision_share.h"
@@ -53,9 +54,19 @@ std::vector<std::string> csv_fields(const std::string& line) {
 }
 
 TEST(Instances, GenerationIsDeterministic) {
-  EXPECT_EQ(stairs_problem(9), stairs_problem(9));
-  EXPECT_EQ(grid_problem(3), grid_problem(3));
-  EXPECT_NE(stairs_problem(4), stairs_problem(9));
+  EXPECT_EQ(generate_problem("stairs", 9), generate_problem("stairs", 9));
+  EXPECT_EQ(generate_problem("grid", 3), generate_problem("grid", 3));
+  EXPECT_NE(generate_problem("stairs", 4), generate_problem("stairs", 9));
+}
+
+// What `tenon generate` writes reads back into the problem the generator built, number for number.
+TEST(Instances, WrittenInstancesReadBackIntoTheBuiltProblem) {
+  for (const auto& [kind, size] : {std::pair<std::string, int>{"stairs", 4}, {"grid", 2}}) {
+    SCOPED_TRACE(instance_name(kind, size));
+    const Instance instance = make_instance(kind, size);
+    tenon::testing::expect_same_problem(
+        instance.problem, io::load_problem_from_string(instance_yaml(instance), "instance.yaml"));
+  }
 }
 
 TEST(Instances, CheckedInExamplesEqualFreshOutput) {
@@ -102,8 +113,8 @@ TEST(Instances, CountsMatchTableOne) {
 
 TEST(Instances, RejectsUnknownKindsAndSizes) {
   EXPECT_THROW(generate_problem("pyramid", 3), Error);
-  EXPECT_THROW(stairs_problem(0), Error);
-  EXPECT_THROW(grid_problem(0), Error);
+  EXPECT_THROW(stairs_instance(0), Error);
+  EXPECT_THROW(grid_instance(0), Error);
 }
 
 class SmallInstance : public ::testing::TestWithParam<std::string> {};

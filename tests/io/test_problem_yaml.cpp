@@ -4,7 +4,10 @@
 #include <vector>
 
 #include "tenon/core/error.h"
+#include "tenon/io/problem_writer.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/robot/registry.h"
+#include "tenon/robot/youbot.h"
 #include "tenon/scene/grasps.h"
 
 namespace tenon::io {
@@ -170,6 +173,74 @@ TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   EXPECT_TRUE(from_quaternion.isApprox(from_degrees, 1e-6));
   EXPECT_TRUE(from_radians.isApprox(from_degrees, 1e-12));
   EXPECT_TRUE(load_pose("{}").isApprox(Pose::Identity(), 0.0));
+}
+
+// ---- Robot models come from a registry: a second model needs no change to the reader.
+
+// The youBot on its driver's joint ranges, with only the padding left to choose.
+robot::RobotRegistry registry_with_driver_youbot() {
+  robot::RobotRegistry registry = robot::default_robot_registry();
+  registry.add({.name = "youbot_driver",
+                .description = "KUKA youBot limited to the encoder ranges of its driver",
+                .options = {{.name = "collision_padding",
+                             .kind = robot::OptionKind::kNumber,
+                             .unit = "m",
+                             .bound = robot::OptionBound::kNonNegative,
+                             .default_value = 0.0,
+                             .help = "Added to every collision box and cylinder."}},
+                .make = [](const robot::RobotOptionValues& values) {
+                  return robot::make_youbot(
+                      {.hardware_joint_limits = true,
+                       .collision_padding = values.number("collision_padding")});
+                }});
+  return registry;
+}
+
+std::string team_problem(const std::string& robots) {
+  return "tenon: 1\nrobots: " + robots +
+         "\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
+         "operations:\n  - {name: pick_bar, pick: bar}\n";
+}
+
+TEST(RobotRegistryInProblems, ASecondModelLoadsThroughItsRegistry) {
+  const robot::RobotRegistry registry = registry_with_driver_youbot();
+  const scene::Problem problem = load_problem_from_string(
+      team_problem("{model: youbot_driver, count: 2, collision_padding: 0.01}"), "driver.yaml",
+      registry);
+  EXPECT_EQ(problem.team.model_name, "youbot_driver");
+  const auto limits = problem.team.model->joint_limits();
+  const auto driver = robot::make_youbot({.hardware_joint_limits = true})->joint_limits();
+  ASSERT_EQ(limits.size(), driver.size());
+  for (std::size_t j = 0; j < limits.size(); ++j) EXPECT_EQ(limits[j].lower, driver[j].lower);
+  EXPECT_NE(limits[0].lower, robot::make_youbot()->joint_limits()[0].lower);
+  // Written and read back through the same registry.
+  const scene::Problem again = load_problem_from_string(to_yaml(problem), "again.yaml", registry);
+  EXPECT_EQ(again.team.model_name, "youbot_driver");
+  EXPECT_TRUE(again.team.options == problem.team.options);
+}
+
+TEST(RobotRegistryInProblems, TheModelDecidesWhichKeysRobotsMayHold) {
+  const robot::RobotRegistry registry = registry_with_driver_youbot();
+  try {
+    (void)load_problem_from_string(
+        team_problem("{model: youbot_driver, count: 2, max_gripper_opening: 0.02}"), "bad.yaml",
+        registry);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_NE(std::string(e.what()).find("unknown key 'max_gripper_opening' in robots; allowed "
+                                         "keys: model, count, collision_padding"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    (void)load_problem_from_string(team_problem("{model: youbot_driver, count: 2}"), "bad.yaml");
+    FAIL() << "the default registry knows no youbot_driver";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown robot model 'youbot_driver'; known models: youbot"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // ---- Bad input: one test per case. Each names the file, the line and the offending thing.
@@ -395,6 +466,22 @@ TEST(BadProblem, UnsupportedFormatVersion) {
 TEST(BadProblem, PartWithNoGrasps) {
   expect_input_error(with_line(5, "  - {name: rod, shapes: [{box: [0.1, 0.1, 0.1]}]}"), 5,
                      {"part 'rod' has no grasps", "explicit grasps"});
+}
+
+TEST(BadProblem, RobotOptionOutOfItsBound) {
+  expect_input_error(with_line(2, "robots: {model: youbot, count: 2, max_gripper_opening: 0}"), 2,
+                     {"max_gripper_opening (m) must be positive, got 0"});
+  expect_input_error(with_line(2, "robots: {count: 2,\n  collision_padding: -0.01}"), 3,
+                     {"collision_padding (m) must be zero or positive"});
+  expect_input_error(with_line(2, "robots: {count: 2, hardware_joint_limits: 1}"), 2,
+                     {"expected true or false for hardware_joint_limits, got '1'"});
+}
+
+TEST(BadProblem, UnknownRobotOptionListsTheModelsOnes) {
+  expect_input_error(with_line(2, "robots: {model: youbot, count: 2, wrist_camera: true}"), 2,
+                     {"unknown key 'wrist_camera' in robots",
+                      "allowed keys: model, count, max_gripper_opening, hardware_joint_limits, "
+                      "collision_padding"});
 }
 
 TEST(BadProblem, UnknownRobotModel) {

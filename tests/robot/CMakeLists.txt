@@ -1,1 +1,1 @@
-tenon_test(robot SOURCES test_youbot.cpp DEPENDS tenon::robot)
+tenon_test(robot SOURCES test_youbot.cpp test_registry.cpp DEPENDS tenon::robot)

@@ -9,7 +9,6 @@
 #include "tenon/experiments/collision_share.h"
 #include "tenon/experiments/instances.h"
 #include "tenon/io/plan_file.h"
-#include "tenon/io/problem_yaml.h"
 
 namespace tenon::cli {
 namespace {
@@ -23,12 +22,9 @@ struct GenerateOptions {
   int threads = 0;
 };
 
-// Loads the generated text back, builds its domains and prints how tight each operation is.
-int report_instance(const GenerateOptions& options, const std::string& text) {
+// Builds the instance's domains and prints how tight each operation is.
+int report_instance(const GenerateOptions& options, const scene::Problem& problem) {
   const std::string name = experiments::instance_name(options.kind, options.size);
-  const scene::Problem problem =
-      options.out.empty() || options.out == "-" ? io::load_problem_from_string(text, name + ".yaml")
-                                                : io::load_problem(options.out);
   Stopwatch clock;
   domain::DomainOptions domain_options;
   domain_options.threads = options.threads;
@@ -62,13 +58,14 @@ int report_instance(const GenerateOptions& options, const std::string& text) {
 }
 
 int run_generate(const GenerateOptions& options) {
-  const std::string text = experiments::generate_problem(options.kind, options.size);
+  const experiments::Instance instance = experiments::make_instance(options.kind, options.size);
+  const std::string text = experiments::instance_yaml(instance);
   if (options.out.empty() || options.out == "-") {
     std::cout << text;
   } else {
     io::write_file_atomically(options.out, text);
   }
-  return options.report ? report_instance(options, text) : 0;
+  return options.report ? report_instance(options, instance.problem) : 0;
 }
 
 }  // namespace

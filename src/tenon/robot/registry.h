@@ -38,12 +38,12 @@ enum class OptionBound { kAny, kPositive, kNonNegative };
 
 // One option a robot model accepts.
 struct RobotOptionSpec {
-  std::string name;
+  std::string name{};
   OptionKind kind = OptionKind::kNumber;
-  std::string unit;  // "m", "rad"; empty for flags, texts and pure numbers
+  std::string unit{};  // "m", "rad"; empty for flags, texts and pure numbers
   OptionBound bound = OptionBound::kAny;
-  OptionValue default_value;  // of the declared kind
-  std::string help;
+  OptionValue default_value{};  // of the declared kind
+  std::string help{};
 
   // The name with its unit, as messages and help show it: "max_gripper_opening (m)".
   [[nodiscard]] std::string label() const;
@@ -51,9 +51,9 @@ struct RobotOptionSpec {
 
 // One option as a problem gave it.
 struct RobotOption {
-  std::string name;
-  OptionValue value;
-  SourceLocation where;  // of the value; unknown (line 0) when given in code
+  std::string name{};
+  OptionValue value{};
+  SourceLocation where{};  // of the value; unknown (line 0) when given in code
 
   friend bool operator==(const RobotOption& a, const RobotOption& b) {
     return a.name == b.name && a.value == b.value;  // where it was written does not matter
@@ -100,10 +100,10 @@ class RobotOptionValues {
 
 // A robot model as the registry knows it.
 struct RobotModelType {
-  std::string name;
-  std::string description;
-  std::vector<RobotOptionSpec> options;
-  std::function<RobotModelPtr(const RobotOptionValues&)> make;
+  std::string name{};
+  std::string description{};
+  std::vector<RobotOptionSpec> options{};
+  std::function<RobotModelPtr(const RobotOptionValues&)> make{};
 
   [[nodiscard]] const RobotOptionSpec* find_option(std::string_view option) const;
   [[nodiscard]] std::vector<std::string> option_names() const;

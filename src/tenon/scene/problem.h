@@ -25,14 +25,14 @@ struct Grasp {
 // The file a mesh primitive was read from, as the problem gave it (relative to the problem
 // file's folder, or absolute), so that a writer can refer to the file instead of the triangles.
 struct MeshFile {
-  std::string path;
+  std::string path{};
   double scale = 1.0;  // every vertex of the file was multiplied by it
 
   friend bool operator==(const MeshFile&, const MeshFile&) = default;
 };
 
-// Per primitive of a shape: the mesh file it came from, if it is a mesh read from a file. Either
-// empty or one entry per primitive.
+// Per primitive of a shape: the mesh file it came from, if it is a mesh read from a file. In a
+// built Problem, one entry per primitive.
 using MeshFiles = std::vector<std::optional<MeshFile>>;
 
 struct Part {
@@ -101,10 +101,10 @@ struct Discretization {
 // `count` identical robots of one model. The model was made from `model_name` and `options` (by a
 // robot::RobotRegistry when read from a file); the options are kept as given, for writers.
 struct RobotTeam {
-  robot::RobotModelPtr model;
-  std::string model_name;
+  robot::RobotModelPtr model{};
+  std::string model_name{};
   int count = 0;
-  robot::RobotModelOptions options;
+  robot::RobotModelOptions options{};
 };
 
 // A problem, consistent only when made by ProblemBuilder (problem_builder.h): names unique,

@@ -373,7 +373,7 @@ class ProblemModelling {
       part.shape = spec.shape;
       part.body = geometry::CollisionBody(part.name, part.shape.primitives);
       part.where = spec.where;
-      part.mesh_files = spec.mesh_files;
+      part.mesh_files = one_per_primitive(spec.mesh_files, spec.shape);
       problem.parts.push_back(std::move(part));
     }
     for (const ObstacleSpec& spec : spec_.obstacles_) {
@@ -381,8 +381,12 @@ class ProblemModelling {
                                    .body = geometry::CollisionBody(spec.name, spec.shape.primitives),
                                    .X_WB = spec.X_WB,
                                    .where = spec.where,
-                                   .mesh_files = spec.mesh_files});
+                                   .mesh_files = one_per_primitive(spec.mesh_files, spec.shape)});
     }
+  }
+
+  static MeshFiles one_per_primitive(const MeshFiles& given, const geometry::CompositeShape& shape) {
+    return given.empty() ? MeshFiles(shape.primitives.size()) : given;
   }
 
   // One assembly per part first (AssemblyId = PartId), then each operation's output in order.

@@ -14,54 +14,55 @@ namespace tenon::scene {
 // What a problem is made of, as its author states it. Every SourceLocation is optional: a reader
 // gives the entity's location and each field's, so that an error points at the field at fault
 // (falling back to the entity's location when a field's is unknown); a problem built in code
-// leaves them unknown and its errors name the entity only.
+// leaves them unknown and its errors name the entity only. Every member has a default, so that
+// designated initializers may leave any of them out.
 
 struct PartSpec {
-  std::string name;
-  geometry::CompositeShape shape;  // in the part frame P
-  std::vector<Pose> grasps;        // explicit grasps X_PG; empty: grasps are generated
-  MeshFiles mesh_files;            // empty, or one per primitive of shape
-  SourceLocation where;
-  SourceLocation name_where;
-  std::vector<SourceLocation> grasp_where;  // one per explicit grasp, or empty
+  std::string name{};
+  geometry::CompositeShape shape{};  // in the part frame P
+  std::vector<Pose> grasps{};        // explicit grasps X_PG; empty: grasps are generated
+  MeshFiles mesh_files{};            // empty, or one per primitive of shape
+  SourceLocation where{};
+  SourceLocation name_where{};
+  std::vector<SourceLocation> grasp_where{};  // one per explicit grasp, or empty
 };
 
 struct ObstacleSpec {
-  std::string name;
-  geometry::CompositeShape shape;  // in the obstacle frame B
+  std::string name{};
+  geometry::CompositeShape shape{};  // in the obstacle frame B
   Pose X_WB = Pose::Identity();
-  MeshFiles mesh_files;            // empty, or one per primitive of shape
-  SourceLocation where;
-  SourceLocation name_where;
+  MeshFiles mesh_files{};            // empty, or one per primitive of shape
+  SourceLocation where{};
+  SourceLocation name_where{};
 };
 
 // A part grasped where it lies: the operation ({part}, part, X_WP).
 struct PickSpec {
-  std::string name;
-  std::string part;
+  std::string name{};
+  std::string part{};
   Pose X_WP = Pose::Identity();  // the part in the world
-  SourceLocation where;
-  SourceLocation name_where;
-  SourceLocation part_where;
+  SourceLocation where{};
+  SourceLocation name_where{};
+  SourceLocation part_where{};
 };
 
 // One input of an assembly operation.
 struct InputSpec {
-  std::string assembly;          // a part, or the output of an assembly operation
+  std::string assembly{};          // a part, or the output of an assembly operation
   Pose X_OI = Pose::Identity();  // the input assembly's frame I in the output frame O
-  SourceLocation assembly_where;
+  SourceLocation assembly_where{};
 };
 
 // Robots hold every input at X_WO * X_OI; the output is a new assembly of all their parts.
 struct AssemblyOperationSpec {
-  std::string name;
-  std::string output;
-  std::vector<InputSpec> inputs;
+  std::string name{};
+  std::string output{};
+  std::vector<InputSpec> inputs{};
   Pose X_WO = Pose::Identity();  // the output frame O in the world
-  SourceLocation where;
-  SourceLocation name_where;
-  SourceLocation output_where;
-  SourceLocation inputs_where;
+  SourceLocation where{};
+  SourceLocation name_where{};
+  SourceLocation output_where{};
+  SourceLocation inputs_where{};
 };
 
 // Makes a consistent Problem (see problem.h) from its parts, obstacles and operations, in any
