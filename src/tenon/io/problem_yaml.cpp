@@ -10,7 +10,6 @@
 #include <initializer_list>
 #include <map>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <utility>
 
