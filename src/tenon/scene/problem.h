@@ -41,7 +41,7 @@ struct Part {
   geometry::CollisionBody body;    // built from shape
   std::vector<Grasp> grasps;       // all explicit or all generated
   SourceLocation where;
-  MeshFiles mesh_files;            // of shape's primitives
+  MeshFiles mesh_files{};          // of shape's primitives
 };
 
 // A part at its pose in an assembly frame A.
@@ -81,7 +81,7 @@ struct Obstacle {
   geometry::CollisionBody body;  // in the obstacle frame B
   Pose X_WB = Pose::Identity();
   SourceLocation where;
-  MeshFiles mesh_files;          // of body's primitives
+  MeshFiles mesh_files{};        // of body's primitives
 };
 
 // o produces an assembly that o' consumes as its input number consumer_input.
