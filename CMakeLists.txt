@@ -35,7 +35,7 @@ endfunction()
 configure_file(src/tenon/core/version.h.in ${PROJECT_BINARY_DIR}/generated/tenon/core/version.h @ONLY)
 
 # Modules in dependency order: each may use only the ones above it.
-foreach(module core geometry robot scene domain csp planners io validate experiments cli)
+foreach(module core geometry robot scene domain csp planners io validate viewer experiments cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/tenon/${module}/CMakeLists.txt)
     add_subdirectory(src/tenon/${module})
   endif()

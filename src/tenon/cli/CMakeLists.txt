@@ -1,6 +1,6 @@
 add_executable(tenon main.cpp domain_report.cpp domains_command.cpp plan_command.cpp validate_command.cpp
-  generate_command.cpp bench_command.cpp)
-target_link_libraries(tenon PRIVATE tenon::experiments tenon::validate tenon::io tenon::domain CLI11::CLI11
+  generate_command.cpp bench_command.cpp view_command.cpp render_command.cpp)
+target_link_libraries(tenon PRIVATE tenon::experiments tenon::validate tenon::viewer tenon::io tenon::domain CLI11::CLI11
   nlohmann_json::nlohmann_json tenon_warnings)
 set_target_properties(tenon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

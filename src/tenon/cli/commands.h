@@ -30,5 +30,7 @@ Command add_plan_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_view_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
 
 }  // namespace tenon::cli

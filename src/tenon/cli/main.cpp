@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   commands.push_back(tenon::cli::add_validate_command(app));
   commands.push_back(tenon::cli::add_generate_command(app));
   commands.push_back(tenon::cli::add_bench_command(app));
+  commands.push_back(tenon::cli::add_view_command(app));
+  commands.push_back(tenon::cli::add_render_command(app));
 
   try {
     app.parse(argc, argv);

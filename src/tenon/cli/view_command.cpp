@@ -1,0 +1,75 @@
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "tenon/cli/commands.h"
+#include "tenon/core/error.h"
+#include "tenon/domain/domain.h"
+#include "tenon/io/problem_yaml.h"
+#include "tenon/viewer/page.h"
+#include "tenon/viewer/plan_source.h"
+#include "tenon/viewer/scene_document.h"
+
+namespace tenon::cli {
+namespace {
+
+struct ViewOptions {
+  std::string problem_file;
+  std::string plan_file;
+  bool domains = false;
+  std::string out;
+};
+
+std::string megabytes(std::uintmax_t bytes) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2) << static_cast<double>(bytes) / 1e6 << " MB";
+  return text.str();
+}
+
+int run_view(const ViewOptions& options) {
+  const scene::Problem problem = io::load_problem(options.problem_file);
+  std::optional<viewer::PlanDocument> plan;
+  if (!options.plan_file.empty()) {
+    plan = viewer::read_plan(options.plan_file);
+    try {
+      viewer::check_plan_fits(problem, *plan);
+    } catch (const Error& e) {
+      throw Error(options.plan_file + ": " + e.what(), e.exit_code());
+    }
+  }
+  // Without a plan the page shows each variable's domain size, so the domains are built then too.
+  std::optional<domain::Domains> domains;
+  if (!plan || options.domains) {
+    std::cerr << "tenon: building the domains\n";
+    domains = domain::build_domains(problem, {});
+  }
+  const viewer::SceneSources sources{plan ? &*plan : nullptr, domains ? &*domains : nullptr};
+  const viewer::SceneOptions scene_options{
+      .ghosts_per_variable = options.domains ? viewer::kGhostsPerVariable : 0};
+  viewer::write_page(options.out, viewer::scene_document(problem, sources, scene_options));
+  std::cout << "wrote " << options.out << " ("
+            << megabytes(std::filesystem::file_size(options.out)) << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& app) {
+  auto options = std::make_shared<ViewOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "view", "Write a self-contained HTML page that shows a problem, or a plan of it, in 3D "
+              "(docs/viewer.md); open it from disk in any browser");
+  sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
+  sub->add_option("plan", options->plan_file,
+                  "plan file (JSON); without it the page shows the problem and its domain sizes");
+  sub->add_flag("--domains", options->domains,
+                "also build the domains and embed a sample of every variable's configurations "
+                "as ghosts");
+  sub->add_option("--out", options->out, "the page to write (HTML)")->required();
+  return {sub, [options] { return run_view(*options); }};
+}
+
+}  // namespace tenon::cli
