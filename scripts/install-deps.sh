@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
-# Installs every Debian package tenon needs to build, test and plot. Run as root on Debian 12.
-# Idempotent: packages already present are left alone.
+# Installs every Debian package tenon needs to build, test and plot, and the browser tests' npm
+# packages from their lock file. Run as root on Debian 12. Idempotent: packages already present
+# are left alone.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  libjs-three chromium
 )
+# The browser tests run on node and npm. A node that is already installed (another build of
+# nodejs that bundles npm, say) is kept: Debian's npm package would conflict with it.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,3 +32,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 echo "install-deps: all ${#packages[@]} packages present"
+
+# The browser tests' npm packages, exactly as locked. Skipped (and so needs no network) when
+# node_modules was installed from this very lock file.
+browser_tests=tests/browser
+stamp="$browser_tests/node_modules/.installed-from-lock"
+if ! cmp -s "$browser_tests/package-lock.json" "$stamp"; then
+  (cd "$browser_tests" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$browser_tests/package-lock.json" "$stamp"
+fi
+echo "install-deps: npm packages of $browser_tests present"
