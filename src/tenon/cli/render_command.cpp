@@ -71,7 +71,7 @@ void check_camera(const std::string& text) {
 }
 
 std::string fragment_for(const std::string& operation, const RenderOptions& options) {
-  std::string fragment = "op=" + viewer::percent_encoded(operation) + "&render=1";
+  std::string fragment = "op=" + viewer::percent_encoded(operation) + "&render=1&size=" + options.size;
   if (!options.camera.empty()) fragment += "&camera=" + viewer::percent_encoded(options.camera);
   if (options.no_labels) fragment += "&labels=0";
   return fragment;

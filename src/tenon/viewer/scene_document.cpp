@@ -14,10 +14,11 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // Colours of the assemblies, so that the inputs of an operation can be told apart. None is near
-// the robots' orange (viewer.js), so that a held part never looks like part of its robot.
+// the robots' orange or the grippers' dark grey (viewer.js), so that a held part never looks like
+// part of its robot.
 constexpr std::array<const char*, 10> kAssemblyPalette = {
-    "#2f6fdf", "#2ca25f", "#8e44ad", "#16a3b8", "#d6336c",
-    "#c0392b", "#7cb518", "#5c6bc0", "#00897b", "#455a64"};
+    "#2f6fdf", "#2ca25f", "#8e44ad", "#d6336c", "#16a3b8",
+    "#c0392b", "#7cb518", "#5c6bc0", "#00897b", "#b8860b"};
 
 [[noreturn]] void refuse(const std::string& what) {
   throw Error("the plan does not fit the problem: " + what, ExitCode::kInvalidInput);
@@ -126,23 +127,37 @@ Json obstacles_json(const scene::Problem& problem, ShapeTable& shapes) {
 
 Json optional_index(OperationId id) { return id.valid() ? Json(id.value()) : Json(nullptr); }
 
+bool is_pick(const scene::Operation& operation) {
+  return operation.inputs.size() == 1 && operation.inputs[0].assembly == operation.output;
+}
+
+// The k-th input of every assembly operation gets the k-th colour: an assembly is the input of one
+// assembly operation at most, and the inputs of each operation differ in colour.
+std::vector<std::size_t> assembly_colours(const scene::Problem& problem) {
+  std::vector<std::size_t> colour(problem.assemblies.size(), 0);
+  for (const auto& operation : problem.operations) {
+    if (is_pick(operation)) continue;
+    for (std::size_t k = 0; k < operation.inputs.size(); ++k) {
+      colour[operation.inputs[k].assembly.index()] = k % kAssemblyPalette.size();
+    }
+  }
+  return colour;
+}
+
 Json assemblies_json(const scene::Problem& problem) {
   Json assemblies = Json::array();
+  const auto colours = assembly_colours(problem);
   for (std::size_t a = 0; a < problem.assemblies.size(); ++a) {
     const auto& assembly = problem.assemblies[a];
     Json parts = Json::array();
     for (const auto& placement : assembly.parts) parts.push_back(placement.part.value());
     assemblies.push_back({{"name", assembly.name},
-                          {"colour", kAssemblyPalette[a % kAssemblyPalette.size()]},
+                          {"colour", kAssemblyPalette[colours[a]]},
                           {"parts", parts},
                           {"producer", optional_index(assembly.producer)},
                           {"consumer", optional_index(assembly.consumer)}});
   }
   return assemblies;
-}
-
-bool is_pick(const scene::Operation& operation) {
-  return operation.inputs.size() == 1 && operation.inputs[0].assembly == operation.output;
 }
 
 Json operation_parts_json(const scene::Problem& problem, OperationId id) {

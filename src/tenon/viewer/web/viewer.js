@@ -14,7 +14,7 @@
   const COLOURS = {
     background: 0xf4f5f7,
     floor: 0xe9e6df,
-    grid: 0xc9c5bb,
+    grid: 0xd3cfc5,
     obstacle: 0xa39e93,
     base: 0xe8731a,
     arm: 0xf39a2e,
@@ -88,6 +88,14 @@
   const params = readFragment(window.location.hash);
   const renderMode = params.render === '1';
   if (renderMode) document.body.classList.add('render');
+  // A still picture has a fixed size: a headless browser may size its window only after the page
+  // has drawn, and a canvas stretched to the final size would distort the picture.
+  const pictureSize = /^(\d+)x(\d+)$/.exec(params.size || '');
+  if (pictureSize) {
+    const app = document.getElementById('app');
+    app.style.width = pictureSize[1] + 'px';
+    app.style.height = pictureSize[2] + 'px';
+  }
 
   const canvas = document.getElementById('canvas');
   const view = document.getElementById('view');
@@ -98,7 +106,7 @@
 
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(COLOURS.background);
-  const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+  const camera = new THREE.PerspectiveCamera(30, 1, 0.01, 1000);
   camera.up.set(0, 0, 1);  // before the controls are made: they orbit about camera.up
   const controls = new THREE.OrbitControls(camera, canvas);
   controls.screenSpacePanning = true;
@@ -204,8 +212,8 @@
   function baseRing(robot, colour) {
     const ring = new THREE.Mesh(new THREE.RingBufferGeometry(0.31, 0.34, 48),
                                 new THREE.MeshBasicMaterial({color: colour, side: THREE.DoubleSide}));
-    ring.position.set(robot.base.x, robot.base.y, doc.floor.height + 0.002);
-    ring.userData.decoration = true;
+    ring.position.set(robot.base.x, robot.base.y, doc.floor.height + 0.003);
+    ring.userData.fits = true;  // in the picture, though not something to hover over
     return ring;
   }
 
@@ -220,10 +228,12 @@
       group.add(buildRobot(input.robot, {kind: 'robot', operation: o, input: i}, false));
       group.add(baseRing(input.robot, inputColour(o, i)));
     });
-    const frame = new THREE.AxesHelper(0.15);
-    applyPose(frame, operations[o].X_WO);
-    frame.userData.decoration = true;
-    group.add(frame);
+    if (!renderMode) {  // the operation's frame, for whoever checks poses; not in pictures
+      const frame = new THREE.AxesHelper(0.15);
+      applyPose(frame, operations[o].X_WO);
+      frame.userData.decoration = true;
+      group.add(frame);
+    }
     group.visible = false;
     scene.add(group);
     return group;
@@ -262,7 +272,9 @@
   function buildFloor(bounds) {
     const z = doc.floor.height;
     const centre = bounds.getCenter(new THREE.Vector3());
-    const floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(400, 400), solid(COLOURS.floor, {roughness: 0.95}));
+    // Pushed back in depth, so that the grid and the rings just above it win on any depth buffer.
+    const material = solid(COLOURS.floor, {roughness: 0.95, polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 8});
+    const floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(400, 400), material);
     floor.position.set(centre.x, centre.y, z - 0.001);
     floor.receiveShadow = true;
     floor.userData.decoration = true;
@@ -270,8 +282,13 @@
     const step = 0.5, lines = [];
     const x0 = Math.floor(bounds.min.x / step - 2) * step, x1 = Math.ceil(bounds.max.x / step + 2) * step;
     const y0 = Math.floor(bounds.min.y / step - 2) * step, y1 = Math.ceil(bounds.max.y / step + 2) * step;
-    for (let x = x0; x <= x1 + 1e-9; x += step) lines.push(x, y0, z, x, y1, z);
-    for (let y = y0; y <= y1 + 1e-9; y += step) lines.push(x0, y, z, x1, y, z);
+    // Short segments: a software rasterizer drops a whole line that passes behind the camera.
+    for (let x = x0; x <= x1 + 1e-9; x += step) {
+      for (let y = y0; y < y1 - 1e-9; y += step) lines.push(x, y, z, x, y + step, z);
+    }
+    for (let y = y0; y <= y1 + 1e-9; y += step) {
+      for (let x = x0; x < x1 - 1e-9; x += step) lines.push(x, y, z, x + step, y, z);
+    }
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.Float32BufferAttribute(lines, 3));
     const grid = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({color: COLOURS.grid}));
@@ -398,13 +415,16 @@
   }
 
   const cameraParams = (params.camera || '').split(',').filter(Boolean).map(Number);
-  const startDirection = cameraParams.length >= 2 ? direction(cameraParams[0], cameraParams[1]) : direction(-120, 32);
+  const startDirection = cameraParams.length >= 2 ? direction(cameraParams[0], cameraParams[1]) : direction(-120, 35);
   const fixedDistance = cameraParams.length >= 3 ? cameraParams[2] : null;
 
-  function placeSun(sphere) {
+  // The sun shines from behind the camera's left shoulder, high up, so that the faces in view are
+  // lit and the shadows fall away from the camera.
+  function placeSun(sphere, towards) {
     const r = Math.max(sphere.radius, 0.5);
+    const azimuth = Math.atan2(towards.y, towards.x) * 180 / Math.PI;
     sun.target.position.copy(sphere.center);
-    sun.position.copy(sphere.center).add(new THREE.Vector3(-0.45, -0.75, 1.2).normalize().multiplyScalar(3 * r));
+    sun.position.copy(sphere.center).add(direction(azimuth - 35, 58).multiplyScalar(3 * r));
     const shadow = sun.shadow.camera;
     shadow.left = shadow.bottom = -1.5 * r;
     shadow.right = shadow.top = 1.5 * r;
@@ -413,38 +433,107 @@
     shadow.updateProjectionMatrix();
   }
 
-  function fitBox(box, keepDirection) {
-    const sphere = box.getBoundingSphere(new THREE.Sphere());
-    sphere.radius = Math.max(sphere.radius, 0.3);
+  function boxCorners(box, matrix) {
+    const corners = [];
+    for (let corner = 0; corner < 8; ++corner) {
+      const p = new THREE.Vector3(corner & 1 ? box.max.x : box.min.x, corner & 2 ? box.max.y : box.min.y,
+                                  corner & 4 ? box.max.z : box.min.z);
+      corners.push(matrix ? p.applyMatrix4(matrix) : p);
+    }
+    return corners;
+  }
+
+  // The corners of every primitive drawn (not of their common bounding box, whose far corners
+  // would leave the picture mostly empty).
+  function cornersOf(objects) {
+    scene.updateMatrixWorld(true);
+    const points = [];
+    objects.forEach(function (root) {
+      root.traverse(function (object) {
+        if (!object.isMesh || !(object.userData.owner || object.userData.fits)) return;
+        if (object.userData.fits) {  // a ring: its own vertices, not its box's far corners
+          const position = object.geometry.attributes.position;
+          for (let k = 0; k < position.count; ++k) points.push(new THREE.Vector3().fromBufferAttribute(position, k).applyMatrix4(object.matrixWorld));
+          return;
+        }
+        if (!object.geometry.boundingBox) object.geometry.computeBoundingBox();
+        Array.prototype.push.apply(points, boxCorners(object.geometry.boundingBox, object.matrixWorld));
+      });
+    });
+    return points;
+  }
+
+  // The part of the view (in normalized device coordinates, -1 to 1) the fitted points may fill:
+  // a margin all round, and in a still picture none of the caption's strip at the top.
+  function fitWindow() {
+    // The caption, and room for the labels over the highest robots.
+    const top = renderMode ? 2 * (document.getElementById('caption').offsetHeight + 34) / Math.max(1, view.clientHeight) : 0;
+    return {x: 0.9, yLow: -0.9, yHigh: 0.9 - top};
+  }
+
+  // Looks along -towards (unit) at the points from the nearest distance at which they all fit in
+  // the window, centred in it: a bisection between nothing and their bounding sphere's distance.
+  function fitPoints(points, towards) {
+    const sphere = new THREE.Sphere().setFromPoints(points);
+    const tanV = Math.tan(camera.fov * Math.PI / 360), tanH = tanV * camera.aspect;
+    const right = new THREE.Vector3().crossVectors(camera.up, towards);
+    if (right.lengthSq() < 1e-12) right.set(1, 0, 0);
+    right.normalize();
+    const up = new THREE.Vector3().crossVectors(towards, right);
+    const window_ = fitWindow();
+    const yMiddle = (window_.yLow + window_.yHigh) / 2, yHalf = (window_.yHigh - window_.yLow) / 2;
+    // How much of the window the points fill from `distance` (1: just all of it), once centred.
+    const filled = function (centre, distance) {
+      let share = 0;
+      for (let round = 0; round < 4; ++round) {
+        const eye = centre.clone().addScaledVector(towards, distance);
+        let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+        for (const p of points) {
+          const d = eye.clone().sub(p), depth = d.dot(towards);
+          if (depth <= 1e-6) return Infinity;
+          const x = -d.dot(right) / (depth * tanH), y = -d.dot(up) / (depth * tanV);
+          x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+        }
+        centre.addScaledVector(right, (x0 + x1) / 2 * distance * tanH)
+              .addScaledVector(up, ((y0 + y1) / 2 - yMiddle) * distance * tanV);
+        share = Math.max((x1 - x0) / 2 / window_.x, (y1 - y0) / 2 / yHalf);
+      }
+      return share;
+    };
+    let near = 0, far = Math.max(sphere.radius, 0.3) / Math.sin(Math.atan(Math.min(tanV, tanH)) * Math.min(window_.x, yHalf));
+    let centre = sphere.center.clone();
+    for (let step = 0; step < 30; ++step) {
+      const middle = (near + far) / 2, trial = centre.clone();
+      if (filled(trial, middle) <= 1) { far = middle; centre = trial; } else { near = middle; }
+    }
+    return {centre: centre, distance: far, sphere: sphere};
+  }
+
+  let cameraMoved = false;  // by the user, since the last fit
+
+  function fitView(points, keepDirection) {
+    cameraMoved = false;
     const towards = keepDirection ? camera.position.clone().sub(controls.target).normalize() : startDirection.clone();
-    const vertical = camera.fov * Math.PI / 180;
-    const horizontal = 2 * Math.atan(Math.tan(vertical / 2) * camera.aspect);
-    const distance = fixedDistance || sphere.radius / Math.sin(Math.min(vertical, horizontal) / 2) * 1.02;
-    controls.target.copy(sphere.center);
-    camera.position.copy(sphere.center).add(towards.multiplyScalar(distance));
-    camera.near = distance / 100;
-    camera.far = distance * 100;
+    const fit = fitPoints(points, towards);
+    const distance = fixedDistance || fit.distance;
+    controls.target.copy(fit.centre);
+    camera.position.copy(fit.centre).addScaledVector(towards, distance);
+    camera.near = distance / 20;
+    camera.far = distance * 60;
     camera.updateProjectionMatrix();
     scene.fog = new THREE.Fog(COLOURS.background, distance * 2, distance * 8);
     controls.update();
-    placeSun(sphere);
+    placeSun(fit.sphere, towards);
     render();
   }
 
-  function boundsOf(objects) {
-    const box = new THREE.Box3();
-    objects.forEach(function (object) {
-      object.children.forEach(function (child) { if (!child.userData.decoration) box.expandByObject(child); });
-    });
-    return box;
-  }
-
   function fitOperation(keepDirection) {
-    const box = boundsOf(visibleOperations().map(operationGroup));
-    if (ghostGroup) box.expandByObject(ghostGroup);
-    fitBox(box.isEmpty() ? sceneBounds() : box, keepDirection);
+    const roots = visibleOperations().map(operationGroup);
+    if (ghostGroup) roots.push(ghostGroup);
+    const points = cornersOf(roots);
+    fitView(points.length > 0 ? points : boxCorners(sceneBounds()), keepDirection);
   }
-  function fitScene(keepDirection) { fitBox(sceneBounds(), keepDirection); }
+  function fitScene(keepDirection) { fitView(boxCorners(sceneBounds()), keepDirection); }
 
   // ---- The timeline ----------------------------------------------------------------------------
 
@@ -879,7 +968,12 @@
   document.getElementById('fit-scene').addEventListener('click', function () { fitScene(true); });
   document.getElementById('toggle-labels').addEventListener('click', toggleLabels);
   controls.addEventListener('change', render);
-  window.addEventListener('resize', function () { resize(); render(); });
+  controls.addEventListener('start', function () { cameraMoved = true; });
+  // A view the user has not moved is fitted again (headless browsers size their window late).
+  window.addEventListener('resize', function () {
+    resize();
+    if (cameraMoved) render(); else fitOperation(true);
+  });
   show(startPosition());
   if (params.ghosts !== undefined) {
     const k = ghostVariables.findIndex(function (choice) {
