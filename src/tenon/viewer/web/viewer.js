@@ -464,11 +464,13 @@
   }
 
   // The part of the view (in normalized device coordinates, -1 to 1) the fitted points may fill:
-  // a margin all round, and in a still picture none of the caption's strip at the top.
+  // a margin all round, room for the labels over the highest robots, and none of the caption (in
+  // a still picture) or of the timeline (on the page).
   function fitWindow() {
-    // The caption, and room for the labels over the highest robots.
-    const top = renderMode ? 2 * (document.getElementById('caption').offsetHeight + 34) / Math.max(1, view.clientHeight) : 0;
-    return {x: 0.9, yLow: -0.9, yHigh: 0.9 - top};
+    const height = Math.max(1, view.clientHeight);
+    const top = 30 + (renderMode ? document.getElementById('caption').offsetHeight + 4 : 0);
+    const bottom = renderMode ? 0 : document.getElementById('timeline-bar').offsetHeight + 8;
+    return {x: 0.9, yLow: -0.9 + 2 * bottom / height, yHigh: 0.9 - 2 * top / height};
   }
 
   // Looks along -towards (unit) at the points from the nearest distance at which they all fit in
