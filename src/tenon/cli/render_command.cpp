@@ -171,7 +171,7 @@ Command add_render_command(CLI::App& app) {
   sub->add_flag("--no-labels", options->no_labels, "no labels over the robots");
   sub->callback([op, all] {
     if (op->count() == 0 && all->count() == 0) {
-      throw CLI::RequiredError("render: give --op NAME --out FILE, or --all --out-dir DIR");
+      throw CLI::RequiredError("--op NAME with --out FILE, or --all with --out-dir DIR,");
     }
   });
   return {sub, [options] { return run_render(*options); }};
