@@ -66,7 +66,7 @@ void check_camera(const std::string& text) {
   const bool shaped = numbers && (values.size() == 2 || values.size() == 3);
   if (!shaped || std::abs(values[1]) > 90 || (values.size() == 3 && values[2] <= 0)) {
     bad_option("--camera: expected AZIMUTH,ELEVATION[,DISTANCE] (degrees, degrees in [-90, 90], "
-               "metres > 0), e.g. -120,30; found '" + text + "'");
+               "metres > 0), e.g. -120,35; found '" + text + "'");
   }
 }
 
@@ -167,7 +167,7 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", options->size, "picture size in pixels, WIDTHxHEIGHT (default 1280x800)");
   sub->add_option("--camera", options->camera,
                   "view direction AZIMUTH,ELEVATION[,DISTANCE]: degrees from +x toward +y, degrees "
-                  "above the floor, metres from the operation's centre (default -120,32, fitted)");
+                  "above the floor, metres from the operation's centre (default -120,35, fitted)");
   sub->add_flag("--no-labels", options->no_labels, "no labels over the robots");
   sub->callback([op, all] {
     if (op->count() == 0 && all->count() == 0) {
