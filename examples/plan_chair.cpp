@@ -2,6 +2,7 @@
 // Built as build/example_plan_chair; run it from the repository root.
 
 #include <cstdio>
+#include <string>
 
 #include "tenon/domain/domain.h"
 #include "tenon/io/problem_yaml.h"
@@ -27,7 +28,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const tenon::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return static_cast<int>(e.exit_code());
+    // The kind says what went wrong: bad input, an infeasible problem, I/O, ...
+    std::fprintf(stderr, "%s error: %s\n", std::string(tenon::to_string(e.kind())).c_str(), e.what());
+    return e.kind() == tenon::ErrorKind::kInput ? 2 : 1;
   }
 }

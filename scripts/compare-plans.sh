@@ -46,7 +46,7 @@ run_all() {  # binary, folder
 }
 
 # Timings and the recorded options (which may gain entries) are not behaviour.
-comparable() { jq 'del(.seconds, .options) | .trace |= map(del(.t))' "$1"; }
+comparable() { jq 'del(.seconds, .planner.options) | .trace |= map(del(.t))' "$1"; }
 
 run_all "$old" "$out/old"
 run_all "$new" "$out/new"

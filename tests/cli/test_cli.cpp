@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/run_tenon.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/plan/files.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/planners/parameters.h"
@@ -82,6 +83,28 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
   }
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// The one mapping from the library's error kinds to the documented exit codes (README.md).
+TEST(ExitCodes, EveryErrorKindHasItsDocumentedCode) {
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kInput)), 2);
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kInfeasible)), 3);
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kInvalidPlan)), 4);
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kStopped)), 5);
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kIo)), 1);
+  EXPECT_EQ(status(exit_code_for(ErrorKind::kInternal)), 1);
+}
+
+TEST(ExitCodes, AnErrorThrownByTheLibraryReachesTheProcessAsItsKindsCode) {
+  const TempFolder folder;
+  // A missing mesh file is bad input found deep in the loader: exit 2, the file named.
+  const std::string problem = (folder.path() / "missing_mesh.yaml").string();
+  std::ofstream(problem) << "tenon: 1\nname: m\nrobots: {model: youbot, count: 1}\nparts:\n"
+                            "  - name: p\n    shapes: [{mesh: {file: nowhere.stl}}]\n"
+                            "operations:\n  - {name: pick_p, pick: p}\n";
+  const auto run = run_tenon({"domains", problem});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("nowhere.stl"), std::string::npos) << run.err;
 }
 
 TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {

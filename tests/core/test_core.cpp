@@ -68,10 +68,10 @@ TEST(Stop, DeadlineFlagAndAnyCompose) {
   EXPECT_EQ(stop_any({expired, on_flag})->check(), StopReason::kTimeLimit);
 }
 
-TEST(Errors, InputErrorNamesFileLineAndCarriesExitCode) {
+TEST(Errors, InputErrorNamesFileLineAndIsOfKindInput) {
   const InputError error({"chair.yaml", 12, 5}, "unknown part 'sead'");
   EXPECT_STREQ(error.what(), "chair.yaml:12:5: unknown part 'sead'");
-  EXPECT_EQ(error.exit_code(), ExitCode::kInvalidInput);
+  EXPECT_EQ(error.kind(), ErrorKind::kInput);
 }
 
 TEST(Ids, DistinctKindsAndOrdering) {

@@ -50,7 +50,7 @@ TEST(LoadMesh, MissingFileNamesTheFile) {
     const std::string message = e.what();
     EXPECT_NE(message.find("no_such_mesh.stl"), std::string::npos) << message;
     EXPECT_NE(message.find("no such file"), std::string::npos) << message;
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
   }
 }
 
@@ -61,7 +61,7 @@ TEST(LoadMesh, FileWithoutTrianglesIsRefused) {
   } catch (const Error& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("not_a_mesh.stl"), std::string::npos) << message;
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
   }
 }
 

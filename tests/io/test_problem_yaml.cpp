@@ -287,7 +287,7 @@ void expect_input_error(const std::string& text, int line, const std::vector<std
     ADD_FAILURE() << "loaded without error:\n" << text;
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_EQ(e.where().file, "bad.yaml");
     EXPECT_EQ(e.where().line, line) << what;
     EXPECT_EQ(what.rfind("bad.yaml:" + std::to_string(line) + ":", 0), 0u) << what;
@@ -504,7 +504,7 @@ TEST(BadProblem, MissingProblemFile) {
     (void)load_problem(kData + "no_such_problem.yaml");
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_NE(std::string(e.what()).find("no_such_problem.yaml"), std::string::npos) << e.what();
   }
 }

@@ -129,7 +129,7 @@ std::string refusal(const nlohmann::json& document) {
     parse_plan(document.dump(), "bad.json");
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().file, "bad.json");
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
     return e.message();
   }
   return "";

@@ -44,7 +44,7 @@ TEST(Registry, UnknownPlannerIsInvalidInputNamingTheChoices) {
     (void)make_planner("simulated-annealing");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_NE(std::string(e.what()).find("choose anytime or naive"), std::string::npos) << e.what();
   }
 }

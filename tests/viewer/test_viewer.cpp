@@ -207,7 +207,7 @@ void expect_refused(const scene::Problem& problem, const plan::PlanDocument& pla
     (void)scene_document(problem, {.plan = &plan});
     ADD_FAILURE() << "the plan was not refused; expected a message with '" << words << "'";
   } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
   }
 }

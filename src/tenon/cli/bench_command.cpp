@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
 #include "tenon/experiments/bench.h"
@@ -105,7 +106,7 @@ int run_bench_command(const BenchOptions& options) {
   for (const auto& run : runs) invalid += run.plan_found && !run.plan_valid;
   if (invalid > 0) {
     std::cerr << "bench: " << invalid << " plans failed validation (see the violations column)\n";
-    return static_cast<int>(ExitCode::kInvalidPlan);
+    return status(ExitCode::kInvalidPlan);
   }
   return 0;
 }

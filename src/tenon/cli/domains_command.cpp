@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/domain_report.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
@@ -146,7 +147,7 @@ int run_domains(const DomainsOptions& options) {
       std::cout << "\n";
     }
   }
-  return report_empty_domains(problem, domains) ? static_cast<int>(ExitCode::kInfeasible) : 0;
+  return report_empty_domains(problem, domains) ? status(ExitCode::kInfeasible) : 0;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -54,7 +55,7 @@ int report_instance(const GenerateOptions& options, const scene::Problem& proble
     out << "  empty domain: operation " << problem.operation(variable.operation).name << ", input "
         << problem.assembly(variable.assembly).name << ": " << variable.stats.summary() << "\n";
   }
-  return domains.empty_variables().empty() ? 0 : static_cast<int>(ExitCode::kInfeasible);
+  return domains.empty_variables().empty() ? 0 : status(ExitCode::kInfeasible);
 }
 
 int run_generate(const GenerateOptions& options) {

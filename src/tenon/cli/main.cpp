@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/core/error.h"
 #include "tenon/core/version.h"
 
 int main(int argc, char** argv) {
-  using tenon::ExitCode;
+  using tenon::cli::ExitCode;
+  using tenon::cli::status;
   CLI::App app{
       "tenon: multi-robot grasp planning for sequential assembly.\n"
       "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan,\n"
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     // CLI11 uses 0 for --help and --version; any real parse error is invalid input.
-    return code == 0 ? 0 : static_cast<int>(ExitCode::kInvalidInput);
+    return code == 0 ? 0 : status(ExitCode::kInvalidInput);
   }
 
   try {
@@ -38,15 +40,12 @@ int main(int argc, char** argv) {
       if (command.app->parsed()) return command.action();
     }
     std::cerr << "tenon: no command given; see tenon --help\n";
-    return static_cast<int>(ExitCode::kInvalidInput);
-  } catch (const tenon::InputError& e) {
-    std::cerr << "tenon: error: " << e.what() << "\n";
-    return static_cast<int>(e.exit_code());
+    return status(ExitCode::kInvalidInput);
   } catch (const tenon::Error& e) {
     std::cerr << "tenon: error: " << e.what() << "\n";
-    return static_cast<int>(e.exit_code());
+    return status(tenon::cli::exit_code_for(e.kind()));
   } catch (const std::exception& e) {
     std::cerr << "tenon: internal error: " << e.what() << "\n";
-    return static_cast<int>(ExitCode::kFailure);
+    return status(ExitCode::kFailure);
   }
 }

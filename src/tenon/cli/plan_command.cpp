@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/domain_report.h"
 #include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
@@ -160,12 +161,12 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
   if (result.status == planners::PlannerResult::Status::kInfeasible) {
     std::cerr << "tenon: infeasible: " << result.infeasible_reason
               << ". Refine the discretization or give the operation more room.\n";
-    return static_cast<int>(ExitCode::kInfeasible);
+    return status(ExitCode::kInfeasible);
   }
   if (!result.best) {
     std::cerr << "tenon: stopped (" << to_string(result.stopped_by)
               << ") before any plan was found; no plan written\n";
-    return static_cast<int>(ExitCode::kNoPlan);
+    return status(ExitCode::kNoPlan);
   }
   write_plan(options, run, csp, result);
   if (!options.quiet) {
@@ -191,9 +192,9 @@ int run_plan(const PlanOptions& options) {
   const domain::Domains domains = build_domains(problem, options, interrupt);
   if (!domains.complete) {
     std::cerr << "tenon: interrupted while building domains; no plan written\n";
-    return static_cast<int>(ExitCode::kNoPlan);
+    return status(ExitCode::kNoPlan);
   }
-  if (report_empty_domains(problem, domains)) return static_cast<int>(ExitCode::kInfeasible);
+  if (report_empty_domains(problem, domains)) return status(ExitCode::kInfeasible);
   if (!options.quiet) {
     std::cerr << "tenon: " << domains.total_values() << " configurations in "
               << domains.variables.size() << " variables (" << std::fixed << std::setprecision(1)

@@ -35,7 +35,7 @@ struct RenderOptions {
 };
 
 [[noreturn]] void bad_option(const std::string& message) {
-  throw Error(message, ExitCode::kInvalidInput);
+  throw Error(message, ErrorKind::kInput);
 }
 
 void parse_size(const std::string& text, int& width, int& height) {
@@ -100,7 +100,7 @@ class PageFolder {
  public:
   PageFolder() {
     std::string pattern = (fs::temp_directory_path() / "tenon-page-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw Error("cannot create a temporary folder for the page");
+    if (!mkdtemp(pattern.data())) throw IoError("cannot create a temporary folder for the page");
     path_ = pattern;
   }
   ~PageFolder() {
@@ -121,7 +121,7 @@ std::string require_browser() {
   throw Error("tenon render needs a headless Chromium and found none: install Debian's package "
               "'chromium' (scripts/install-deps.sh does), or set TENON_CHROMIUM to the browser's "
               "path. `tenon view` writes the same page without a browser.",
-              ExitCode::kFailure);
+              ErrorKind::kIo);
 }
 
 int run_render(const RenderOptions& options) {
@@ -134,7 +134,7 @@ int run_render(const RenderOptions& options) {
   try {
     viewer::check_plan_fits(problem, plan);
   } catch (const Error& e) {
-    throw Error(options.plan_file + ": " + e.what(), e.exit_code());
+    throw Error(options.plan_file + ": " + e.what(), e.kind());
   }
   const auto shots = pictures(problem, options);
   const PageFolder folder;

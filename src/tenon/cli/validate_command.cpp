@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "tenon/cli/commands.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/core/error.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
@@ -34,7 +35,7 @@ int run_validate(const ValidateOptions& options) {
     if (!v.input.empty()) std::cout << ", input " << v.input;
     std::cout << ": " << v.message << "\n";
   }
-  return static_cast<int>(ExitCode::kInvalidPlan);
+  return status(ExitCode::kInvalidPlan);
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ int run_view(const ViewOptions& options) {
     try {
       viewer::check_plan_fits(problem, *plan);
     } catch (const Error& e) {
-      throw Error(options.plan_file + ": " + e.what(), e.exit_code());
+      throw Error(options.plan_file + ": " + e.what(), e.kind());
     }
   }
   // Without a plan the page shows each variable's domain size, so the domains are built then too.

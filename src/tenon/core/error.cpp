@@ -4,6 +4,18 @@
 
 namespace tenon {
 
+std::string_view to_string(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::kInput: return "input";
+    case ErrorKind::kInfeasible: return "infeasible";
+    case ErrorKind::kInvalidPlan: return "invalid_plan";
+    case ErrorKind::kStopped: return "stopped";
+    case ErrorKind::kIo: return "io";
+    case ErrorKind::kInternal: return "internal";
+  }
+  return "internal";
+}
+
 std::string SourceLocation::str() const {
   std::ostringstream text;
   text << (file.empty() ? "<input>" : file);
@@ -15,7 +27,7 @@ std::string SourceLocation::str() const {
 }
 
 InputError::InputError(SourceLocation where, const std::string& message)
-    : Error(where.str() + ": " + message, ExitCode::kInvalidInput),
+    : Error(where.str() + ": " + message, ErrorKind::kInput),
       where_(std::move(where)),
       message_(message) {}
 

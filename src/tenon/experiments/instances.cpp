@@ -150,7 +150,7 @@ void require_size(int size, int low, int high, const std::string& what) {
   if (size < low || size > high) {
     throw Error(what + " must be between " + std::to_string(low) + " and " + std::to_string(high) +
                     ", not " + std::to_string(size),
-                ExitCode::kInvalidInput);
+                ErrorKind::kInput);
   }
 }
 
@@ -312,7 +312,7 @@ Instance grid_instance(int n) {
 Instance make_instance(const std::string& kind, int size) {
   if (kind == "stairs") return stairs_instance(size);
   if (kind == "grid") return grid_instance(size);
-  throw Error("the instance kind must be stairs or grid, not '" + kind + "'", ExitCode::kInvalidInput);
+  throw Error("the instance kind must be stairs or grid, not '" + kind + "'", ErrorKind::kInput);
 }
 
 std::string instance_yaml(const Instance& instance) {

@@ -15,7 +15,7 @@ namespace {
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
-  if (!out) throw Error("cannot write " + path.string());
+  if (!out) throw IoError("cannot write " + path.string());
   out << text;
 }
 

@@ -14,7 +14,7 @@ namespace tenon::geometry {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& reason) {
-  throw Error("cannot load mesh '" + path + "': " + reason, ExitCode::kInvalidInput);
+  throw Error("cannot load mesh '" + path + "': " + reason, ErrorKind::kInput);
 }
 
 // Appends the triangles of `node` and its children, with the node transforms applied, so files

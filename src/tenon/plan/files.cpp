@@ -17,26 +17,26 @@ void write_file_atomically(const std::string& path, const std::string& contents)
   temporary += ".partial";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + temporary.string() + "': check that the folder exists and is writable");
+    if (!out) throw IoError("cannot write '" + temporary.string() + "': check that the folder exists and is writable");
     out << contents;
     out.flush();
     if (!out) {
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
-      throw Error("writing '" + temporary.string() + "' failed");
+      throw IoError("writing '" + temporary.string() + "' failed");
     }
   }
   std::error_code error;
   std::filesystem::rename(temporary, target, error);
   if (error) {
     std::filesystem::remove(temporary, error);
-    throw Error("cannot replace '" + path + "'");
+    throw IoError("cannot replace '" + path + "'");
   }
 }
 
 std::string sha256_of_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path + "' to hash it");
+  if (!in) throw IoError("cannot read '" + path + "' to hash it");
   EVP_MD_CTX* context = EVP_MD_CTX_new();
   EVP_DigestInit_ex(context, EVP_sha256(), nullptr);
   char buffer[1 << 16];

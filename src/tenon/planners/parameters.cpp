@@ -385,7 +385,7 @@ void apply_option_texts(RunOptions& options, const std::map<std::string, std::st
     const Parameter* parameter = find_parameter(name);
     if (parameter == nullptr) continue;
     if (const std::string problem = parameter->check(text); !problem.empty()) {
-      throw Error(source + ": option " + name + ": " + problem, ExitCode::kInvalidInput);
+      throw Error(source + ": option " + name + ": " + problem, ErrorKind::kInput);
     }
     parameter->set(options, text);
   }

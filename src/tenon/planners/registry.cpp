@@ -34,7 +34,7 @@ const PlannerInfo& planner_info(std::string_view name) {
     choices += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
   }
   throw Error("unknown planner '" + std::string(name) + "': choose " + choices,
-              ExitCode::kInvalidInput);
+              ErrorKind::kInput);
 }
 
 std::unique_ptr<Planner> make_planner(std::string_view name) { return planner_info(name).make(); }

@@ -36,7 +36,7 @@ class ScratchFolder {
  public:
   ScratchFolder() {
     std::string pattern = (fs::temp_directory_path() / "tenon-render-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw Error("cannot create a temporary folder for the browser");
+    if (!mkdtemp(pattern.data())) throw IoError("cannot create a temporary folder for the browser");
     path_ = pattern;
   }
   ~ScratchFolder() {
@@ -96,7 +96,7 @@ int run_browser(std::vector<std::string> arguments, const fs::path& log) {
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw Error("cannot start the browser '" + arguments[0] + "'");
+  if (spawned != 0) throw IoError("cannot start the browser '" + arguments[0] + "'");
   const auto deadline = std::chrono::steady_clock::now() + kBrowserTimeLimit;
   int status = 0;
   while (waitpid(pid, &status, WNOHANG) == 0) {
@@ -161,7 +161,7 @@ void take_screenshot(const std::string& chromium, const Screenshot& shot) {
   if (code != 0 || !written) {
     const std::string why = code == -1 ? "was stopped after " + std::to_string(kBrowserTimeLimit.count()) + " s"
                                        : "exited with code " + std::to_string(code);
-    throw Error("the browser '" + chromium + "' " + why + " and wrote no picture '" + shot.png +
+    throw IoError("the browser '" + chromium + "' " + why + " and wrote no picture '" + shot.png +
                 "'; its last output:" + last_lines(log, 8));
   }
 }

@@ -23,7 +23,7 @@ constexpr std::array<const char*, 10> kAssemblyPalette = {
     "#c0392b", "#7cb518", "#5c6bc0", "#00897b", "#b8860b"};
 
 [[noreturn]] void refuse(const std::string& what) {
-  throw Error("the plan does not fit the problem: " + what, ExitCode::kInvalidInput);
+  throw Error("the plan does not fit the problem: " + what, ErrorKind::kInput);
 }
 
 // Every shape drawn, listed once: primitives refer to it by index.

@@ -31,7 +31,7 @@ struct SceneOptions {
 
 inline constexpr std::size_t kGhostsPerVariable = 8;
 
-// Refuses (Error with ExitCode::kInvalidInput, naming what differs) a plan that was not made for
+// Refuses (Error of kind ErrorKind::kInput, naming what differs) a plan that was not made for
 // this problem: another problem name, another problem file (its SHA-256, when both are known), or
 // operations, inputs, parts or sequential pairs that do not match the problem's.
 void check_plan_fits(const scene::Problem& problem, const plan::PlanDocument& plan);
