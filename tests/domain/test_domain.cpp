@@ -55,7 +55,7 @@ TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
   const auto world = robot::RobotInWorld::on_floor(model, c.problem.floor_height);
   for (const auto& variable : c.domains.variables) {
     const auto& operation = c.problem.operation(variable.operation);
-    const auto& input = operation.inputs[static_cast<std::size_t>(variable.input)];
+    const auto& input = operation.input(variable.input);
     const auto& assembly = c.problem.assembly(variable.assembly);
     for (std::size_t k = 0; k < variable.values.size(); k += 7) {
       const Value& value = variable.values[k];

@@ -93,7 +93,7 @@ TEST_F(FrameAssembly, FillsSequentialPairs) {
   const auto has_pair = [&](const std::string& producer, const std::string& consumer, int input) {
     for (const scene::SequentialPair& pair : p.sequential_pairs) {
       if (pair.producer == op(producer) && pair.consumer == op(consumer) &&
-          pair.consumer_input == input) {
+          pair.consumer_input == InputIndex(input)) {
         return true;
       }
     }
@@ -120,7 +120,7 @@ TEST_F(FrameAssembly, ComposesPosesThroughAssemblies) {
   EXPECT_TRUE(near(insert_parts[1].X_WP, make_pose(Vec3(0.5, 0.516, 0.4))));
   // The dowel's cylinder is turned 90 degrees about y inside the part.
   EXPECT_TRUE(near(p.parts[2].shape.primitives[0].X_FS, make_pose(Vec3::Zero(), rot_y(kPi / 2))));
-  EXPECT_EQ(insert_parts[2].input, 1);
+  EXPECT_EQ(insert_parts[2].input, InputIndex(1));
   EXPECT_TRUE(near(insert_parts[2].X_WP, make_pose(Vec3(0.5, 0.5, 0.55))));
 }
 

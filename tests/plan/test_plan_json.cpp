@@ -25,7 +25,7 @@ PlannedInput held(const std::string& assembly, const std::string& part, int gras
   for (int j = 0; j < 5; ++j) input.q.arm[j] = 0.1 * (j + 1) + x;
   input.q.gripper_opening = 0.0123;
   input.part = part;
-  input.grasp_index = grasp;
+  input.grasp_index = GraspId(grasp);
   input.X_PG = make_pose(Vec3(0.01, -0.02, 0.3), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())));
   return input;
 }

@@ -31,11 +31,11 @@ using tenon::testing::solve_within;
 // combination of transfers it drops, far fewer than this.
 constexpr std::uint64_t kNaiveChairCalls = 5000;
 
-using GraspSet = std::set<std::pair<int, int>>;
+using GraspSet = std::set<scene::GraspIdentity>;
 
 GraspSet grasps_of(const domain::Variable& variable) {
   GraspSet seen;
-  for (const auto& value : variable.values) seen.insert({value.part.value(), value.grasp.value()});
+  for (const auto& value : variable.values) seen.insert(value.identity());
   return seen;
 }
 
@@ -45,9 +45,8 @@ std::vector<std::string> pairs_without_shared_grasps() {
   const auto& p = chair();
   std::vector<std::string> names;
   for (const auto& pair : p.problem.sequential_pairs) {
-    const GraspSet consumed = grasps_of(p.domains.variable(
-        p.domains
-            .of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
+    const GraspSet consumed =
+        grasps_of(p.domains.variable(p.domains.variable_of(pair.consumer, pair.consumer_input)));
     std::size_t shared = 0;
     for (VariableId x : p.domains.of_operation[pair.producer.index()]) {
       for (const auto& grasp : grasps_of(p.domains.variable(x))) shared += consumed.count(grasp);

@@ -378,7 +378,7 @@ TEST_P(PlannerConformance, StatusStoppedByAndOptimalAreConsistent) {
     EXPECT_EQ(result.regrasps, csp.regrasps(*result.best));
     EXPECT_EQ(result.transfer_via, csp.transfers(*result.best));
     int held = 0;
-    for (int via : result.transfer_via) held += via >= 0 ? 1 : 0;
+    for (const auto& via : result.transfer_via) held += via.has_value() ? 1 : 0;
     EXPECT_EQ(held, result.transfers);
     // Optimal only when proved: by a planner that proves it, or with no regrasp left.
     if (result.optimal) {

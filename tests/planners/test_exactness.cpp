@@ -36,12 +36,8 @@ using tenon::testing::solve_within;
 // Solver calls far above what the optimal planners need to finish on the small problems.
 constexpr std::uint64_t kFinishCalls = 2000;
 
-using GraspIdentity = std::pair<int, int>;      // (part, grasp index)
+using scene::GraspIdentity;
 using GraspTuple = std::vector<GraspIdentity>;  // one per input of an operation
-
-GraspIdentity identity_of(const domain::Value& value) {
-  return {value.part.value(), value.grasp.value()};
-}
 
 // Every grasp tuple of one operation that a collision-free choice of configurations realizes.
 std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId operation,
@@ -53,7 +49,7 @@ std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId
   for (std::size_t i = 0; i < k; ++i) {
     const auto& values = domains.variable(variables[i]).values;
     for (std::size_t v = 0; v < values.size(); ++v)
-      by_grasp[i][identity_of(values[v])].push_back(ValueId(v));
+      by_grasp[i][values[v].identity()].push_back(ValueId(v));
   }
   std::set<GraspTuple> result;
   GraspTuple tuple(k);
@@ -98,7 +94,7 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
   }
   // Children of each operation: (producer, consumer input) pairs. Each operation produces at most
   // one consumed assembly, so the pairs form a forest and the operations are in producer order.
-  std::vector<std::vector<std::pair<std::size_t, int>>> children(problem.operations.size());
+  std::vector<std::vector<std::pair<std::size_t, InputIndex>>> children(problem.operations.size());
   std::vector<int> parents(problem.operations.size(), 0);
   for (const auto& pair : problem.sequential_pairs) {
     children[pair.consumer.index()].push_back({pair.producer.index(), pair.consumer_input});
@@ -117,7 +113,7 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
         std::size_t t = 0;
         for (const auto& produced : out.tuples[producer]) {
           const bool kept = std::find(produced.begin(), produced.end(),
-                                      tuple[static_cast<std::size_t>(input)]) != produced.end();
+                                      tuple[input.index()]) != produced.end();
           best = std::min(best, cost[producer][t] + (kept ? 0 : 1));
           ++t;
         }
@@ -176,7 +172,7 @@ TEST_P(Exactness, BruteForceTuplesAgreeWithEnumerationOfTheGraspCsp) {
     for (const auto& solution : csp::enumerate_solutions(csp.model(), spec)) {
       GraspTuple tuple;
       for (VariableId x : variables)
-        tuple.push_back(identity_of(p().domains.variable(x).values.at(solution.value(x).index())));
+        tuple.push_back(p().domains.variable(x).values.at(solution.value(x).index()).identity());
       tuples.insert(tuple);
     }
     EXPECT_EQ(tuples, brute.tuples[o]) << "operation " << p().problem.operations[o].name;
@@ -244,15 +240,14 @@ INSTANTIATE_TEST_SUITE_P(SmallProblems, Exactness,
 TEST(SmallTight, CollisionsBetweenRobotsForceTheRegrasp) {
   const auto& p = loaded(data_file("small_tight.yaml"));
   for (const auto& pair : p.problem.sequential_pairs) {
-    const auto& consumer = p.domains.variable(
-        p.domains
-            .of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]);
+    const auto& consumer =
+        p.domains.variable(p.domains.variable_of(pair.consumer, pair.consumer_input));
     std::set<GraspIdentity> consumed;
-    for (const auto& value : consumer.values) consumed.insert(identity_of(value));
+    for (const auto& value : consumer.values) consumed.insert(value.identity());
     std::size_t shared = 0;
     for (VariableId x : p.domains.of_operation[pair.producer.index()]) {
       for (const auto& value : p.domains.variable(x).values)
-        shared += consumed.count(identity_of(value));
+        shared += consumed.count(value.identity());
     }
     EXPECT_GT(shared, 0u) << p.problem.operation(pair.producer).name;
   }

@@ -76,10 +76,10 @@ TEST(OperationParts, ComposesOperationInputAndPartPoses) {
   ASSERT_EQ(placed.size(), 2u);
   const Operation& op = problem.operations[0];
   EXPECT_EQ(placed[0].part, PartId(0));
-  EXPECT_EQ(placed[0].input, 0);
+  EXPECT_EQ(placed[0].input, InputIndex(0));
   EXPECT_TRUE(placed[0].X_WP.isApprox(op.X_WO, 1e-12));
   EXPECT_EQ(placed[1].part, PartId(1));
-  EXPECT_EQ(placed[1].input, 1);
+  EXPECT_EQ(placed[1].input, InputIndex(1));
   const Pose expected = make_pose(Vec3(1.0, 2.0, 0.34), rot_z(kPi / 2 + 0.5));
   EXPECT_TRUE(placed[1].X_WP.isApprox(expected, 1e-12));
 }

@@ -62,9 +62,9 @@ TEST(ProblemBuilder, LinksProducersConsumersAndSequentialPairs) {
   ASSERT_EQ(problem.sequential_pairs.size(), 2u);
   EXPECT_EQ(problem.sequential_pairs[0].producer, problem.find_operation("pick_bar").value());
   EXPECT_EQ(problem.sequential_pairs[0].consumer, join);
-  EXPECT_EQ(problem.sequential_pairs[0].consumer_input, 0);
+  EXPECT_EQ(problem.sequential_pairs[0].consumer_input, InputIndex(0));
   EXPECT_EQ(problem.sequential_pairs[1].producer, problem.find_operation("pick_rod").value());
-  EXPECT_EQ(problem.sequential_pairs[1].consumer_input, 1);
+  EXPECT_EQ(problem.sequential_pairs[1].consumer_input, InputIndex(1));
 }
 
 TEST(ProblemBuilder, GeneratesGraspsAtTheGraspStepAndMeasuresExplicitOnes) {

@@ -191,7 +191,7 @@ TEST(SceneDocument, PartsAreDrawnWhereTheOperationHoldsThem) {
     ASSERT_EQ(parts.size(), placed.size());
     for (std::size_t k = 0; k < placed.size(); ++k) {
       EXPECT_EQ(parts[k].at("part").get<int>(), placed[k].part.value());
-      EXPECT_EQ(parts[k].at("input").get<int>(), placed[k].input);
+      EXPECT_EQ(parts[k].at("input").get<int>(), placed[k].input.value());
       const auto& primitives = c.problem.part(placed[k].part).body.primitives();
       ASSERT_EQ(parts[k].at("primitives").size(), primitives.size());
       for (std::size_t p = 0; p < primitives.size(); ++p) {

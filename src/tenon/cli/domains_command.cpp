@@ -22,11 +22,11 @@ struct DomainsOptions {
   int threads = 0;
 };
 
-using GraspSet = std::set<std::pair<int, int>>;
+using GraspSet = std::set<scene::GraspIdentity>;
 
 GraspSet grasps_of(const domain::Variable& variable) {
   GraspSet seen;
-  for (const auto& value : variable.values) seen.insert({value.part.value(), value.grasp.value()});
+  for (const auto& value : variable.values) seen.insert(value.identity());
   return seen;
 }
 
@@ -49,8 +49,8 @@ std::vector<SharedGrasps> shared_grasps(const scene::Problem& problem, const dom
   for (const auto& pair : problem.sequential_pairs) {
     SharedGrasps entry;
     entry.pair = &pair;
-    const auto consumer = grasps_of(domains.variable(
-        domains.of_operation[pair.consumer.index()][static_cast<std::size_t>(pair.consumer_input)]));
+    const auto consumer =
+        grasps_of(domains.variable(domains.variable_of(pair.consumer, pair.consumer_input)));
     for (const VariableId x : domains.of_operation[pair.producer.index()]) {
       const auto& variable = domains.variable(x);
       std::size_t shared = 0;

@@ -39,6 +39,12 @@ using GraspId = TypedId<struct GraspTag>;
 using ObstacleId = TypedId<struct ObstacleTag>;
 using VariableId = TypedId<struct VariableTag>;
 using ValueId = TypedId<struct ValueTag>;
+// Positions that name something as well: an input of an operation (into Operation::inputs); a
+// transfer slot of the grasp CSP, which is one sequential pair (into Problem::sequential_pairs);
+// one candidate transfer of a slot (into TransferSlot::candidates).
+using InputIndex = TypedId<struct InputTag>;
+using SlotIndex = TypedId<struct SlotTag>;
+using CandidateIndex = TypedId<struct CandidateTag>;
 
 }  // namespace tenon
 

@@ -65,7 +65,7 @@ class VariableBuilder {
 
   void build(Variable& variable) {
     const auto& operation = problem_.operation(variable.operation);
-    const auto& input = operation.inputs.at(static_cast<std::size_t>(variable.input));
+    const auto& input = operation.input(variable.input);
     const Pose X_WI = operation.X_WO * input.X_OI;
     const Pose& X_RW = world_.X_RW();  // the model's root frame R (for the youBot, the floor)
     const scene::Discretization& discretization =
@@ -128,7 +128,7 @@ class VariableBuilder {
  private:
   // The validator (validate/validate.cpp) makes these checks again with its own code on purpose
   // (N-version checking): keep the two apart, so that a mistake here cannot hide in both.
-  Rejection check(int input, const robot::WorldBodies& posed) const {
+  Rejection check(InputIndex input, const robot::WorldBodies& posed) const {
     const std::vector<Pose>& X_WB = posed.X_WB;
     const std::vector<Aabb>& boxes = posed.body_aabbs;
     const Aabb& robot_box = posed.robot_aabb;
@@ -230,7 +230,7 @@ Domains build_domains(const scene::Problem& problem, const DomainOptions& option
       Variable variable;
       variable.id = VariableId(domains.variables.size());
       variable.operation = OperationId(o);
-      variable.input = static_cast<int>(i);
+      variable.input = InputIndex(i);
       variable.assembly = operation.inputs[i].assembly;
       variable.name = operation.name + "/" + problem.assembly(variable.assembly).name;
       domains.of_operation[o].push_back(variable.id);

@@ -21,6 +21,8 @@ struct Value {
   robot::RobotConfiguration q;
   PartId part;    // the part of the input assembly the gripper holds
   GraspId grasp;  // index into that part's grasps
+
+  [[nodiscard]] scene::GraspIdentity identity() const { return {part, grasp}; }
 };
 
 // Why candidate configurations were rejected. A candidate is counted once, under the first check
@@ -46,7 +48,7 @@ struct DomainStats {
 struct Variable {
   VariableId id;
   OperationId operation;
-  int input = -1;       // index into the operation's inputs
+  InputIndex input;     // into the operation's inputs
   AssemblyId assembly;  // the input assembly a
   std::string name;     // "operation/assembly", for messages
   std::vector<Value> values;
@@ -80,6 +82,10 @@ struct Domains {
   bool complete = true;  // false if building stopped early
 
   [[nodiscard]] const Variable& variable(VariableId id) const { return variables.at(id.index()); }
+  // The variable o x_a of input a of operation o.
+  [[nodiscard]] VariableId variable_of(OperationId operation, InputIndex input) const {
+    return of_operation.at(operation.index()).at(input.index());
+  }
   [[nodiscard]] std::size_t total_values() const;
   // Variables with an empty domain.
   [[nodiscard]] std::vector<VariableId> empty_variables() const;

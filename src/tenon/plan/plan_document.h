@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tenon/core/ids.h"
 #include "tenon/core/math.h"
 #include "tenon/plan/trace_point.h"
 #include "tenon/robot/robot_model.h"
@@ -18,7 +19,7 @@ struct PlannedInput {
   std::string assembly;            // the input assembly held
   robot::RobotConfiguration q;     // base pose, arm joints, gripper opening
   std::string part;                // the part the gripper holds
-  int grasp_index = -1;            // index into that part's grasps
+  GraspId grasp_index;             // into that part's grasps
   Pose X_PG = Pose::Identity();    // the grasp: gripper frame in the part frame
 };
 

@@ -107,7 +107,7 @@ ordered operations_json(const std::vector<PlannedOperation>& planned) {
       inputs.push_back({{"assembly", input.assembly},
                         {"configuration", configuration_json(input.q)},
                         {"grasp", {{"part", input.part},
-                                   {"index", input.grasp_index},
+                                   {"index", input.grasp_index.value()},
                                    {"X_PG", pose_json(input.X_PG)}}}});
     }
     operations.push_back({{"name", operation.name}, {"inputs", inputs}});
@@ -172,7 +172,8 @@ PlannedInput read_input(const Reader& r, const json& value, const std::string& p
   input.q = r.configuration(r.member(value, "configuration", path), path + ".configuration");
   const json& grasp = r.member(value, "grasp", path);
   input.part = r.text(r.member(grasp, "part", path + ".grasp"), path + ".grasp.part");
-  input.grasp_index = r.integer(r.member(grasp, "index", path + ".grasp"), path + ".grasp.index");
+  input.grasp_index =
+      GraspId(r.integer(r.member(grasp, "index", path + ".grasp"), path + ".grasp.index"));
   input.X_PG = r.pose(r.member(grasp, "X_PG", path + ".grasp"), path + ".grasp.X_PG");
   return input;
 }

@@ -15,10 +15,10 @@
 namespace tenon::planners {
 namespace {
 
-// A transfer constraint chosen for imposition: slot index and candidate index.
+// A transfer constraint chosen for imposition: a candidate of a slot.
 struct Choice {
-  std::size_t slot = 0;
-  std::size_t candidate = 0;
+  SlotIndex slot;
+  CandidateIndex candidate;
   auto operator<=>(const Choice&) const = default;
 };
 
@@ -144,7 +144,7 @@ class AnytimePlanner final : public Planner {
     std::vector<Choice> holding;
     const auto via = run.csp.transfers(*run.best());
     for (std::size_t s = 0; s < via.size(); ++s) {
-      if (via[s] >= 0) holding.push_back({s, static_cast<std::size_t>(via[s])});
+      if (via[s]) holding.push_back({SlotIndex(s), *via[s]});
     }
     return holding;
   }
@@ -158,8 +158,8 @@ class AnytimePlanner final : public Planner {
     std::set<VariableId> ends;
     std::set<std::size_t> operations;
     for (const auto& choice : choices) {
-      const auto& slot = csp.slots()[choice.slot];
-      const auto& candidate = slot.candidates[choice.candidate];
+      const auto& slot = csp.slot(choice.slot);
+      const auto& candidate = slot.candidate(choice.candidate);
       ends.insert(candidate.producer_variable);
       ends.insert(slot.consumer_variable);
       operations.insert(slot.pair.producer.index());
@@ -198,7 +198,7 @@ class AnytimePlanner final : public Planner {
     spec.given = *run.best();
     spec.stop = run.stop();
     for (const auto& choice : choices) {
-      spec.imposed.push_back(run.csp.slots()[choice.slot].candidates[choice.candidate].constraint);
+      spec.imposed.push_back(run.csp.slot(choice.slot).candidate(choice.candidate).constraint);
     }
     const std::optional<csp::SearchOutcome> outcome = local_search(run, spec);
     if (!outcome) return std::nullopt;
@@ -262,12 +262,14 @@ class AnytimePlanner final : public Planner {
   SearchResult solve_transfer_constraints(Run& run, const std::vector<Choice>& holding,
                                           std::size_t n) {
     const auto& slots = run.csp.slots();
-    std::set<std::size_t> held_slots;
+    std::set<SlotIndex> held_slots;
     for (const auto& c : holding) held_slots.insert(c.slot);
     std::vector<Choice> extensions;
     for (std::size_t s = 0; s < slots.size(); ++s) {
-      if (held_slots.count(s)) continue;
-      for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) extensions.push_back({s, c});
+      if (held_slots.count(SlotIndex(s))) continue;
+      for (std::size_t c = 0; c < slots[s].candidates.size(); ++c) {
+        extensions.push_back({SlotIndex(s), CandidateIndex(c)});
+      }
     }
     bool stopped = false;
     SearchResult found = try_extensions(run, holding, extensions, n, stopped);
@@ -342,10 +344,10 @@ class AnytimePlanner final : public Planner {
   SearchResult try_rerouted_around(Run& run, const std::vector<Choice>& holding,
                                    const Choice& extension, const Reroute& how,
                                    std::set<std::vector<Choice>>& rerouted, bool& stopped) {
-    const auto& slots = run.csp.slots();
+    const auto& csp = run.csp;
     std::vector<std::size_t> next_to;  // indices into holding
     for (std::size_t h = 0; h < holding.size(); ++h) {
-      if (slots[holding[h].slot].candidates.size() > 1 &&
+      if (csp.slot(holding[h].slot).candidates.size() > 1 &&
           share_an_operation(run, holding[h].slot, extension.slot)) {
         next_to.push_back(h);
       }
@@ -355,7 +357,7 @@ class AnytimePlanner final : public Planner {
       // Every other candidate of each chosen holding transfer.
       std::vector<std::size_t> radices;
       for (std::size_t i : which.subset()) {
-        radices.push_back(slots[holding[next_to[i]].slot].candidates.size() - 1);
+        radices.push_back(csp.slot(holding[next_to[i]].slot).candidates.size() - 1);
       }
       for (ProductCursor product(radices); product.valid(); product.advance()) {
         if (stopped_now(run, stopped)) return SearchResult::kStopped;
@@ -363,7 +365,7 @@ class AnytimePlanner final : public Planner {
         for (std::size_t k = 0; k < how.reroutes; ++k) {
           Choice& held = choices[next_to[which.subset()[k]]];
           const std::size_t other = product.digits()[k];
-          held.candidate = other < held.candidate ? other : other + 1;
+          held.candidate = CandidateIndex(other < held.candidate.index() ? other : other + 1);
         }
         choices.push_back(extension);
         std::sort(choices.begin(), choices.end());
@@ -388,7 +390,8 @@ class AnytimePlanner final : public Planner {
           if (stopped_now(run, stopped)) return SearchResult::kStopped;
           std::vector<Choice> choices;
           for (std::size_t i = 0; i < n; ++i) {
-            choices.push_back({subsets.subset()[i], product.digits()[i]});
+            choices.push_back(
+                {SlotIndex(subsets.subset()[i]), CandidateIndex(product.digits()[i])});
           }
           if (extends(choices, holding) || rerouted.count(choices) != 0) continue;  // tried above
           const SearchResult found = attempt(run, choices, level, n, stopped);
@@ -399,9 +402,9 @@ class AnytimePlanner final : public Planner {
     return SearchResult::kExhausted;
   }
 
-  static bool share_an_operation(const Run& run, std::size_t a, std::size_t b) {
-    const auto& pa = run.csp.slots()[a].pair;
-    const auto& pb = run.csp.slots()[b].pair;
+  static bool share_an_operation(const Run& run, SlotIndex a, SlotIndex b) {
+    const auto& pa = run.csp.slot(a).pair;
+    const auto& pb = run.csp.slot(b).pair;
     return pa.producer == pb.producer || pa.producer == pb.consumer || pa.consumer == pb.producer ||
            pa.consumer == pb.consumer;
   }

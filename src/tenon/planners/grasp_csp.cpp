@@ -20,8 +20,9 @@ class RobotCollisionOracle final : public csp::ConflictOracle {
 
 }  // namespace
 
-std::int64_t GraspCsp::grasp_label(PartId part, GraspId grasp) {
-  return (static_cast<std::int64_t>(part.value()) << 32) | static_cast<std::uint32_t>(grasp.value());
+std::int64_t GraspCsp::grasp_label(const scene::GraspIdentity& identity) {
+  return (static_cast<std::int64_t>(identity.part.value()) << 32) |
+         static_cast<std::uint32_t>(identity.grasp.value());
 }
 
 GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains)
@@ -31,7 +32,7 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
   for (const auto& variable : domains.variables) {
     std::vector<std::int64_t> labels;
     labels.reserve(variable.values.size());
-    for (const auto& value : variable.values) labels.push_back(grasp_label(value.part, value.grasp));
+    for (const auto& value : variable.values) labels.push_back(grasp_label(value.identity()));
     const VariableId id = model_.add_variable(std::move(labels));
     if (id != variable.id) throw Error("grasp CSP: variable ids out of step with the domains");
   }
@@ -46,12 +47,11 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
   for (const auto& pair : problem.sequential_pairs) {
     TransferSlot slot;
     slot.pair = pair;
-    slot.consumer_variable =
-        domains.of_operation.at(pair.consumer.index()).at(static_cast<std::size_t>(pair.consumer_input));
+    slot.consumer_variable = domains.variable_of(pair.consumer, pair.consumer_input);
     const auto& producer_variables = domains.of_operation.at(pair.producer.index());
     for (std::size_t a = 0; a < producer_variables.size(); ++a) {
       TransferCandidate candidate;
-      candidate.producer_input = static_cast<int>(a);
+      candidate.producer_input = InputIndex(a);
       candidate.producer_variable = producer_variables[a];
       candidate.constraint = model_.add_soft_constraint(producer_variables[a], slot.consumer_variable);
       slot.candidates.push_back(candidate);
@@ -60,12 +60,12 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
   }
 }
 
-std::vector<int> GraspCsp::transfers(const csp::Assignment& assignment) const {
-  std::vector<int> result(slots_.size(), -1);
+TransferVia GraspCsp::transfers(const csp::Assignment& assignment) const {
+  TransferVia result(slots_.size());
   for (std::size_t s = 0; s < slots_.size(); ++s) {
     for (std::size_t c = 0; c < slots_[s].candidates.size(); ++c) {
       if (csp::soft_satisfied(model_, assignment, slots_[s].candidates[c].constraint)) {
-        result[s] = static_cast<int>(c);
+        result[s] = CandidateIndex(c);
         break;
       }
     }
@@ -75,7 +75,7 @@ std::vector<int> GraspCsp::transfers(const csp::Assignment& assignment) const {
 
 int GraspCsp::transfer_count(const csp::Assignment& assignment) const {
   int count = 0;
-  for (int t : transfers(assignment)) count += t >= 0;
+  for (const auto& via : transfers(assignment)) count += via.has_value();
   return count;
 }
 

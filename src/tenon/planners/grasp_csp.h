@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "tenon/csp/assignment.h"
@@ -14,7 +15,7 @@ namespace tenon::planners {
 // One candidate transfer constraint t(o x_a, o' x_aout): keep the grasp on input a of o.
 struct TransferCandidate {
   csp::SoftConstraintId constraint;
-  int producer_input = -1;      // index of a in the inputs of o
+  InputIndex producer_input;    // a, an input of o
   VariableId producer_variable; // o x_a
 };
 
@@ -24,7 +25,14 @@ struct TransferSlot {
   scene::SequentialPair pair;
   VariableId consumer_variable;  // o' x_aout
   std::vector<TransferCandidate> candidates;
+
+  [[nodiscard]] const TransferCandidate& candidate(CandidateIndex c) const {
+    return candidates.at(c.index());
+  }
 };
+
+// Per slot, the candidate transfer that holds, or none: a regrasp.
+using TransferVia = std::vector<std::optional<CandidateIndex>>;
 
 // The grasp-planning CSP of Section III as a model on the generic CSP core: a variable per
 // (operation, input) with the domain's values; a hard collision constraint between every two
@@ -42,20 +50,21 @@ class GraspCsp {
   [[nodiscard]] const domain::Domains& domains() const { return domains_; }
   [[nodiscard]] const csp::Model& model() const { return model_; }
   [[nodiscard]] const std::vector<TransferSlot>& slots() const { return slots_; }
+  [[nodiscard]] const TransferSlot& slot(SlotIndex s) const { return slots_.at(s.index()); }
   [[nodiscard]] int potential_transfers() const { return static_cast<int>(slots_.size()); }
   [[nodiscard]] const std::vector<VariableId>& operation_variables(OperationId o) const {
     return domains_.of_operation.at(o.index());
   }
   [[nodiscard]] domain::RobotCollisionQuery& collision_query() { return *query_; }
 
-  // For each slot, the index of the first candidate that holds in the assignment, or -1.
-  [[nodiscard]] std::vector<int> transfers(const csp::Assignment& assignment) const;
+  // For each slot, the first candidate that holds in the assignment, or none.
+  [[nodiscard]] TransferVia transfers(const csp::Assignment& assignment) const;
   [[nodiscard]] int transfer_count(const csp::Assignment& assignment) const;
   [[nodiscard]] int regrasps(const csp::Assignment& assignment) const {
     return potential_transfers() - transfer_count(assignment);
   }
 
-  static std::int64_t grasp_label(PartId part, GraspId grasp);
+  static std::int64_t grasp_label(const scene::GraspIdentity& identity);
 
  private:
   const scene::Problem& problem_;

@@ -22,27 +22,27 @@ plan::PlannedOperation planned_operation(const GraspCsp& csp, const csp::Assignm
     input.assembly = problem.assembly(variable.assembly).name;
     input.q = value.q;
     input.part = part.name;
-    input.grasp_index = value.grasp.value();
+    input.grasp_index = value.grasp;
     input.X_PG = part.grasps.at(value.grasp.index()).X_PG;
     operation.inputs.push_back(std::move(input));
   }
   return operation;
 }
 
-// `via`: the candidate that holds for the slot's pair, or -1 for a regrasp.
-plan::PlannedPair planned_pair(const GraspCsp& csp, const TransferSlot& slot, int via) {
+// `via`: the candidate that holds for the slot's pair, or none for a regrasp.
+plan::PlannedPair planned_pair(const GraspCsp& csp, const TransferSlot& slot,
+                               std::optional<CandidateIndex> via) {
   const auto& problem = csp.problem();
   const auto& consumer = problem.operation(slot.pair.consumer);
   plan::PlannedPair pair;
   pair.producer = problem.operation(slot.pair.producer).name;
   pair.consumer = consumer.name;
-  pair.assembly =
-      problem.assembly(consumer.inputs.at(static_cast<std::size_t>(slot.pair.consumer_input)).assembly).name;
-  pair.transfer = via >= 0;
+  pair.assembly = problem.assembly(consumer.input(slot.pair.consumer_input).assembly).name;
+  pair.transfer = via.has_value();
   if (pair.transfer) {
     const auto& producer = problem.operation(slot.pair.producer);
-    const int input = slot.candidates[static_cast<std::size_t>(via)].producer_input;
-    pair.via_input = problem.assembly(producer.inputs.at(static_cast<std::size_t>(input)).assembly).name;
+    const InputIndex input = slot.candidate(*via).producer_input;
+    pair.via_input = problem.assembly(producer.input(input).assembly).name;
   }
   return pair;
 }

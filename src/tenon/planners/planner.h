@@ -31,7 +31,7 @@ struct PlannerResult {
   int regrasps = -1;
   int transfers = 0;
   int potential_transfers = 0;
-  std::vector<int> transfer_via;  // per slot: the candidate that holds, or -1 (a regrasp)
+  TransferVia transfer_via;  // per slot: the candidate that holds, or none (a regrasp)
   bool optimal = false;
   StopReason stopped_by = StopReason::kNone;  // kCompleted when the planner ran to its end
   std::vector<plan::TracePoint> trace;  // every improvement of the best plan

@@ -80,7 +80,7 @@ std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId oper
     for (const PartPlacement& placement : problem.assembly(in.assembly).parts) {
       placed.push_back({.part = placement.part,
                         .X_WP = X_WI * placement.X_AP,
-                        .input = static_cast<int>(input)});
+                        .input = InputIndex(input)});
     }
   }
   return placed;

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,18 @@ struct Grasp {
   double width = 0.0;   // distance between the finger inner faces when closed (m)
   int primitive = -1;   // index of the part primitive the fingers close on
   bool explicit_grasp = false;  // given in the problem file rather than generated
+};
+
+// Which grasp of which part. Two robots hold an assembly the same way when they hold the same
+// grasp identity, so transfer constraints compare these.
+struct GraspIdentity {
+  PartId part;
+  GraspId grasp;  // into the part's grasps
+
+  friend auto operator<=>(const GraspIdentity&, const GraspIdentity&) = default;
+  friend std::ostream& operator<<(std::ostream& out, const GraspIdentity& identity) {
+    return out << "part " << identity.part << " grasp " << identity.grasp;
+  }
 };
 
 // The file a mesh primitive was read from, as the problem gave it (relative to the problem
@@ -74,6 +89,8 @@ struct Operation {
   AssemblyId output;
   Pose X_WO = Pose::Identity();
   SourceLocation where;
+
+  [[nodiscard]] const OperationInput& input(InputIndex i) const { return inputs.at(i.index()); }
 };
 
 struct Obstacle {
@@ -84,11 +101,11 @@ struct Obstacle {
   MeshFiles mesh_files{};        // of body's primitives
 };
 
-// o produces an assembly that o' consumes as its input number consumer_input.
+// o produces an assembly that o' consumes as its input consumer_input.
 struct SequentialPair {
   OperationId producer;
   OperationId consumer;
-  int consumer_input = -1;
+  InputIndex consumer_input;
 };
 
 // Sampling resolution of the grasping-configuration domains.
@@ -150,8 +167,17 @@ std::vector<AssemblyGrasp> assembly_grasps(const Problem& problem, AssemblyId as
 struct PlacedPart {
   PartId part;
   Pose X_WP;
-  int input = -1;  // which input of the operation it belongs to
+  InputIndex input;  // which input of the operation it belongs to
 };
 std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId operation);
 
 }  // namespace tenon::scene
+
+template <>
+struct std::hash<tenon::scene::GraspIdentity> {
+  std::size_t operator()(const tenon::scene::GraspIdentity& identity) const noexcept {
+    return std::hash<std::int64_t>{}(
+        (static_cast<std::int64_t>(identity.part.value()) << 32) |
+        static_cast<std::uint32_t>(identity.grasp.value()));
+  }
+};

@@ -458,7 +458,7 @@ class ProblemModelling {
         if (producer.valid()) {
           problem.sequential_pairs.push_back({.producer = producer,
                                               .consumer = OperationId(o),
-                                              .consumer_input = static_cast<int>(k)});
+                                              .consumer_input = InputIndex(k)});
         }
       }
     }

@@ -105,8 +105,8 @@ class Validator {
       ++report_.configurations_checked;
       PlacedRobot robot{assembly.name, &held, {}};
       world_.body_poses(held.q, robot.X_WB);
-      check_grasp(name, id, static_cast<int>(i), held);
-      check_environment(name, static_cast<int>(i), robot, parts);
+      check_grasp(name, id, InputIndex(i), held);
+      check_environment(name, InputIndex(i), robot, parts);
       robots.push_back(std::move(robot));
     }
     check_robot_pairs(name, robots);
@@ -155,25 +155,25 @@ class Validator {
     return placement;
   }
 
-  void check_grasp(const std::string& operation_name, OperationId id, int input_index,
+  void check_grasp(const std::string& operation_name, OperationId id, InputIndex input_index,
                    const plan::PlannedInput& held) {
     const auto& operation = problem_.operation(id);
-    const auto& input = operation.inputs[static_cast<std::size_t>(input_index)];
+    const auto& input = operation.input(input_index);
     const auto& assembly = problem_.assembly(input.assembly);
     const scene::PartPlacement* placement = held_placement(operation_name, assembly, held);
     if (!placement) return;
     const auto& part = problem_.part(placement->part);
-    if (held.grasp_index < 0 || static_cast<std::size_t>(held.grasp_index) >= part.grasps.size()) {
+    if (!held.grasp_index.valid() || held.grasp_index.index() >= part.grasps.size()) {
       add("grasp", operation_name, assembly.name,
-          "grasp index " + std::to_string(held.grasp_index) + " does not exist: part '" +
+          "grasp index " + std::to_string(held.grasp_index.value()) + " does not exist: part '" +
               part.name + "' has " + std::to_string(part.grasps.size()) + " grasps");
       return;
     }
-    const auto& grasp = part.grasps[static_cast<std::size_t>(held.grasp_index)];
+    const auto& grasp = part.grasps[held.grasp_index.index()];
     if (translation_distance(grasp.X_PG, held.X_PG) > options_.position_tolerance ||
         rotation_distance(grasp.X_PG, held.X_PG) > options_.angle_tolerance) {
       add("grasp", operation_name, assembly.name,
-          "the recorded grasp pose differs from grasp " + std::to_string(held.grasp_index) +
+          "the recorded grasp pose differs from grasp " + std::to_string(held.grasp_index.value()) +
               " of part '" + part.name + "'");
     }
     if (!check_joints(operation_name, assembly.name, held.q)) return;
@@ -219,7 +219,7 @@ class Validator {
   // Self-collision and collisions with the floor, the obstacles and the operation's parts: the
   // validator's own tests, kept apart from the domain builder's on purpose (N-version checking;
   // see domain/domain.cpp).
-  void check_environment(const std::string& operation_name, int input_index,
+  void check_environment(const std::string& operation_name, InputIndex input_index,
                          const PlacedRobot& robot, const std::vector<scene::PlacedPart>& parts) {
     const auto bodies = model_.bodies();
     for (const auto& [i, j] : model_.self_collision_pairs()) {
@@ -272,7 +272,7 @@ class Validator {
       const auto& producer = problem_.operation(pair.producer);
       const auto& consumer = problem_.operation(pair.consumer);
       const std::string moved =
-          problem_.assembly(consumer.inputs.at(static_cast<std::size_t>(pair.consumer_input)).assembly).name;
+          problem_.assembly(consumer.input(pair.consumer_input).assembly).name;
       auto it = by_names.find({producer.name, consumer.name});
       if (it == by_names.end()) {
         add("transfer", consumer.name, moved,
@@ -299,8 +299,8 @@ class Validator {
         add("transfer", consumer.name, moved,
             "claimed transfer from '" + producer.name + "' via '" + planned.via_input +
                 "' changes the grasp: part '" + kept->part + "' grasp " +
-                std::to_string(kept->grasp_index) + " becomes part '" + taken->part + "' grasp " +
-                std::to_string(taken->grasp_index));
+                std::to_string(kept->grasp_index.value()) + " becomes part '" + taken->part +
+                "' grasp " + std::to_string(taken->grasp_index.value()));
       }
     }
     const int potential = static_cast<int>(problem_.sequential_pairs.size());

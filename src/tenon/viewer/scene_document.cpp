@@ -166,7 +166,7 @@ Json operation_parts_json(const scene::Problem& problem, OperationId id) {
   Json parts = Json::array();
   for (const auto& placed : scene::operation_parts(problem, id)) {
     parts.push_back({{"part", placed.part.value()},
-                     {"input", placed.input},
+                     {"input", placed.input.value()},
                      {"X_WP", pose_array(placed.X_WP)},
                      {"primitives", world_primitives(problem.part(placed.part).body, placed.X_WP)}});
   }
@@ -193,7 +193,7 @@ Json placed_robot_json(const scene::Problem& problem, const robot::RobotConfigur
 
 Json robot_json(const scene::Problem& problem, const plan::PlannedInput& planned) {
   Json robot = {{"part", problem.find_part(planned.part)->value()},
-                {"grasp_index", planned.grasp_index}};
+                {"grasp_index", planned.grasp_index.value()}};
   robot.update(placed_robot_json(problem, planned.q));
   return robot;
 }
@@ -232,7 +232,7 @@ Json operation_json(const scene::Problem& problem, OperationId id, const SceneSo
     Json input = {{"assembly", operation.inputs[i].assembly.value()},
                   {"X_WI", pose_array(operation.X_WO * operation.inputs[i].X_OI)}};
     if (sources.domains) {
-      const VariableId x = sources.domains->of_operation.at(id.index()).at(i);
+      const VariableId x = sources.domains->variable_of(id, InputIndex(i));
       input["variable"] = variable_json(problem, sources.domains->variable(x), options);
     }
     if (sources.plan) input["robot"] = robot_json(problem, sources.plan->operations[id.index()].inputs[i]);
@@ -256,29 +256,31 @@ const plan::PlannedPair* find_planned_pair(const scene::Problem& problem, const 
   return nullptr;
 }
 
-// The producer input whose robot keeps its grasp, by index.
-int via_input_index(const scene::Problem& problem, const scene::Operation& producer,
-                    const std::string& via_input) {
+// The producer input whose robot keeps its grasp, if the producer has one by that name.
+std::optional<InputIndex> via_input_index(const scene::Problem& problem,
+                                          const scene::Operation& producer,
+                                          const std::string& via_input) {
   for (std::size_t i = 0; i < producer.inputs.size(); ++i) {
-    if (problem.assembly(producer.inputs[i].assembly).name == via_input) return static_cast<int>(i);
+    if (problem.assembly(producer.inputs[i].assembly).name == via_input) return InputIndex(i);
   }
-  return -1;
+  return std::nullopt;
 }
 
 Json pairs_json(const scene::Problem& problem, const plan::PlanDocument* plan) {
   Json pairs = Json::array();
   for (const auto& pair : problem.sequential_pairs) {
     const auto& consumer = problem.operation(pair.consumer);
-    const auto input = static_cast<std::size_t>(pair.consumer_input);
     Json entry = {{"producer", pair.producer.value()},
                   {"consumer", pair.consumer.value()},
-                  {"consumer_input", pair.consumer_input},
-                  {"assembly", consumer.inputs.at(input).assembly.value()}};
+                  {"consumer_input", pair.consumer_input.value()},
+                  {"assembly", consumer.input(pair.consumer_input).assembly.value()}};
     if (plan) {
       const plan::PlannedPair& planned = *find_planned_pair(problem, *plan, pair);
       entry["kind"] = planned.transfer ? "transfer" : "regrasp";
       if (planned.transfer) {
-        entry["via_input"] = via_input_index(problem, problem.operation(pair.producer), planned.via_input);
+        // check_pairs refused a plan whose transfer names no input of the producer.
+        entry["via_input"] =
+            via_input_index(problem, problem.operation(pair.producer), planned.via_input)->value();
       }
     }
     pairs.push_back(std::move(entry));
@@ -334,8 +336,9 @@ void check_input(const scene::Problem& problem, const scene::Operation& operatio
   for (const auto& placement : assembly.parts) in_assembly |= part && placement.part == *part;
   if (!in_assembly) refuse(where + ": part '" + planned.part + "' is not in '" + assembly.name + "'");
   const auto grasps = problem.part(*part).grasps.size();
-  if (planned.grasp_index < 0 || static_cast<std::size_t>(planned.grasp_index) >= grasps) {
-    refuse(where + ": part '" + planned.part + "' has no grasp " + std::to_string(planned.grasp_index));
+  if (!planned.grasp_index.valid() || planned.grasp_index.index() >= grasps) {
+    refuse(where + ": part '" + planned.part + "' has no grasp " +
+           std::to_string(planned.grasp_index.value()));
   }
   if (planned.q.arm.size != problem.team.model->num_arm_joints()) {
     refuse(where + ": " + std::to_string(planned.q.arm.size) + " joint values, the robot has " +
@@ -371,7 +374,7 @@ void check_pairs(const scene::Problem& problem, const plan::PlanDocument& plan) 
     const std::string names = "'" + producer.name + "' -> '" + problem.operation(pair.consumer).name + "'";
     const plan::PlannedPair* planned = find_planned_pair(problem, plan, pair);
     if (!planned) refuse("the sequential pair " + names + " is missing");
-    if (planned->transfer && via_input_index(problem, producer, planned->via_input) < 0) {
+    if (planned->transfer && !via_input_index(problem, producer, planned->via_input)) {
       refuse("the transfer " + names + " is via '" + planned->via_input +
              "', which is not an input of '" + producer.name + "'");
     }
