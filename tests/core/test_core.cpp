@@ -82,5 +82,14 @@ TEST(Ids, DistinctKindsAndOrdering) {
   static_assert(!std::is_convertible_v<int, PartId>);
 }
 
+TEST(Ids, PositionsOfDifferentThingsDoNotMix) {
+  static_assert(!std::is_convertible_v<InputIndex, SlotIndex>);
+  static_assert(!std::is_convertible_v<SlotIndex, CandidateIndex>);
+  static_assert(!std::is_convertible_v<CandidateIndex, InputIndex>);
+  static_assert(!std::is_convertible_v<std::size_t, InputIndex>);
+  EXPECT_EQ(InputIndex(std::size_t{2}).index(), 2u);
+  EXPECT_FALSE(SlotIndex().valid());
+}
+
 }  // namespace
 }  // namespace tenon

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 
 #include "tenon/core/random.h"
 #include "tenon/domain/domain.h"
@@ -45,6 +46,19 @@ TEST(ChairDomains, RejectionCountsAddUpToTheCandidates) {
     EXPECT_EQ(s.accepted + rejected, s.candidates()) << variable.name;
     EXPECT_EQ(s.accepted, variable.values.size()) << variable.name;
   }
+}
+
+TEST(ChairDomains, VariableOfFindsEachVariableByOperationAndInput) {
+  const auto& c = chair();
+  for (const auto& variable : c.domains.variables) {
+    EXPECT_EQ(c.domains.variable_of(variable.operation, variable.input), variable.id)
+        << variable.name;
+    EXPECT_EQ(c.problem.operation(variable.operation).input(variable.input).assembly,
+              variable.assembly);
+  }
+  const OperationId last(c.problem.operations.size() - 1);
+  const InputIndex past(c.problem.operation(last).inputs.size());
+  EXPECT_THROW((void)c.domains.variable_of(last, past), std::out_of_range);
 }
 
 // Every value puts the gripper on the grasp it claims, inside the joint limits, with the gripper

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -179,6 +180,43 @@ TEST_P(Exactness, BruteForceTuplesAgreeWithEnumerationOfTheGraspCsp) {
     ++enumerated;
   }
   EXPECT_GT(enumerated, 0);
+}
+
+// The grasp CSP's slots are the sequential pairs, one candidate per producer input, and in a plan
+// a slot's transfer is the first candidate whose producer robot holds the grasp identity the
+// consumer's robot holds (the brute force's definition of a pair without a regrasp).
+TEST_P(Exactness, TransfersAreTheFirstProducerInputsThatKeepTheGrasp) {
+  const auto& problem = p().problem;
+  const auto& domains = p().domains;
+  GraspCsp csp(problem, domains);
+  const auto planner = make_planner(kAnytimePlanner);
+  const auto result =
+      solve_within(*planner, csp, {.seed = 1}, {.budget = {.solver_calls = kFinishCalls}});
+  ASSERT_TRUE(result.best.has_value());
+  const auto held = [&](VariableId x) {
+    return domains.variable(x).values.at(result.best->value(x).index()).identity();
+  };
+  ASSERT_EQ(csp.slots().size(), problem.sequential_pairs.size());
+  ASSERT_EQ(result.transfer_via.size(), problem.sequential_pairs.size());
+  for (std::size_t s = 0; s < problem.sequential_pairs.size(); ++s) {
+    const auto& pair = problem.sequential_pairs[s];
+    const TransferSlot& slot = csp.slot(SlotIndex(s));
+    EXPECT_EQ(slot.pair.consumer, pair.consumer);
+    EXPECT_EQ(slot.consumer_variable, domains.variable_of(pair.consumer, pair.consumer_input));
+    EXPECT_EQ(domains.variable(slot.consumer_variable).input, pair.consumer_input);
+    const auto& producer = problem.operation(pair.producer);
+    ASSERT_EQ(slot.candidates.size(), producer.inputs.size());
+    std::optional<CandidateIndex> keeps;
+    for (std::size_t c = 0; c < slot.candidates.size(); ++c) {
+      const TransferCandidate& candidate = slot.candidate(CandidateIndex(c));
+      EXPECT_EQ(candidate.producer_input, InputIndex(c));
+      EXPECT_EQ(candidate.producer_variable, domains.variable_of(pair.producer, InputIndex(c)));
+      if (!keeps && held(candidate.producer_variable) == held(slot.consumer_variable)) {
+        keeps = CandidateIndex(c);
+      }
+    }
+    EXPECT_EQ(result.transfer_via[s], keeps) << "slot " << s;
+  }
 }
 
 TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {

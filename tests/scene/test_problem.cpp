@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "tenon/geometry/collision.h"
@@ -68,6 +71,28 @@ TEST(Problem, FindsThingsByName) {
   EXPECT_FALSE(problem.find_part("seat").has_value());
   EXPECT_FALSE(problem.find_assembly("chair").has_value());
   EXPECT_FALSE(problem.find_operation("pick_seat").has_value());
+}
+
+TEST(GraspIdentity, OrdersByPartThenGraspAndPrintsBoth) {
+  const GraspIdentity a{PartId(1), GraspId(9)};
+  const GraspIdentity b{PartId(2), GraspId(0)};
+  const GraspIdentity c{PartId(2), GraspId(3)};
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+  EXPECT_EQ(a, (GraspIdentity{PartId(1), GraspId(9)}));
+  EXPECT_NE(b, c);
+  const std::unordered_set<GraspIdentity> set{a, b, c, GraspIdentity{PartId(9), GraspId(1)}};
+  EXPECT_EQ(set.size(), 4u);
+  std::ostringstream out;
+  out << a;
+  EXPECT_EQ(out.str(), "part 1 grasp 9");
+}
+
+TEST(Operation, InputsByIndex) {
+  const Problem problem = bar_and_block();
+  const Operation& join = problem.operations[0];
+  EXPECT_EQ(join.input(InputIndex(1)).assembly, AssemblyId(1));
+  EXPECT_THROW((void)join.input(InputIndex(2)), std::out_of_range);
 }
 
 TEST(OperationParts, ComposesOperationInputAndPartPoses) {
