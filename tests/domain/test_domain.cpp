@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 
 #include "tenon/core/random.h"
 #include "tenon/domain/domain.h"
@@ -47,6 +48,19 @@ TEST(ChairDomains, RejectionCountsAddUpToTheCandidates) {
   }
 }
 
+TEST(ChairDomains, VariableOfFindsEachVariableByOperationAndInput) {
+  const auto& c = chair();
+  for (const auto& variable : c.domains.variables) {
+    EXPECT_EQ(c.domains.variable_of(variable.operation, variable.input), variable.id)
+        << variable.name;
+    EXPECT_EQ(c.problem.operation(variable.operation).input(variable.input).assembly,
+              variable.assembly);
+  }
+  const OperationId last(c.problem.operations.size() - 1);
+  const InputIndex past(c.problem.operation(last).inputs.size());
+  EXPECT_THROW((void)c.domains.variable_of(last, past), std::out_of_range);
+}
+
 // Every value puts the gripper on the grasp it claims, inside the joint limits, with the gripper
 // closed to that grasp's width.
 TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
@@ -55,7 +69,7 @@ TEST(ChairDomains, EveryValueRealizesItsGraspWithinLimits) {
   const auto world = robot::RobotInWorld::on_floor(model, c.problem.floor_height);
   for (const auto& variable : c.domains.variables) {
     const auto& operation = c.problem.operation(variable.operation);
-    const auto& input = operation.inputs[static_cast<std::size_t>(variable.input)];
+    const auto& input = operation.input(variable.input);
     const auto& assembly = c.problem.assembly(variable.assembly);
     for (std::size_t k = 0; k < variable.values.size(); k += 7) {
       const Value& value = variable.values[k];

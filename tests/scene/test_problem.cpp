@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "tenon/geometry/collision.h"
@@ -70,16 +73,38 @@ TEST(Problem, FindsThingsByName) {
   EXPECT_FALSE(problem.find_operation("pick_seat").has_value());
 }
 
+TEST(GraspIdentity, OrdersByPartThenGraspAndPrintsBoth) {
+  const GraspIdentity a{PartId(1), GraspId(9)};
+  const GraspIdentity b{PartId(2), GraspId(0)};
+  const GraspIdentity c{PartId(2), GraspId(3)};
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+  EXPECT_EQ(a, (GraspIdentity{PartId(1), GraspId(9)}));
+  EXPECT_NE(b, c);
+  const std::unordered_set<GraspIdentity> set{a, b, c, GraspIdentity{PartId(9), GraspId(1)}};
+  EXPECT_EQ(set.size(), 4u);
+  std::ostringstream out;
+  out << a;
+  EXPECT_EQ(out.str(), "part 1 grasp 9");
+}
+
+TEST(Operation, InputsByIndex) {
+  const Problem problem = bar_and_block();
+  const Operation& join = problem.operations[0];
+  EXPECT_EQ(join.input(InputIndex(1)).assembly, AssemblyId(1));
+  EXPECT_THROW((void)join.input(InputIndex(2)), std::out_of_range);
+}
+
 TEST(OperationParts, ComposesOperationInputAndPartPoses) {
   const Problem problem = bar_and_block();
   const auto placed = operation_parts(problem, OperationId(0));
   ASSERT_EQ(placed.size(), 2u);
   const Operation& op = problem.operations[0];
   EXPECT_EQ(placed[0].part, PartId(0));
-  EXPECT_EQ(placed[0].input, 0);
+  EXPECT_EQ(placed[0].input, InputIndex(0));
   EXPECT_TRUE(placed[0].X_WP.isApprox(op.X_WO, 1e-12));
   EXPECT_EQ(placed[1].part, PartId(1));
-  EXPECT_EQ(placed[1].input, 1);
+  EXPECT_EQ(placed[1].input, InputIndex(1));
   const Pose expected = make_pose(Vec3(1.0, 2.0, 0.34), rot_z(kPi / 2 + 0.5));
   EXPECT_TRUE(placed[1].X_WP.isApprox(expected, 1e-12));
 }
