@@ -165,6 +165,16 @@ TEST(Plan, WritesAPlanThatValidates) {
   EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
 }
 
+// 1e10 s does not fit the steady clock: it means no limit, not a deadline wrapped into the past
+// that stopped the planner at once.
+TEST(Plan, ATimeLimitBeyondTheClocksRangeIsNoLimit) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const auto run = run_tenon({"plan", kSmallPair, "--out", out, "--quiet", "--time-limit", "1e10"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(plan::read_plan_file(out).stopped_by, "completed");
+}
+
 // The plan file records every option of the run by name, and --options-from takes
 // them back: the second run is the first one again.
 TEST(Plan, OptionsFromAPlanFileRepeatTheRun) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <thread>
 
 #include "tenon/core/error.h"
@@ -66,6 +67,17 @@ TEST(Stop, DeadlineFlagAndAnyCompose) {
   other.join();
   EXPECT_EQ(any->check(), StopReason::kInterrupt);
   EXPECT_EQ(stop_any({expired, on_flag})->check(), StopReason::kTimeLimit);
+}
+
+// 9.3e9 s is past the 64-bit nanosecond clock's end: converted as is, the deadline would wrap into
+// the past and stop at once.
+TEST(Stop, ALimitBeyondTheClocksRangeNeverStops) {
+  for (const double seconds : {9.3e9, 1e18, 1e300, std::numeric_limits<double>::infinity()}) {
+    EXPECT_EQ(stop_after(seconds)->check(), StopReason::kNone) << seconds;
+  }
+  EXPECT_EQ(stop_after(3600.0)->check(), StopReason::kNone);
+  EXPECT_EQ(stop_after(-1.0)->check(), StopReason::kTimeLimit);
+  EXPECT_EQ(stop_after(std::numeric_limits<double>::quiet_NaN())->check(), StopReason::kTimeLimit);
 }
 
 TEST(Errors, InputErrorNamesFileLineAndIsOfKindInput) {

@@ -77,9 +77,15 @@ class AnyStop final : public StopCondition {
 StopConditionPtr stop_never() { return std::make_shared<NeverStop>(); }
 
 StopConditionPtr stop_after(double seconds) {
+  const SteadyClock::time_point now = SteadyClock::now();
+  // The clock counts nanoseconds in 64 bits (about 292 years): a limit past its end cannot be
+  // reached, and converting it would wrap to a deadline in the past, so it means no limit.
+  const double seconds_left_on_clock =
+      std::chrono::duration<double>(SteadyClock::time_point::max() - now).count();
+  if (seconds >= seconds_left_on_clock) return stop_never();
   const auto duration = std::chrono::duration_cast<SteadyClock::duration>(
-      std::chrono::duration<double>(seconds < 0.0 ? 0.0 : seconds));
-  return std::make_shared<DeadlineStop>(SteadyClock::now() + duration);
+      std::chrono::duration<double>(seconds > 0.0 ? seconds : 0.0));
+  return std::make_shared<DeadlineStop>(now + duration);
 }
 
 StopConditionPtr stop_at(SteadyClock::time_point deadline) {

@@ -49,7 +49,8 @@ class StopFlag {
 using SteadyClock = std::chrono::steady_clock;
 
 StopConditionPtr stop_never();
-// Stops once `seconds` have passed from the moment of the call.
+// Stops once `seconds` have passed from the moment of the call. A limit beyond the steady clock's
+// range (about 292 years), or infinity, never stops; NaN or a negative limit stops at once.
 StopConditionPtr stop_after(double seconds);
 StopConditionPtr stop_at(SteadyClock::time_point deadline);
 StopConditionPtr stop_on_flag(std::shared_ptr<const StopFlag> flag,
