@@ -372,6 +372,22 @@ TEST(Validate, PlanMissingAFieldExitsTwoNamingIt) {
   EXPECT_NE(run.err.find("potential_transfers"), std::string::npos) << run.err;
 }
 
+// A number beyond a double is bad input at its JSON path (exit 2), not an internal error (exit 1).
+TEST(Validate, ANumberBeyondADoubleExitsTwoNamingItsPath) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  ASSERT_EQ(run_tenon({"plan", kSmallPair, "--out", out, "--quiet"}).exit_code, 0);
+  std::string text = slurp(out);
+  const auto at = text.find("\"seconds\": ");
+  ASSERT_NE(at, std::string::npos);
+  const auto end = text.find_first_of(",\n", at);
+  text.replace(at, end - at, "\"seconds\": 1e999");
+  std::ofstream(out, std::ios::trunc) << text;
+  const auto run = run_tenon({"validate", kSmallPair, out});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("$.seconds: number 1e999 is out of range"), std::string::npos) << run.err;
+}
+
 // small_pair with the join lifted 3 m above the floor, out of every robot's reach.
 class InfeasibleProblem : public ::testing::Test {
  protected:

@@ -171,6 +171,104 @@ TEST(PlanJson, RefusesAnUnknownPairKindAndANonUnitQuaternion) {
   EXPECT_EQ(refusal(document), "$.operations[0].inputs[0].grasp.X_PG.quaternion: not a unit quaternion");
 }
 
+// The document's text with the string value "@" replaced by `raw`: JSON the library would not write.
+std::string with_raw(const nlohmann::json& document, const std::string& raw) {
+  std::string text = document.dump();
+  const auto at = text.find("\"@\"");
+  EXPECT_NE(at, std::string::npos);
+  return text.replace(at, 3, raw);
+}
+
+std::string refusal_of_text(const std::string& text) {
+  try {
+    parse_plan(text, "bad.json");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    return e.message();
+  }
+  return "";
+}
+
+// get<int>() would wrap 2^32 + 3 to 3, a grasp that exists.
+TEST(PlanJson, RefusesIntegersOutOfRangeInsteadOfWrappingThem) {
+  auto document = sample_json();
+  document["operations"][1]["inputs"][0]["grasp"]["index"] = 4294967299ll;
+  EXPECT_EQ(refusal(document), "$.operations[1].inputs[0].grasp.index: expected an integer from 0 "
+                               "to 2147483647, found 4294967299");
+  document = sample_json();
+  document["regrasps"] = 4294967297ll;
+  EXPECT_NE(refusal(document).find("$.regrasps: expected an integer from 0"), std::string::npos);
+  document = sample_json();
+  document["transfers"] = -1;
+  EXPECT_NE(refusal(document).find("$.transfers: expected an integer from 0"), std::string::npos);
+  document = sample_json();
+  document["trace"][1]["transfers_imposed"] = 18446744073709551615ull;
+  EXPECT_NE(refusal(document).find("$.trace[1].transfers_imposed: expected an integer"), std::string::npos);
+  document = sample_json();
+  document["planner"]["seed"] = -1;
+  EXPECT_EQ(refusal(document), "$.planner.seed: expected an integer from 0 to 2^64 - 1");
+}
+
+TEST(PlanJson, ANumberBeyondADoubleIsInputNamingItsPath) {
+  auto document = sample_json();
+  document["operations"][0]["inputs"][0]["configuration"]["joints"][2] = "@";
+  EXPECT_EQ(refusal_of_text(with_raw(document, "1e999")),
+            "$.operations[0].inputs[0].configuration.joints[2]: number 1e999 is out of range of a double");
+  document = sample_json();
+  document["operations"][1]["inputs"][1]["configuration"]["gripper_opening"] = "@";
+  EXPECT_EQ(refusal_of_text(with_raw(document, "-1e999")),
+            "$.operations[1].inputs[1].configuration.gripper_opening: number -1e999 is out of range "
+            "of a double");
+  document = sample_json();
+  document["trace"][0]["t"] = "@";
+  EXPECT_EQ(refusal_of_text(with_raw(document, "1e400")), "$.trace[0].t: number 1e400 is out of range of a double");
+}
+
+TEST(PlanJson, RefusesFieldsTheFormatDoesNotDefine) {
+  auto document = sample_json();
+  document["operations"][0]["inputs"][0]["grasp"]["width"] = 0.02;
+  EXPECT_EQ(refusal(document), "$.operations[0].inputs[0].grasp: unknown field 'width'");
+  document = sample_json();
+  document["regrasp"] = 0;
+  EXPECT_EQ(refusal(document), "$: unknown field 'regrasp'");
+  document = sample_json();
+  document["operations"][0]["inputs"][0]["configuration"]["base"]["z"] = 0.0;
+  EXPECT_EQ(refusal(document), "$.operations[0].inputs[0].configuration.base: unknown field 'z'");
+  document = sample_json();
+  document["sequential_pairs"][1]["via_input"] = "seat";
+  EXPECT_EQ(refusal(document), "$.sequential_pairs[1].via_input: a regrasp keeps no grasp: via_input "
+                               "belongs to a transfer only");
+  document = sample_json();
+  document["stopped_by"] = "bored";
+  EXPECT_EQ(refusal(document), "$.stopped_by: unknown reason \"bored\"");
+}
+
+// The JSON parser keeps the last of two equal keys; the reader must not let either pass.
+TEST(PlanJson, RefusesAFieldGivenTwiceInOneObject) {
+  auto document = sample_json();
+  document["problem"]["@"] = 0;  // the key "@" becomes a second "name"
+  std::string text = document.dump();
+  text.replace(text.find("\"@\""), 3, "\"name\"");
+  EXPECT_EQ(refusal_of_text(text), "$.problem.name: the field appears twice in one object");
+}
+
+TEST(PlanJson, RefusesDuplicatedOperationsInputsAndPairs) {
+  auto document = sample_json();
+  document["operations"][1]["name"] = "pick_leg";
+  EXPECT_EQ(refusal(document), "$.operations[1].name: operation 'pick_leg' appears twice, first at "
+                               "$.operations[0].name");
+  document = sample_json();
+  document["operations"][1]["inputs"][1]["assembly"] = "leg";
+  EXPECT_EQ(refusal(document), "$.operations[1].inputs[1].assembly: input 'leg' appears twice, first "
+                               "at $.operations[1].inputs[0].assembly");
+  document = sample_json();
+  document["sequential_pairs"].push_back(document["sequential_pairs"][0]);
+  document["sequential_pairs"][2]["kind"] = "regrasp";
+  document["sequential_pairs"][2].erase("via_input");
+  EXPECT_EQ(refusal(document), "$.sequential_pairs[2]: the pair 'pick_leg' -> 'attach' appears twice, "
+                               "first at $.sequential_pairs[0]");
+}
+
 TEST(PlanJson, RefusesTextThatIsNotJson) {
   EXPECT_THROW(parse_plan("{\"format\": \"tenon-plan\",", "bad.json"), InputError);
 }

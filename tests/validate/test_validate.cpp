@@ -257,6 +257,70 @@ TEST_F(CorruptedChairPlan, WrongGraspPose) {
   EXPECT_TRUE(has(report, "grasp", "pick_back", "back")) << describe(report);
 }
 
+const scene::Grasp& grasp_of(const plan::PlannedInput& held) {
+  const auto& part = chair().problem.part(*chair().problem.find_part(held.part));
+  return part.grasps.at(static_cast<std::size_t>(held.grasp_index));
+}
+
+TEST_F(CorruptedChairPlan, GripperWideOpenAroundThePart) {
+  auto& held = input("pick_seat", "seat");
+  const double widest = chair().problem.team.model->gripper().max_opening;
+  ASSERT_GT(widest - grasp_of(held).width, 1e-3);
+  held.q.gripper_opening = widest;
+  const auto report = expect_rejected("grasp");
+  EXPECT_TRUE(has(report, "grasp", "pick_seat", "seat")) << describe(report);
+  EXPECT_NE(describe(report).find("the gripper opening is 23 mm, the grasp closes at"),
+            std::string::npos)
+      << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, GripperClosedThroughThePart) {
+  auto& held = input("attach_back", "back");
+  ASSERT_GT(grasp_of(held).width, 1e-3);
+  held.q.gripper_opening = 0.0;
+  const auto report = expect_rejected("grasp");
+  EXPECT_TRUE(has(report, "grasp", "attach_back", "back")) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, GripperOpeningWithinTheToleranceIsValid) {
+  auto& held = input("pick_seat", "seat");
+  held.q.gripper_opening = grasp_of(held).width + 0.5 * ValidationOptions{}.opening_tolerance;
+  const auto report = validate_plan(chair().problem, plan_);
+  EXPECT_TRUE(report.valid()) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, APairTheProblemDoesNotHave) {
+  plan_.pairs.push_back({"pick_seat", "pick_back", "seat", false, ""});
+  const auto report = expect_rejected("transfer");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
+  EXPECT_NE(describe(report).find("the pair 'pick_seat' -> 'pick_back', which the problem does not have"),
+            std::string::npos)
+      << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, APairThatMovesAnotherAssembly) {
+  ASSERT_FALSE(plan_.pairs.empty());
+  plan_.pairs.front().assembly = "not_" + plan_.pairs.front().assembly;
+  const auto report = expect_rejected("transfer");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
+}
+
+// The plan reader refuses a pair listed twice (exit 2); a document made in code is still checked.
+TEST_F(CorruptedChairPlan, APairListedTwice) {
+  auto copy = plan_.pairs.front();
+  copy.transfer = !copy.transfer;
+  copy.via_input = copy.transfer ? copy.assembly : "";
+  plan_.pairs.push_back(copy);
+  const auto report = validate_plan(chair().problem, plan_);
+  EXPECT_TRUE(has(report, "transfer")) << describe(report);
+  EXPECT_NE(describe(report).find("twice"), std::string::npos) << describe(report);
+  const std::string plan_file = folder_.file("twice.json");
+  plan::write_file_atomically(plan_file, plan::to_json(plan_));
+  const auto run = run_tenon({"validate", kChair, plan_file});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("appears twice"), std::string::npos) << run.err;
+}
+
 TEST_F(CorruptedChairPlan, WrongStructureWhenAnOperationIsMissing) {
   plan_.operations.pop_back();
   const auto report = expect_rejected("structure");

@@ -1,7 +1,9 @@
 #include "tenon/validate/validate.h"
 
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "tenon/geometry/collision.h"
@@ -53,6 +55,7 @@ class Validator {
       check_operation(OperationId(o), plan_.operations[o]);
     }
     check_transfers();
+    check_listed_pairs();
     return std::move(report_);
   }
 
@@ -176,6 +179,7 @@ class Validator {
           "the recorded grasp pose differs from grasp " + std::to_string(held.grasp_index) +
               " of part '" + part.name + "'");
     }
+    check_gripper_opening(operation_name, assembly.name, held.q, grasp);
     if (!check_joints(operation_name, assembly.name, held.q)) return;
     const Pose X_WG_expected = operation.X_WO * input.X_OI * placement->X_AP * grasp.X_PG;
     const Pose X_WG_actual = world_.gripper_pose(held.q);
@@ -184,6 +188,18 @@ class Validator {
       add("gripper_pose", operation_name, assembly.name,
           format_pose_error(X_WG_expected, X_WG_actual));
     }
+  }
+
+  // The fingers must close on the part where the grasp says: wider, they hold nothing; narrower,
+  // they pass through it.
+  void check_gripper_opening(const std::string& operation_name, const std::string& assembly,
+                             const robot::RobotConfiguration& q, const scene::Grasp& grasp) {
+    if (std::abs(q.gripper_opening - grasp.width) <= options_.opening_tolerance) return;
+    std::ostringstream out;
+    out.precision(6);
+    out << "the gripper opening is " << q.gripper_opening * 1000 << " mm, the grasp closes at "
+        << grasp.width * 1000 << " mm (tolerance " << options_.opening_tolerance * 1000 << " mm)";
+    add("grasp", operation_name, assembly, out.str());
   }
 
   // Joint count, joint limits and gripper opening. False when the configuration has the wrong
@@ -317,6 +333,33 @@ class Validator {
                                std::to_string(potential) + " potential transfers with " +
                                std::to_string(claimed) + " transfers leave " +
                                std::to_string(potential - claimed));
+    }
+  }
+
+  // Every entry of the plan's sequential_pairs must be a pair of the problem, listed once, moving
+  // the assembly the problem moves: an entry the problem lacks or a second copy of one would
+  // otherwise be ignored, or silently decide the pair.
+  void check_listed_pairs() {
+    std::map<std::pair<std::string, std::string>, std::string> moved_by_names;
+    for (const auto& pair : problem_.sequential_pairs) {
+      const auto& consumer = problem_.operation(pair.consumer);
+      const auto& input = consumer.inputs.at(static_cast<std::size_t>(pair.consumer_input));
+      moved_by_names[{problem_.operation(pair.producer).name, consumer.name}] =
+          problem_.assembly(input.assembly).name;
+    }
+    std::set<std::pair<std::string, std::string>> listed;
+    for (const auto& pair : plan_.pairs) {
+      const std::string names = "'" + pair.producer + "' -> '" + pair.consumer + "'";
+      const auto it = moved_by_names.find({pair.producer, pair.consumer});
+      if (it == moved_by_names.end()) {
+        add("transfer", pair.consumer, pair.assembly,
+            "the plan lists the pair " + names + ", which the problem does not have");
+      } else if (!listed.insert(it->first).second) {
+        add("transfer", pair.consumer, pair.assembly, "the plan lists the pair " + names + " twice");
+      } else if (pair.assembly != it->second) {
+        add("transfer", pair.consumer, pair.assembly,
+            "the pair " + names + " moves '" + it->second + "', not '" + pair.assembly + "'");
+      }
     }
   }
 
