@@ -10,11 +10,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/run_tenon.h"
@@ -36,15 +39,40 @@ const std::string kChair = kSource + "/examples/chair.yaml";
 const std::string kSmallPair = kSource + "/tests/data/small_pair.yaml";
 const std::string kSmallChain = kSource + "/tests/data/small_chain.yaml";
 
-// `tenon args...` with standard error on a pipe read line by line; SIGINT is sent once a line
-// contains `trigger`. Returns the exit code and everything written to standard error.
+// `tenon args...` with standard error on a pipe read line by line; `signal` is sent once a line
+// contains `trigger`, and with `volley` sent again and again until the process ends. Returns the
+// exit code (-1 when a signal ended the process) and everything written to standard error.
 struct InterruptedRun {
   int exit_code = -1;
   bool triggered = false;
   std::string err;
 };
 
-InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::string& trigger) {
+// Sends `signal` to `pid` in a loop on its own thread until stopped, so that signals keep
+// arriving while the process finishes its plan and writes it.
+class SignalVolley {
+ public:
+  SignalVolley(pid_t pid, int signal)
+      : thread_([this, pid, signal] {
+          while (!stop_.load()) {
+            kill(pid, signal);
+            usleep(200);
+          }
+        }) {}
+  ~SignalVolley() {
+    stop_.store(true);
+    thread_.join();
+  }
+  SignalVolley(const SignalVolley&) = delete;
+  SignalVolley& operator=(const SignalVolley&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+InterruptedRun signal_when(const std::vector<std::string>& args, const std::string& trigger,
+                           int signal, bool volley = false) {
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t actions;
@@ -61,6 +89,7 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
   InterruptedRun result;
   std::string pending;
   char buffer[4096];
+  std::unique_ptr<SignalVolley> repeated;  // ended before the child is reaped: its pid stays ours
   while (true) {
     const ssize_t n = read(pipe_fds[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
@@ -73,16 +102,22 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
       pending.erase(0, end + 1);
       if (!result.triggered && line.find(trigger) != std::string::npos) {
         result.triggered = true;
-        kill(pid, SIGINT);
+        kill(pid, signal);
+        if (volley) repeated = std::make_unique<SignalVolley>(pid, signal);
       }
     }
   }
+  repeated.reset();
   close(pipe_fds[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::string& trigger) {
+  return signal_when(args, trigger, SIGINT);
 }
 
 // The one mapping from the library's error kinds to the documented exit codes (README.md).
@@ -149,6 +184,59 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
       << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+// The chair run of CtrlCAfterTheFirstPlanKeepsItAndExitsZero, which ends only on a signal.
+std::vector<std::string> endless_chair_run(const std::string& out) {
+  return {"plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000", "--time-limit", "600"};
+}
+
+void expect_interrupted_plan(const InterruptedRun& run, const std::string& out) {
+  ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "a temporary was left beside the plan";
+  EXPECT_EQ(plan::read_plan_file(out).stopped_by, "interrupt") << run.err;
+  const auto validated = run_tenon({"validate", kChair, out});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+// timeout, container stops and batch schedulers send SIGTERM: it keeps the plan as Ctrl-C does.
+TEST(Interrupt, SigtermAfterTheFirstPlanKeepsItAndExitsZero) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  SCOPED_TRACE(command_line(endless_chair_run(out)));
+  expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", SIGTERM), out);
+}
+
+// Signals keep arriving while the plan is finished and written: none of them loses it or turns
+// the exit code into a signal's.
+TEST(Interrupt, RepeatedSignalsAfterTheFirstPlanStillKeepIt) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    TempFolder folder;
+    const std::string out = folder.file("plan.json");
+    SCOPED_TRACE(command_line(endless_chair_run(out)) + ", signal " + std::to_string(signal));
+    expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", signal, true), out);
+  }
+}
+
+// SIGTERM while the domains are built (the line comes once the problem is loaded, and the
+// handlers are installed before the problem is read): exit 5, nothing written. The naive planner
+// finds no chair plan in any time this test waits, should the domains be done first.
+TEST(Interrupt, SigtermBeforeAnyPlanExitsFiveAndWritesNothing) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const std::vector<std::string> args{"plan",      kChair, "--out", out, "--planner",
+                                      std::string(planners::kNaivePlanner), "--time-limit", "600"};
+  SCOPED_TRACE(command_line(args));
+  const auto run = signal_when(args, "building the domains", SIGTERM, true);
+  ASSERT_TRUE(run.triggered) << run.err;
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  EXPECT_NE(run.err.find("no plan written"), std::string::npos) << run.err;
+  EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
 }
 
 TEST(Plan, WritesAPlanThatValidates) {

@@ -1,3 +1,4 @@
+#include <signal.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -38,11 +39,25 @@ std::string count(int n, const char* noun) {
   return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
 }
 
-// Raised by SIGINT; the planners poll it through a stop condition.
+// Raised by SIGINT and SIGTERM; the planners poll it through a stop condition.
 std::shared_ptr<StopFlag> g_interrupt;  // NOLINT: a signal handler can reach nothing else
 
 extern "C" void on_interrupt(int) {
   if (g_interrupt) g_interrupt->request();
+}
+
+// SIGINT (Ctrl-C) and SIGTERM (timeout, container stops, schedulers) stop the run and keep the
+// best plan, from the first moment of the command until the process ends: a signal at any point,
+// and any number of them, only raises the flag again, so that none can lose the plan while it is
+// written or turn the exit code into a signal's once it is in place.
+void stop_on_signals(std::shared_ptr<StopFlag> flag) {
+  g_interrupt = std::move(flag);
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;  // a write under way resumes instead of failing with EINTR
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
 // The progress line on stderr: redrawn in place on a terminal, plain lines otherwise.
@@ -181,8 +196,7 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
 }
 
 int run_plan(const PlanOptions& options) {
-  g_interrupt = std::make_shared<StopFlag>();
-  std::signal(SIGINT, on_interrupt);
+  stop_on_signals(std::make_shared<StopFlag>());
   const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
 
   const planners::RunOptions run = run_options(options);
@@ -207,7 +221,6 @@ int run_plan(const PlanOptions& options) {
   const planners::PlannerResult result = planner->solve(
       csp, run.planner_options, planners::run_stop(run, progress, {interrupt}), &line, progress);
   line.finish();
-  std::signal(SIGINT, SIG_DFL);
   return finish(options, run, csp, result);
 }
 
@@ -217,7 +230,7 @@ Command add_plan_command(CLI::App& app) {
   auto options = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
       "plan", "Plan robot configurations and grasps for every operation, with as few regrasps as "
-              "the planner finds; Ctrl-C stops and keeps the best plan");
+              "the planner finds; Ctrl-C or SIGTERM stops and keeps the best plan");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   options->flags = std::make_shared<ParameterFlags>(*sub, all_parameters());
   sub->add_option("--options-from", options->options_from,
