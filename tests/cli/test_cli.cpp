@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -155,7 +156,10 @@ TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
   ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
   EXPECT_EQ(run.exit_code, 0) << run.err;
   ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "a temporary was left beside the plan";
   const auto plan = plan::read_plan_file(out);
   EXPECT_EQ(plan.stopped_by, "interrupt") << run.err;
   EXPECT_FALSE(plan.optimal);
@@ -182,8 +186,7 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
   EXPECT_NE(run.err.find("stopped (interrupt) before any plan was found; no plan written"),
             std::string::npos)
       << run.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_TRUE(std::filesystem::is_empty(std::filesystem::path(out).parent_path()));
 }
 
 // The chair run of CtrlCAfterTheFirstPlanKeepsItAndExitsZero, which ends only on a signal.
@@ -410,8 +413,9 @@ TEST_P(BadProblemFile, PlanExitsTwoNamingTheLineAndWritesNothing) {
   const std::string out = folder_.file("out.json");
   const auto run = run_tenon({"plan", problem_, "--out", out});
   expect_input_error(run);
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  for (const auto& entry : std::filesystem::directory_iterator(folder_.path())) {
+    EXPECT_EQ(entry.path().filename().string().rfind("out.json", 0), std::string::npos) << entry.path();
+  }
   EXPECT_TRUE(run.out.empty()) << run.out;
 }
 
@@ -474,6 +478,68 @@ TEST(Validate, ANumberBeyondADoubleExitsTwoNamingItsPath) {
   const auto run = run_tenon({"validate", kSmallPair, out});
   EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
   EXPECT_NE(run.err.find("$.seconds: number 1e999 is out of range"), std::string::npos) << run.err;
+}
+
+// --out is checked before the problem is read: a plan that cannot be written costs no planning.
+TEST(Output, PlanRefusesAnUnwritableOutBeforeAnyWork) {
+  TempFolder folder;
+  std::filesystem::create_directory(folder.file("folder"));
+  for (const std::string& out :
+       {folder.file("missing/plan.json"), folder.file("folder"), std::string("/sys/plan.json")}) {
+    SCOPED_TRACE(out);
+    const auto run = run_tenon({"plan", kSmallPair, "--out", out});
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("cannot write '" + out + "'"), std::string::npos) << run.err;
+    EXPECT_EQ(run.err.find("building the domains"), std::string::npos) << run.err;
+  }
+}
+
+TEST(Output, PlanRefusesToReplaceItsProblemFile) {
+  TempFolder folder;
+  const std::string problem = folder.file("pair.yaml");
+  std::filesystem::copy_file(kSmallPair, problem);
+  std::filesystem::create_directory(folder.file("sub"));
+  for (const std::string& out : {problem, folder.file("sub/../pair.yaml")}) {
+    const auto run = run_tenon({"plan", problem, "--out", out, "--quiet"});
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("it is the input file"), std::string::npos) << run.err;
+  }
+  EXPECT_EQ(slurp(problem), slurp(kSmallPair));
+}
+
+TEST(Output, PlanWritesAFifoInPlace) {
+  TempFolder folder;
+  const std::string fifo = folder.file("plan-pipe");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  const auto run = run_tenon({"plan", kSmallPair, "--out", fifo, "--quiet"});
+  reader.join();
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(plan::parse_plan(received, fifo).problem_name, "small_pair");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+}
+
+TEST(Output, GenerateViewAndBenchRefuseAnUnwritableOutBeforeAnyWork) {
+  TempFolder folder;
+  const std::string missing = folder.file("missing/out.yaml");
+  auto run = run_tenon({"generate", "grid", "2", "--out", missing});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("cannot write '" + missing + "'"), std::string::npos) << run.err;
+  run = run_tenon({"view", kSmallPair, "--out", folder.path().string()});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("it is a folder"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("building the domains"), std::string::npos) << run.err;
+  run = run_tenon({"view", kSmallPair, "--out", kSmallPair});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("it is the input file"), std::string::npos) << run.err;
+  const std::string file = folder.file("results");
+  std::ofstream(file) << "a file, not a folder";
+  run = run_tenon({"bench", kSmallPair, "--out", file, "--seeds", "1"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("cannot write '" + file + "': it is a file, not a folder"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(slurp(file), "a file, not a folder");
 }
 
 // small_pair with the join lifted 3 m above the floor, out of every robot's reach.

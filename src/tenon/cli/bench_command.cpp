@@ -84,6 +84,7 @@ void draw_plots(const BenchOptions& options, const std::vector<experiments::RunR
 }
 
 int run_bench_command(const BenchOptions& options) {
+  plan::check_output_folder(options.out);
   const experiments::BenchConfig config = bench_config(options);
   const bool terminal = isatty(STDERR_FILENO) != 0;
   experiments::BenchProgress progress;

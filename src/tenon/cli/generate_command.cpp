@@ -59,6 +59,7 @@ int report_instance(const GenerateOptions& options, const scene::Problem& proble
 }
 
 int run_generate(const GenerateOptions& options) {
+  if (!options.out.empty() && options.out != "-") plan::check_output_file(options.out);
   const experiments::Instance instance = experiments::make_instance(options.kind, options.size);
   const std::string text = experiments::instance_yaml(instance);
   if (options.out.empty() || options.out == "-") {

@@ -198,6 +198,10 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
 int run_plan(const PlanOptions& options) {
   stop_on_signals(std::make_shared<StopFlag>());
   const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
+  // Before any work: a plan that cannot be written is found out now, not after planning.
+  if (!options.out.empty() && options.out != "-") {
+    plan::check_output_file(options.out, {options.problem_file, options.options_from});
+  }
 
   const planners::RunOptions run = run_options(options);
   auto planner = planners::make_planner(run.planner);

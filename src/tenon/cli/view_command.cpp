@@ -9,8 +9,9 @@
 #include "tenon/core/error.h"
 #include "tenon/domain/domain.h"
 #include "tenon/io/problem_yaml.h"
-#include "tenon/viewer/page.h"
+#include "tenon/plan/files.h"
 #include "tenon/plan/plan_json.h"
+#include "tenon/viewer/page.h"
 #include "tenon/viewer/scene_document.h"
 
 namespace tenon::cli {
@@ -30,6 +31,7 @@ std::string megabytes(std::uintmax_t bytes) {
 }
 
 int run_view(const ViewOptions& options) {
+  plan::check_output_file(options.out, {options.problem_file, options.plan_file});
   const scene::Problem problem = io::load_problem(options.problem_file);
   std::optional<plan::PlanDocument> plan;
   if (!options.plan_file.empty()) {

@@ -1,7 +1,10 @@
 #include "tenon/plan/files.h"
 
 #include <openssl/evp.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -11,26 +14,125 @@
 
 namespace tenon::plan {
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::filesystem::path target(path);
-  std::filesystem::path temporary = target;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError("cannot write '" + temporary.string() + "': check that the folder exists and is writable");
-    out << contents;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw IoError("writing '" + temporary.string() + "' failed");
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void refuse_output(const std::string& path, const std::string& why) {
+  throw Error("cannot write '" + path + "': " + why, ErrorKind::kInput);
+}
+
+// The folder a file path lies in: "." for a bare name.
+fs::path folder_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+// Whether a file can be created in `folder`, found by creating one and removing it again: the
+// permission bits alone say nothing of read-only mounts, ACLs or a process running as root.
+bool can_create_in(const fs::path& folder) {
+  std::string probe = (folder / ".tenon-write-check-XXXXXX").string();
+  const int fd = mkstemp(probe.data());
+  if (fd < 0) return false;
+  close(fd);
+  unlink(probe.c_str());
+  return true;
+}
+
+// The file a rename must replace: the target itself, or the file a symbolic link points to, so
+// that the link stays a link.
+fs::path rename_target(const fs::path& target) {
+  std::error_code error;
+  if (!fs::is_symlink(fs::symlink_status(target, error))) return target;
+  const fs::path resolved = fs::weakly_canonical(target, error);
+  return error ? target : resolved;
+}
+
+// Devices, FIFOs and sockets (/dev/stdout, a named pipe) cannot be renamed over: they are written
+// in place.
+bool is_special_file(const fs::path& target) {
+  std::error_code error;
+  const auto status = fs::status(target, error);
+  return !error && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status);
+}
+
+void write_in_place(const fs::path& target, const std::string& contents) {
+  std::ofstream out(target, std::ios::binary);
+  out << contents;
+  out.flush();
+  if (!out) throw IoError("writing '" + target.string() + "' failed");
+}
+
+// Writes all of `contents` to `fd`; false on any failure.
+bool write_all(int fd, const std::string& contents) {
+  std::size_t written = 0;
+  while (written < contents.size()) {
+    const ssize_t n = write(fd, contents.data() + written, contents.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    written += static_cast<std::size_t>(n);
+  }
+  return fsync(fd) == 0;
+}
+
+// A new temporary beside `target`, with a name no other run shares, and the permissions a plain
+// new file gets (mkstemp makes it readable by its owner only).
+int create_temporary(const fs::path& target, std::string& name) {
+  name = target.string() + ".partial-XXXXXX";
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    throw IoError("cannot write a temporary beside '" + target.string() +
+                  "': check that the folder exists and is writable");
+  }
+  const mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0666 & ~mask);
+  return fd;
+}
+
+}  // namespace
+
+void check_output_file(const std::string& path, const std::vector<std::string>& inputs) {
+  const fs::path target(path);
+  std::error_code error;
+  if (fs::is_directory(target, error)) refuse_output(path, "it is a folder; give a file name");
+  for (const auto& input : inputs) {
+    if (!input.empty() && fs::exists(target, error) && fs::equivalent(target, input, error)) {
+      refuse_output(path, "it is the input file '" + input + "'; write to another file");
     }
   }
+  if (is_special_file(target)) return;
+  const fs::path folder = folder_of(rename_target(target));
+  if (!fs::is_directory(folder, error)) refuse_output(path, "the folder '" + folder.string() + "' does not exist");
+  if (!can_create_in(folder)) refuse_output(path, "the folder '" + folder.string() + "' is not writable");
+}
+
+void check_output_folder(const std::string& path) {
+  const fs::path folder(path);
   std::error_code error;
-  std::filesystem::rename(temporary, target, error);
+  if (fs::exists(folder, error) && !fs::is_directory(folder, error)) {
+    refuse_output(path, "it is a file, not a folder");
+  }
+  fs::create_directories(folder, error);
+  if (error) refuse_output(path, "the folder cannot be created (" + error.message() + ")");
+  if (!can_create_in(folder)) refuse_output(path, "the folder is not writable");
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  if (is_special_file(path)) return write_in_place(path, contents);
+  const fs::path target = rename_target(path);
+  std::string temporary;
+  const int fd = create_temporary(target, temporary);
+  const bool written = write_all(fd, contents);
+  close(fd);
+  if (!written) {
+    unlink(temporary.c_str());
+    throw IoError("writing '" + temporary + "' failed");
+  }
+  std::error_code error;
+  fs::rename(temporary, target, error);
   if (error) {
-    std::filesystem::remove(temporary, error);
-    throw IoError("cannot replace '" + path + "'");
+    unlink(temporary.c_str());
+    throw IoError("cannot replace '" + path + "': " + error.message());
   }
 }
 
