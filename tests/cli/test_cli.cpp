@@ -6,15 +6,19 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/run_tenon.h"
@@ -36,15 +40,40 @@ const std::string kChair = kSource + "/examples/chair.yaml";
 const std::string kSmallPair = kSource + "/tests/data/small_pair.yaml";
 const std::string kSmallChain = kSource + "/tests/data/small_chain.yaml";
 
-// `tenon args...` with standard error on a pipe read line by line; SIGINT is sent once a line
-// contains `trigger`. Returns the exit code and everything written to standard error.
+// `tenon args...` with standard error on a pipe read line by line; `signal` is sent once a line
+// contains `trigger`, and with `volley` sent again and again until the process ends. Returns the
+// exit code (-1 when a signal ended the process) and everything written to standard error.
 struct InterruptedRun {
   int exit_code = -1;
   bool triggered = false;
   std::string err;
 };
 
-InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::string& trigger) {
+// Sends `signal` to `pid` in a loop on its own thread until stopped, so that signals keep
+// arriving while the process finishes its plan and writes it.
+class SignalVolley {
+ public:
+  SignalVolley(pid_t pid, int signal)
+      : thread_([this, pid, signal] {
+          while (!stop_.load()) {
+            kill(pid, signal);
+            usleep(200);
+          }
+        }) {}
+  ~SignalVolley() {
+    stop_.store(true);
+    thread_.join();
+  }
+  SignalVolley(const SignalVolley&) = delete;
+  SignalVolley& operator=(const SignalVolley&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+InterruptedRun signal_when(const std::vector<std::string>& args, const std::string& trigger,
+                           int signal, bool volley = false) {
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t actions;
@@ -61,6 +90,7 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
   InterruptedRun result;
   std::string pending;
   char buffer[4096];
+  std::unique_ptr<SignalVolley> repeated;  // ended before the child is reaped: its pid stays ours
   while (true) {
     const ssize_t n = read(pipe_fds[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
@@ -73,16 +103,22 @@ InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::s
       pending.erase(0, end + 1);
       if (!result.triggered && line.find(trigger) != std::string::npos) {
         result.triggered = true;
-        kill(pid, SIGINT);
+        kill(pid, signal);
+        if (volley) repeated = std::make_unique<SignalVolley>(pid, signal);
       }
     }
   }
+  repeated.reset();
   close(pipe_fds[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+InterruptedRun interrupt_when(const std::vector<std::string>& args, const std::string& trigger) {
+  return signal_when(args, trigger, SIGINT);
 }
 
 // The one mapping from the library's error kinds to the documented exit codes (README.md).
@@ -120,7 +156,10 @@ TEST(Interrupt, CtrlCAfterTheFirstPlanKeepsItAndExitsZero) {
   ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
   EXPECT_EQ(run.exit_code, 0) << run.err;
   ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "a temporary was left beside the plan";
   const auto plan = plan::read_plan_file(out);
   EXPECT_EQ(plan.stopped_by, "interrupt") << run.err;
   EXPECT_FALSE(plan.optimal);
@@ -147,8 +186,60 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
   EXPECT_NE(run.err.find("stopped (interrupt) before any plan was found; no plan written"),
             std::string::npos)
       << run.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_TRUE(std::filesystem::is_empty(std::filesystem::path(out).parent_path()));
+}
+
+// The chair run of CtrlCAfterTheFirstPlanKeepsItAndExitsZero, which ends only on a signal.
+std::vector<std::string> endless_chair_run(const std::string& out) {
+  return {"plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000", "--time-limit", "600"};
+}
+
+void expect_interrupted_plan(const InterruptedRun& run, const std::string& out) {
+  ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "a temporary was left beside the plan";
+  EXPECT_EQ(plan::read_plan_file(out).stopped_by, "interrupt") << run.err;
+  const auto validated = run_tenon({"validate", kChair, out});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+// timeout, container stops and batch schedulers send SIGTERM: it keeps the plan as Ctrl-C does.
+TEST(Interrupt, SigtermAfterTheFirstPlanKeepsItAndExitsZero) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  SCOPED_TRACE(command_line(endless_chair_run(out)));
+  expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", SIGTERM), out);
+}
+
+// Signals keep arriving while the plan is finished and written: none of them loses it or turns
+// the exit code into a signal's.
+TEST(Interrupt, RepeatedSignalsAfterTheFirstPlanStillKeepIt) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    TempFolder folder;
+    const std::string out = folder.file("plan.json");
+    SCOPED_TRACE(command_line(endless_chair_run(out)) + ", signal " + std::to_string(signal));
+    expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", signal, true), out);
+  }
+}
+
+// SIGTERM while the domains are built (the line comes once the problem is loaded, and the
+// handlers are installed before the problem is read): exit 5, nothing written. The naive planner
+// finds no chair plan in any time this test waits, should the domains be done first.
+TEST(Interrupt, SigtermBeforeAnyPlanExitsFiveAndWritesNothing) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const std::vector<std::string> args{"plan",      kChair, "--out", out, "--planner",
+                                      std::string(planners::kNaivePlanner), "--time-limit", "600"};
+  SCOPED_TRACE(command_line(args));
+  const auto run = signal_when(args, "building the domains", SIGTERM, true);
+  ASSERT_TRUE(run.triggered) << run.err;
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  EXPECT_NE(run.err.find("no plan written"), std::string::npos) << run.err;
+  EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
 }
 
 TEST(Plan, WritesAPlanThatValidates) {
@@ -163,6 +254,16 @@ TEST(Plan, WritesAPlanThatValidates) {
   EXPECT_EQ(plan.problem_sha256, plan::sha256_of_file(kSmallPair));
   const auto validated = run_tenon({"validate", kSmallPair, out});
   EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+}
+
+// 1e10 s does not fit the steady clock: it means no limit, not a deadline wrapped into the past
+// that stopped the planner at once.
+TEST(Plan, ATimeLimitBeyondTheClocksRangeIsNoLimit) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  const auto run = run_tenon({"plan", kSmallPair, "--out", out, "--quiet", "--time-limit", "1e10"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(plan::read_plan_file(out).stopped_by, "completed");
 }
 
 // The plan file records every option of the run by name, and --options-from takes
@@ -312,8 +413,9 @@ TEST_P(BadProblemFile, PlanExitsTwoNamingTheLineAndWritesNothing) {
   const std::string out = folder_.file("out.json");
   const auto run = run_tenon({"plan", problem_, "--out", out});
   expect_input_error(run);
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  for (const auto& entry : std::filesystem::directory_iterator(folder_.path())) {
+    EXPECT_EQ(entry.path().filename().string().rfind("out.json", 0), std::string::npos) << entry.path();
+  }
   EXPECT_TRUE(run.out.empty()) << run.out;
 }
 
@@ -360,6 +462,84 @@ TEST(Validate, PlanMissingAFieldExitsTwoNamingIt) {
   const auto run = run_tenon({"validate", kSmallPair, out});
   EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
   EXPECT_NE(run.err.find("potential_transfers"), std::string::npos) << run.err;
+}
+
+// A number beyond a double is bad input at its JSON path (exit 2), not an internal error (exit 1).
+TEST(Validate, ANumberBeyondADoubleExitsTwoNamingItsPath) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  ASSERT_EQ(run_tenon({"plan", kSmallPair, "--out", out, "--quiet"}).exit_code, 0);
+  std::string text = slurp(out);
+  const auto at = text.find("\"seconds\": ");
+  ASSERT_NE(at, std::string::npos);
+  const auto end = text.find_first_of(",\n", at);
+  text.replace(at, end - at, "\"seconds\": 1e999");
+  std::ofstream(out, std::ios::trunc) << text;
+  const auto run = run_tenon({"validate", kSmallPair, out});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("$.seconds: number 1e999 is out of range"), std::string::npos) << run.err;
+}
+
+// --out is checked before the problem is read: a plan that cannot be written costs no planning.
+TEST(Output, PlanRefusesAnUnwritableOutBeforeAnyWork) {
+  TempFolder folder;
+  std::filesystem::create_directory(folder.file("folder"));
+  for (const std::string& out :
+       {folder.file("missing/plan.json"), folder.file("folder"), std::string("/sys/plan.json")}) {
+    SCOPED_TRACE(out);
+    const auto run = run_tenon({"plan", kSmallPair, "--out", out});
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("cannot write '" + out + "'"), std::string::npos) << run.err;
+    EXPECT_EQ(run.err.find("building the domains"), std::string::npos) << run.err;
+  }
+}
+
+TEST(Output, PlanRefusesToReplaceItsProblemFile) {
+  TempFolder folder;
+  const std::string problem = folder.file("pair.yaml");
+  std::filesystem::copy_file(kSmallPair, problem);
+  std::filesystem::create_directory(folder.file("sub"));
+  for (const std::string& out : {problem, folder.file("sub/../pair.yaml")}) {
+    const auto run = run_tenon({"plan", problem, "--out", out, "--quiet"});
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find("it is the input file"), std::string::npos) << run.err;
+  }
+  EXPECT_EQ(slurp(problem), slurp(kSmallPair));
+}
+
+TEST(Output, PlanWritesAFifoInPlace) {
+  TempFolder folder;
+  const std::string fifo = folder.file("plan-pipe");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  const auto run = run_tenon({"plan", kSmallPair, "--out", fifo, "--quiet"});
+  reader.join();
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(plan::parse_plan(received, fifo).problem_name, "small_pair");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+}
+
+TEST(Output, GenerateViewAndBenchRefuseAnUnwritableOutBeforeAnyWork) {
+  TempFolder folder;
+  const std::string missing = folder.file("missing/out.yaml");
+  auto run = run_tenon({"generate", "grid", "2", "--out", missing});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("cannot write '" + missing + "'"), std::string::npos) << run.err;
+  run = run_tenon({"view", kSmallPair, "--out", folder.path().string()});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("it is a folder"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("building the domains"), std::string::npos) << run.err;
+  run = run_tenon({"view", kSmallPair, "--out", kSmallPair});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("it is the input file"), std::string::npos) << run.err;
+  const std::string file = folder.file("results");
+  std::ofstream(file) << "a file, not a folder";
+  run = run_tenon({"bench", kSmallPair, "--out", file, "--seeds", "1"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("cannot write '" + file + "': it is a file, not a folder"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(slurp(file), "a file, not a folder");
 }
 
 // small_pair with the join lifted 3 m above the floor, out of every robot's reach.
