@@ -259,7 +259,7 @@ TEST_F(CorruptedChairPlan, WrongGraspPose) {
 
 const scene::Grasp& grasp_of(const plan::PlannedInput& held) {
   const auto& part = chair().problem.part(*chair().problem.find_part(held.part));
-  return part.grasps.at(static_cast<std::size_t>(held.grasp_index));
+  return part.grasps.at(held.grasp_index.index());
 }
 
 TEST_F(CorruptedChairPlan, GripperWideOpenAroundThePart) {

@@ -343,7 +343,7 @@ class Validator {
     std::map<std::pair<std::string, std::string>, std::string> moved_by_names;
     for (const auto& pair : problem_.sequential_pairs) {
       const auto& consumer = problem_.operation(pair.consumer);
-      const auto& input = consumer.inputs.at(static_cast<std::size_t>(pair.consumer_input));
+      const auto& input = consumer.input(pair.consumer_input);
       moved_by_names[{problem_.operation(pair.producer).name, consumer.name}] =
           problem_.assembly(input.assembly).name;
     }
