@@ -102,5 +102,44 @@ TEST(Collision, BodyAabbRejectAgreesWithPrimitiveByPrimitiveFcl) {
   }
 }
 
+// Penetration depth: the known overlap of pairs with a closed-form answer.
+TEST(PenetrationDepth, BoxesOverlappingAlongOneAxis) {
+  const CollisionShape cube(Box{Vec3(0.1, 0.1, 0.1)});
+  for (const double x : {0.05, 0.09, 0.0995}) {
+    EXPECT_NEAR(penetration_depth(cube, Pose::Identity(), cube, make_pose(Vec3(x, 0, 0))), 0.1 - x,
+                1e-6) << x;
+  }
+  EXPECT_EQ(penetration_depth(cube, Pose::Identity(), cube, make_pose(Vec3(0.1005, 0, 0))), 0.0);
+}
+
+TEST(PenetrationDepth, RodThroughAPlate) {
+  const CollisionShape plate(Box{Vec3(0.16, 0.012, 0.12)});
+  const CollisionShape rod(Cylinder{0.009, 0.2});
+  const Pose X_rod_along_x = make_pose(Vec3::Zero(), rot_rpy(0, kPi / 2, 0));
+  for (const double y : {0.001, 0.005, 0.010, 0.0145}) {
+    const Pose X_WR = make_pose(Vec3(0, y, 0)) * X_rod_along_x;
+    EXPECT_NEAR(penetration_depth(plate, Pose::Identity(), rod, X_WR), 0.015 - y, 1e-5) << y;
+    EXPECT_NEAR(penetration_depth(rod, X_WR, plate, Pose::Identity()), 0.015 - y, 1e-5) << y;
+  }
+  EXPECT_EQ(penetration_depth(plate, Pose::Identity(), rod,
+                              make_pose(Vec3(0, 0.0151, 0)) * X_rod_along_x),
+            0.0);
+}
+
+TEST(PenetrationDepth, ShapesBelowTheFloor) {
+  const CollisionShape floor = CollisionShape::half_space_below(0.0);
+  const CollisionShape rod(Cylinder{0.009, 0.2});
+  const Pose X_rod_along_x = make_pose(Vec3::Zero(), rot_rpy(0, kPi / 2, 0));
+  EXPECT_NEAR(penetration_depth(rod, make_pose(Vec3(0, 0, 0.004)) * X_rod_along_x, floor,
+                                Pose::Identity()),
+              0.005, 1e-6);
+  EXPECT_EQ(penetration_depth(rod, make_pose(Vec3(0, 0, 0.0095)) * X_rod_along_x, floor,
+                              Pose::Identity()),
+            0.0);
+  const CollisionBody block("block", {{Box{Vec3(0.1, 0.1, 0.1)}, make_pose(Vec3(0, 0, 0.05)), ""}});
+  EXPECT_NEAR(penetration_depth(block, make_pose(Vec3(0, 0, -0.03)), floor, Pose::Identity()), 0.03,
+              1e-6);
+}
+
 }  // namespace
 }  // namespace tenon::geometry

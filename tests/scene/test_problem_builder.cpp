@@ -219,5 +219,64 @@ TEST(ProblemBuilderErrors, PartWithoutGrasps) {
   EXPECT_EQ(error.where().line, 7);
 }
 
+// The scene check: bodies of one operation may touch, not interpenetrate by more than 1 mm.
+ProblemBuilder two_bars_with_bar_picked_at(double z) {
+  ProblemBuilder builder("two_bars");
+  builder.set_team(youbots(2));
+  builder.add_part({.name = "bar", .shape = bar_shape()});
+  builder.add_part({.name = "rod", .shape = bar_shape()});
+  builder.add_pick({.name = "pick_bar",
+                    .part = "bar",
+                    .X_WP = make_pose(Vec3(3, 0, z)),
+                    .where = {"bars.yaml", 9, 5}});
+  return builder;
+}
+
+TEST(SceneCheck, ContactAndShallowOverlapAreAllowed) {
+  EXPECT_NO_THROW((void)two_bars_with_bar_picked_at(0.01).build());    // on the floor
+  EXPECT_NO_THROW((void)two_bars_with_bar_picked_at(0.0095).build());  // 0.5 mm into it
+}
+
+TEST(SceneCheck, APartBelowTheFloorIsRefusedAtItsOperation) {
+  const InputError error = build_error(two_bars_with_bar_picked_at(0.008));
+  expect_words(error, {"operation 'pick_bar'", "part 'bar'", "the floor", "by about 2 mm", "1 mm"});
+  EXPECT_EQ(error.where().line, 9);
+}
+
+TEST(SceneCheck, APartInsideTheStandItIsPickedFromIsRefused) {
+  ProblemBuilder builder = two_bars_with_bar_picked_at(0.17);
+  builder.add_obstacle({.name = "stand",
+                        .shape = {{{geometry::Box{Vec3(0.1, 0.1, 0.16)}, Pose::Identity(), ""}}},
+                        .X_WB = make_pose(Vec3(3, 0, 0.08))});
+  EXPECT_NO_THROW((void)builder.build());  // on top of it
+  ProblemBuilder inside = two_bars_with_bar_picked_at(0.10);
+  inside.add_obstacle({.name = "stand",
+                       .shape = {{{geometry::Box{Vec3(0.1, 0.1, 0.16)}, Pose::Identity(), ""}}},
+                       .X_WB = make_pose(Vec3(3, 0, 0.08))});
+  expect_words(build_error(inside), {"operation 'pick_bar'", "part 'bar'", "obstacle 'stand'"});
+}
+
+TEST(SceneCheck, InputsThatInterpenetrateAreRefused) {
+  ProblemBuilder builder("two_bars");
+  builder.set_team(youbots(2));
+  builder.add_part({.name = "bar", .shape = bar_shape()});
+  builder.add_part({.name = "rod", .shape = bar_shape()});
+  builder.add_assembly_operation(
+      {.name = "join",
+       .output = "frame",
+       .inputs = {{.assembly = "bar"}, {.assembly = "rod", .X_OI = make_pose(Vec3(0, 0.01, 0))}},
+       .X_WO = make_pose(Vec3(1, 0, 0.3))});
+  expect_words(build_error(builder),
+               {"operation 'join'", "part 'bar' penetrates part 'rod'", "by about 10 mm"});
+}
+
+TEST(SceneCheck, AnObstacleThroughAnAssemblyIsRefused) {
+  ProblemBuilder builder = two_bars();
+  builder.add_obstacle({.name = "post",
+                        .shape = {{{geometry::Box{Vec3(0.05, 0.05, 1.0)}, Pose::Identity(), ""}}},
+                        .X_WB = make_pose(Vec3(1, 0.1, 0.5))});
+  expect_words(build_error(builder), {"operation 'join'", "part 'rod'", "obstacle 'post'"});
+}
+
 }  // namespace
 }  // namespace tenon::scene

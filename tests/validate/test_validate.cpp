@@ -139,6 +139,24 @@ TEST_F(CorruptedChairPlan, TheUncorruptedPlanIsValid) {
   EXPECT_EQ(run.out.rfind("valid:", 0), 0u) << run.out;
 }
 
+// A problem changed after it was built, so that the wall passes through the chair: the plan fits
+// its robots but the scene cannot exist, and the validator says so.
+TEST_F(CorruptedChairPlan, SceneThatCannotExistWhenTheWallStandsInTheChair) {
+  scene::Problem problem = chair().problem;
+  for (scene::Obstacle& obstacle : problem.obstacles) {
+    if (obstacle.name == "wall") obstacle.X_WB = make_pose(Vec3(0.0, 0.0, 0.3));
+  }
+  const auto report = validate_plan(problem, plan_);
+  EXPECT_TRUE(has(report, "scene", "attach_back")) << describe(report);
+  bool names_the_wall = false;
+  for (const auto& v : report.violations) {
+    if (v.kind == "scene" && v.message.find("obstacle 'wall'") != std::string::npos) {
+      names_the_wall = true;
+    }
+  }
+  EXPECT_TRUE(names_the_wall) << describe(report);
+}
+
 TEST_F(CorruptedChairPlan, GripperNotOnTheGraspPoseWhenABaseMoves) {
   input("attach_seat", "seat").q.base.x += 0.05;
   const auto report = expect_rejected("gripper_pose");

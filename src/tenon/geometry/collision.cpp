@@ -156,3 +156,40 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& 
 }
 
 }  // namespace tenon::geometry
+
+namespace tenon::geometry {
+
+double penetration_depth(const CollisionShape& a, const Pose& X_WA, const CollisionShape& b,
+                         const Pose& X_WB) {
+  if (!intersects(a, X_WA, b, X_WB)) return 0.0;  // also refuses unsupported pairs
+  const Pose& pose_a = a.is_half_space() ? Pose::Identity() : X_WA;
+  const Pose& pose_b = b.is_half_space() ? Pose::Identity() : X_WB;
+  fcl::CollisionRequestd request(/*num_max_contacts=*/1000, /*enable_contact=*/true);
+  fcl::CollisionResultd result;
+  fcl::collide(a.impl().geometry.get(), pose_a, b.impl().geometry.get(), pose_b, request, result);
+  double depth = 0.0;
+  for (std::size_t i = 0; i < result.numContacts(); ++i) {
+    depth = std::max(depth, result.getContact(i).penetration_depth);
+  }
+  return depth;
+}
+
+double penetration_depth(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                         const Pose& X_WB) {
+  double depth = 0.0;
+  for (std::size_t j = 0; j < b.shapes().size(); ++j) {
+    depth = std::max(depth, penetration_depth(a, X_WA, b.shapes()[j], X_WB * b.primitives()[j].X_FS));
+  }
+  return depth;
+}
+
+double penetration_depth(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
+                         const Pose& X_WB) {
+  double depth = 0.0;
+  for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+    depth = std::max(depth, penetration_depth(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b, X_WB));
+  }
+  return depth;
+}
+
+}  // namespace tenon::geometry

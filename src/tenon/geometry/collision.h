@@ -64,3 +64,19 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& 
                 const Pose& X_WB);
 
 }  // namespace tenon::geometry
+
+namespace tenon::geometry {
+
+// How deep two shapes interpenetrate (m): the largest penetration depth among the contacts FCL
+// reports, 0 when they are apart or only touch. Only as exact as FCL's contact generation: exact
+// for box-box and for primitives against the floor, an estimate (GJK/EPA, triangle contacts) for
+// the rest. Like intersects(), a mesh counts where its surface is, not inside it.
+double penetration_depth(const CollisionShape& a, const Pose& X_WA, const CollisionShape& b,
+                         const Pose& X_WB);
+// The deepest penetration over all primitive pairs of two bodies, or of a body and a shape.
+double penetration_depth(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                         const Pose& X_WB);
+double penetration_depth(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
+                         const Pose& X_WB);
+
+}  // namespace tenon::geometry

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "tenon/scene/grasps.h"
+#include "tenon/scene/scene_check.h"
 
 namespace tenon::scene {
 namespace {
@@ -133,6 +134,7 @@ class ProblemModelling {
     add_parts_and_obstacles(problem);
     add_assemblies_and_operations(order, problem);
     add_sequential_pairs(problem);
+    check_scene(problem);
     attach_grasps(problem);
     return problem;
   }

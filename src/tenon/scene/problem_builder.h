@@ -75,6 +75,8 @@ struct AssemblyOperationSpec {
 //     part's pick produces the part); among operations free to go, the order of the add_* calls
 //     decides; a cycle is an error naming it;
 //   - assemblies with their producer and consumer, and the sequential pairs, are derived;
+//   - the scene can exist: at every operation no part penetrates an obstacle, the floor or
+//     another part of the operation deeper than kPenetrationTolerance (scene_check.h);
 //   - grasps are generated for parts without explicit grasps (at the discretization's
 //     grasp_step, for the team's gripper), and explicit grasps are measured (closing width,
 //     primitive); a part must end up with a grasp.

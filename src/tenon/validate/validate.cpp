@@ -7,6 +7,7 @@
 #include "tenon/geometry/collision.h"
 #include "tenon/plan/files.h"
 #include "tenon/robot/robot_in_world.h"
+#include "tenon/scene/scene_check.h"
 
 namespace tenon::validate {
 namespace {
@@ -44,6 +45,10 @@ class Validator {
 
   ValidationReport run() {
     check_problem_identity();
+    // A plan of a scene that cannot exist is never valid, however well its robots fit.
+    for (const auto& found : scene::scene_penetrations(problem_)) {
+      add("scene", found.operation, "", found.message());
+    }
     if (plan_.operations.size() != problem_.operations.size()) {
       add("structure", "", "", "the plan has " + std::to_string(plan_.operations.size()) +
                                    " operations, the problem " +

@@ -8,7 +8,8 @@
 
 namespace tenon::validate {
 
-// One way a plan breaks the problem. `kind` is one of: structure, grasp, joint_limits,
+// One way a plan breaks the problem. `kind` is one of: scene (the scene itself cannot exist, see
+// scene/scene_check.h), structure, grasp, joint_limits,
 // gripper_pose, self_collision, floor, obstacle, part, robot_robot, transfer, count, problem_hash.
 struct Violation {
   std::string kind;
