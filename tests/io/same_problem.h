@@ -142,6 +142,7 @@ inline void expect_same_problem(const scene::Problem& expected, const scene::Pro
   EXPECT_EQ(expected.discretization.base_distance_step, actual.discretization.base_distance_step);
   EXPECT_EQ(expected.discretization.base_yaw_step, actual.discretization.base_yaw_step);
   EXPECT_EQ(expected.discretization.grasp_step, actual.discretization.grasp_step);
+  EXPECT_EQ(expected.discretization.max_candidates, actual.discretization.max_candidates);
   expect_same_team(expected, actual);
   expect_same_parts(expected, actual);
   expect_same_obstacles(expected, actual);

@@ -85,7 +85,8 @@ scene::Problem awkward_problem() {
                     .options = {{.name = "collision_padding", .value = 0.001},
                                 {.name = "hardware_joint_limits", .value = true}}});
   builder.set_floor_height(-0.125);
-  builder.set_discretization({.base_distance_step = 0.05, .base_yaw_step = 0.3, .grasp_step = 0.015});
+  builder.set_discretization(
+      {.base_distance_step = 0.05, .base_yaw_step = 0.3, .grasp_step = 0.015, .max_candidates = 5e10});
   const geometry::Primitive bar{geometry::Box{Vec3(0.3, 0.02, 0.02)},
                                 make_pose(Vec3(0.1, 0, 0), rot_z(1.0 / 3.0)), "bar: long"};
   const geometry::Primitive post{geometry::Cylinder{.radius = 0.008, .length = 0.2},
@@ -100,7 +101,7 @@ scene::Problem awkward_problem() {
   builder.add_assembly_operation(
       {.name = "join",
        .output = "null",
-       .inputs = {{.assembly = "true"}, {.assembly = "1e3", .X_OI = make_pose(Vec3(0, 0.05, 0))}},
+       .inputs = {{.assembly = "true"}, {.assembly = "1e3", .X_OI = make_pose(Vec3(0, 0.3, 0))}},
        .X_WO = make_pose(Vec3(1, 1, 0.4), Quat(0.5, 0.5, -0.5, 0.5))});
   builder.add_pick({.name = "pick", .part = "1e3", .X_WP = make_pose(Vec3(1, 2, 0.01), rot_z(2.5))});
   return builder.build();
@@ -127,7 +128,7 @@ scene::Problem boxes_at(const std::vector<Mat3>& rotations) {
                     .count = 1});
   builder.add_part({.name = "bar",
                     .shape = {{{geometry::Box{Vec3(0.3, 0.02, 0.02)}, Pose::Identity(), ""}}}});
-  builder.add_pick({.name = "pick_bar", .part = "bar"});
+  builder.add_pick({.name = "pick_bar", .part = "bar", .X_WP = make_pose(Vec3(0, 0, 0.01))});
   builder.add_obstacle(std::move(boxes));
   return builder.build();
 }
@@ -181,7 +182,7 @@ TEST(ProblemWriter, MeshWithoutAFileIsRefused) {
   builder.set_team(frame.team);
   const scene::Part& block = frame.parts.at(3);
   builder.add_part({.name = "block", .shape = block.shape, .grasps = {block.grasps[0].X_PG}});
-  builder.add_pick({.name = "pick_block", .part = "block"});
+  builder.add_pick({.name = "pick_block", .part = "block", .X_WP = make_pose(Vec3(0, 0, 0.5))});
   const scene::Problem problem = builder.build();
   try {
     (void)to_yaml(problem);

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -148,7 +151,7 @@ TEST_F(FrameAssembly, AssembledPartsBlockSomeOfEachOthersGrasps) {
 
 TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
   const auto text = [](const std::string& step) {
-    return "tenon: 1\nrobots: {count: 1}\ndiscretization: {grasp_step: " + step +
+    return "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\ndiscretization: {grasp_step: " + step +
            "}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
            "operations:\n  - {name: pick_bar, pick: bar}\n";
   };
@@ -161,7 +164,7 @@ TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
 TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   const auto load_pose = [](const std::string& pose) {
     const std::string text =
-        "tenon: 1\nrobots: {count: 1}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, "
+        "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, "
         "0.02]}]}\noperations:\n  - {name: pick_bar, pick: bar, pose: " + pose + "}\n";
     return load_problem_from_string(text, "pose.yaml").operations[0].X_WO;
   };
@@ -198,7 +201,7 @@ robot::RobotRegistry registry_with_driver_youbot() {
 
 std::string team_problem(const std::string& robots) {
   return "tenon: 1\nrobots: " + robots +
-         "\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
+         "\nfloor: {height: -1}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
          "operations:\n  - {name: pick_bar, pick: bar}\n";
 }
 
@@ -254,12 +257,12 @@ std::vector<std::string> base_lines() {
       "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 4
       "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 5
       "operations:",                                                // 6
-      "  - {name: pick_bar, pick: bar}",                            // 7
+      "  - {name: pick_bar, pick: bar, pose: {xyz: [0, 0, 0.01]}}", // 7
       "  - name: join",                                             // 8
       "    output: frame",                                          // 9
       "    inputs:",                                                // 10
-      "      - {assembly: bar}",                                    // 11
-      "      - {assembly: rod, pose: {xyz: [0, 0.1, 0]}}",          // 12
+      "      - {assembly: bar, pose: {xyz: [0, 0, 0.3]}}",          // 11
+      "      - {assembly: rod, pose: {xyz: [0, 0.1, 0.3]}}",        // 12
   };
 }
 
@@ -517,6 +520,53 @@ TEST(BadProblem, MeshFromAFileResolvesRelativeToIt) {
   const std::string text = with_line(5, part);
   EXPECT_NO_THROW((void)load_problem_from_string(text, kData + "inline.yaml"));
   expect_input_error(text, 5, {"mesh file 'block_15mm.stl'", "not found"});
+}
+
+// ---- Work caps: a discretization that asks for too many candidates is refused at its field.
+
+std::string chair_with_discretization(const std::string& discretization) {
+  std::ifstream in(std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string chair = text.str();
+  const std::string floor = "floor: {height: 0.0}\n";
+  chair.replace(chair.find(floor), floor.size(), floor + "discretization: " + discretization + "\n");
+  return chair;
+}
+
+int line_of(const std::string& text, const std::string& what) {
+  const auto at = text.find(what);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
+TEST(WorkCap, AbsurdStepsOnTheChairAreRefusedAtTheirField) {
+  for (const std::string field : {"grasp_step: 1e-9", "base_yaw_step_deg: 1e-6",
+                                  "base_distance_step: 1e-9"}) {
+    const std::string text = chair_with_discretization("{" + field + "}");
+    const std::string name = field.substr(0, field.find(':'));
+    const std::string named = name == "base_yaw_step_deg" ? "base_yaw_step" : name;
+    expect_input_error(text, line_of(text, "discretization: {"),
+                       {"candidate base poses", "more than the cap of 1e+11", "coarsen " + named,
+                        "max_candidates"});
+  }
+}
+
+TEST(WorkCap, TheErrorPointsAtTheFieldsColumn) {
+  const std::string text = chair_with_discretization("{base_distance_step: 0.04,\n  grasp_step: 1e-9}");
+  expect_input_error(text, line_of(text, "  grasp_step: 1e-9"), {"coarsen grasp_step"});
+}
+
+TEST(WorkCap, MaxCandidatesLowersOrRaisesTheCap) {
+  // The chair at its own steps asks for about 1.4e8 candidates (an upper estimate).
+  EXPECT_NO_THROW((void)load_problem_from_string(chair_with_discretization("{}"), "chair.yaml"));
+  const std::string low = chair_with_discretization("{max_candidates: 1e6}");
+  expect_input_error(low, line_of(low, "discretization:"), {"more than the cap of 1e+06"});
+  const std::string fine = chair_with_discretization("{base_yaw_step_deg: 0.5}");
+  expect_input_error(fine, line_of(fine, "discretization:"), {"coarsen base_yaw_step"});
+  EXPECT_NO_THROW((void)load_problem_from_string(
+      chair_with_discretization("{base_yaw_step_deg: 0.5, max_candidates: 1e12}"), "chair.yaml"));
+  expect_input_error(chair_with_discretization("{max_candidates: 0}"),
+                     line_of(low, "discretization:"), {"max_candidates must be positive"});
 }
 
 }  // namespace

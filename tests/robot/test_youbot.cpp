@@ -359,6 +359,23 @@ void check_placements(bool vertical, std::uint64_t seed, int count) {
   EXPECT_GT(total, static_cast<std::size_t>(count)) << "placements in all";
 }
 
+// The work bound is an upper bound of the placements returned, vertical approaches included, and
+// grows as the steps shrink.
+TEST(YouBotBasePlacement, WorkBoundCoversThePlacementsReturned) {
+  const auto robot = make_youbot();
+  Rng rng(11);
+  for (const BasePlacementResolution resolution :
+       {BasePlacementResolution{.distance_step = 0.03, .yaw_step = 15 * kDeg},
+        BasePlacementResolution{.distance_step = 0.01, .yaw_step = 5 * kDeg}}) {
+    const double bound = robot->base_placement_work_bound(resolution);
+    for (int i = 0; i < 40; ++i) {
+      const Target target = random_target(*robot, rng, i % 2 == 0);
+      EXPECT_LE(static_cast<double>(robot->base_placements(target.X_WG, resolution).size()), bound);
+    }
+  }
+  EXPECT_GT(robot->base_placement_work_bound({.distance_step = 1e-9, .yaw_step = 1e-8}), 1e20);
+}
+
 TEST(YouBotBasePlacement, EveryPlacementReachesNonVerticalPoses) { check_placements(false, 9, 300); }
 
 TEST(YouBotBasePlacement, EveryPlacementReachesVerticalPoses) { check_placements(true, 10, 60); }

@@ -7,6 +7,7 @@
 #include "tenon/geometry/collision.h"
 #include "tenon/robot/youbot.h"
 #include "tenon/scene/grasps.h"
+#include "tenon/scene/work_estimate.h"
 
 namespace tenon::scene {
 namespace {
@@ -296,6 +297,23 @@ TEST(ExplicitGrasp, PalmPenetratingThePartIsRejected) {
   const std::string reason = check_explicit_grasp(top_edge_grasp(0.05, 0.0, 0.125 - 0.04),
                                                   part.body, youbot_gripper(), {});
   EXPECT_NE(reason.find("palm penetrates"), std::string::npos) << reason;
+}
+
+// The work estimate counts at least the grasps generation makes, at every step.
+TEST(GraspCountBound, CoversTheGeneratedGrasps) {
+  const TestPart rod = make_part({{Cylinder{.radius = 0.009, .length = 0.2}, Pose::Identity(), ""}});
+  const TestPart disc = make_part({{Cylinder{.radius = 0.05, .length = 0.015}, Pose::Identity(), ""}});
+  for (const TestPart& part : {panel(), h_frame(), rod, disc}) {
+    for (const double step : {0.05, 0.02, 0.007}) {
+      GraspGenerationOptions options;
+      options.step = step;
+      const auto grasps = generate_grasps(part.shape, part.body, youbot_gripper(), options);
+      EXPECT_LE(static_cast<double>(grasps.size()),
+                grasp_count_bound(part.shape, youbot_gripper(), step))
+          << "step " << step;
+    }
+  }
+  EXPECT_GT(grasp_count_bound(panel().shape, youbot_gripper(), 1e-9), 1e8);
 }
 
 }  // namespace

@@ -290,7 +290,11 @@ void write_settings(const scene::Problem& problem, std::ostringstream& out) {
   out << "floor: {height: " << number(problem.floor_height) << "}\n";
   const scene::Discretization& d = problem.discretization;
   out << "discretization: {base_distance_step: " << number(d.base_distance_step) << ", "
-      << yaw_step_field(d.base_yaw_step) << ", grasp_step: " << number(d.grasp_step) << "}\n";
+      << yaw_step_field(d.base_yaw_step) << ", grasp_step: " << number(d.grasp_step);
+  if (d.max_candidates != scene::Discretization{}.max_candidates) {
+    out << ", max_candidates: " << number(d.max_candidates);
+  }
+  out << "}\n";
 }
 
 void write_part(const scene::Part& part, std::ostringstream& out) {

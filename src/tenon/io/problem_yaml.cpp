@@ -444,10 +444,13 @@ class ProblemLoader {
 
   void read_discretization(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     const MapView map(source_, node, "discretization",
-                      {"base_distance_step", "base_yaw_step", "base_yaw_step_deg", "grasp_step"});
+                      {"base_distance_step", "base_yaw_step", "base_yaw_step_deg", "grasp_step",
+                       "max_candidates"});
     scene::Discretization discretization;
+    scene::DiscretizationWhere fields;
     if (auto value = map.get("base_distance_step")) {
       discretization.base_distance_step = read_positive(source_, *value, "base_distance_step (m)");
+      fields.base_distance_step = source_.where(*value);
     }
     if (map.has("base_yaw_step") && map.has("base_yaw_step_deg")) {
       source_.fail(node, "discretization gives both base_yaw_step (rad) and base_yaw_step_deg; "
@@ -455,15 +458,22 @@ class ProblemLoader {
     }
     if (auto value = map.get("base_yaw_step")) {
       discretization.base_yaw_step = read_positive(source_, *value, "base_yaw_step (rad)");
+      fields.base_yaw_step = source_.where(*value);
     }
     if (auto value = map.get("base_yaw_step_deg")) {
       discretization.base_yaw_step = problem_text::radians_from_degrees(
           read_positive(source_, *value, "base_yaw_step_deg (degrees)"));
+      fields.base_yaw_step = source_.where(*value);
     }
     if (auto value = map.get("grasp_step")) {
       discretization.grasp_step = read_positive(source_, *value, "grasp_step (m)");
+      fields.grasp_step = source_.where(*value);
     }
-    builder.set_discretization(discretization, source_.where(node));
+    if (auto value = map.get("max_candidates")) {
+      discretization.max_candidates = read_positive(source_, *value, "max_candidates");
+      fields.max_candidates = source_.where(*value);
+    }
+    builder.set_discretization(discretization, source_.where(node), fields);
   }
 
   void read_parts(const YAML::Node& node, scene::ProblemBuilder& builder) const {

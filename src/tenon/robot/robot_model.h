@@ -109,6 +109,11 @@ class RobotModel {
   // (every returned pose has at least one IK solution, up to numerical tolerance).
   [[nodiscard]] virtual std::vector<PlanarPose> base_placements(
       const Pose& X_WG, const BasePlacementResolution& resolution) const = 0;
+  // At most how many base poses base_placements() examines for any one gripper pose at this
+  // resolution (an upper estimate, as a double so that it cannot overflow): what a work cap
+  // multiplies by the grasps.
+  [[nodiscard]] virtual double base_placement_work_bound(
+      const BasePlacementResolution& resolution) const = 0;
 
   // True if the configuration collides with itself.
   [[nodiscard]] bool self_collides(const RobotConfiguration& q) const;

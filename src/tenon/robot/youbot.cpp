@@ -114,6 +114,7 @@ class YouBot final : public RobotModel {
                                              const PlanarPose& base) const override;
   std::vector<PlanarPose> base_placements(
       const Pose& X_WG, const BasePlacementResolution& resolution) const override;
+  double base_placement_work_bound(const BasePlacementResolution& resolution) const override;
 
  private:
   enum Body : int {
@@ -644,6 +645,20 @@ std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
                                                 const BasePlacementResolution& resolution) const {
   check_resolution(resolution);
   return PlacementSampler(*this, X_WG, resolution).sample();
+}
+
+// The PlacementSampler's loops at their largest: a vertical approach samples a line per yaw step;
+// per line, a scan of the reach span and, per reach sample (a few more for interval ends), the
+// yaw window of both families.
+double YouBot::base_placement_work_bound(const BasePlacementResolution& resolution) const {
+  check_resolution(resolution);
+  const double span = 2 * (kUpperArm + kForearm);
+  const double lines = std::ceil(kTwoPi / resolution.yaw_step);
+  const double scan = span / std::min(resolution.distance_step / 2, 0.005) + 2;
+  const double reaches = span / resolution.distance_step + 4;
+  const double yaw_width = limits_[0].upper - limits_[0].lower;
+  const double yaws = 2 * (yaw_width / resolution.yaw_step + 1);
+  return lines * (scan + reaches * yaws);
 }
 
 }  // namespace

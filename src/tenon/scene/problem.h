@@ -96,6 +96,9 @@ struct Discretization {
   double base_distance_step = 0.04;          // m, along the reach line
   double base_yaw_step = 20.0 * kPi / 180;   // rad
   double grasp_step = 0.02;                  // m, between generated grasp positions on a face
+  // The most candidate base poses the domains may ask for (see work_estimate.h); a problem that
+  // asks for more is refused when it is built.
+  double max_candidates = 1e11;
 };
 
 // `count` identical robots of one model. The model was made from `model_name` and `options` (by a

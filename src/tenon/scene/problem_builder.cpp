@@ -8,6 +8,7 @@
 
 #include "tenon/scene/grasps.h"
 #include "tenon/scene/scene_check.h"
+#include "tenon/scene/work_estimate.h"
 
 namespace tenon::scene {
 namespace {
@@ -19,6 +20,13 @@ std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
 std::string number_text(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+// A count too large to spell exactly, to three figures.
+std::string rough_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
   return text;
 }
 
@@ -134,6 +142,7 @@ class ProblemModelling {
     add_parts_and_obstacles(problem);
     add_assemblies_and_operations(order, problem);
     add_sequential_pairs(problem);
+    check_work(problem);
     check_scene(problem);
     attach_grasps(problem);
     return problem;
@@ -154,10 +163,45 @@ class ProblemModelling {
       fail(spec_.floor_where_, "floor height must be a finite number (m)");
     }
     const Discretization& d = spec_.discretization_;
+    const DiscretizationWhere& fields = spec_.discretization_fields_;
     const SourceLocation& where = spec_.discretization_where_;
-    check_positive(d.base_distance_step, "base_distance_step (m)", where);
-    check_positive(d.base_yaw_step, "base_yaw_step (rad)", where);
-    check_positive(d.grasp_step, "grasp_step (m)", where);
+    check_positive(d.base_distance_step, "base_distance_step (m)", at(fields.base_distance_step, where));
+    check_positive(d.base_yaw_step, "base_yaw_step (rad)", at(fields.base_yaw_step, where));
+    check_positive(d.grasp_step, "grasp_step (m)", at(fields.grasp_step, where));
+    check_positive(d.max_candidates, "max_candidates", at(fields.max_candidates, where));
+  }
+
+  // Refuses, before any grasp is generated, a discretization that asks for more candidates than
+  // its cap, at the step that alone (the others at their defaults) asks for the most.
+  void check_work(const Problem& problem) const {
+    const Discretization& given = spec_.discretization_;
+    std::vector<std::size_t> explicit_grasps;
+    for (const PartSpec& part : spec_.parts_) explicit_grasps.push_back(part.grasps.size());
+    const double estimate = candidate_bound(problem, explicit_grasps, given);
+    if (estimate <= given.max_candidates) return;
+
+    const DiscretizationWhere& fields = spec_.discretization_fields_;
+    const Discretization defaults;
+    struct Field { const char* name; double value; SourceLocation where; Discretization alone; };
+    std::vector<Field> steps = {{"base_distance_step (m)", given.base_distance_step,
+                                 fields.base_distance_step, defaults},
+                                {"base_yaw_step (rad)", given.base_yaw_step, fields.base_yaw_step, defaults},
+                                {"grasp_step (m)", given.grasp_step, fields.grasp_step, defaults}};
+    steps[0].alone.base_distance_step = given.base_distance_step;
+    steps[1].alone.base_yaw_step = given.base_yaw_step;
+    steps[2].alone.grasp_step = given.grasp_step;
+    const Field* worst = &steps[0];
+    double worst_estimate = -1;
+    for (const Field& field : steps) {
+      const double alone = candidate_bound(problem, explicit_grasps, field.alone);
+      if (alone > worst_estimate) worst_estimate = alone, worst = &field;
+    }
+    fail(at(worst->where, spec_.discretization_where_),
+         "the discretization asks for about " + rough_text(estimate) +
+             " candidate base poses (grasps times base poses per grasp, an upper estimate), more "
+             "than the cap of " + rough_text(given.max_candidates) + "; coarsen " + worst->name +
+             " (now " + rough_text(worst->value) + "), or raise discretization.max_candidates "
+             "if you mean it");
   }
 
   void check_parts() {
@@ -525,9 +569,10 @@ void ProblemBuilder::set_floor_height(double height, SourceLocation where) {
 }
 
 void ProblemBuilder::set_discretization(const Discretization& discretization,
-                                        SourceLocation where) {
+                                        SourceLocation where, DiscretizationWhere fields) {
   discretization_ = discretization;
   discretization_where_ = std::move(where);
+  discretization_fields_ = std::move(fields);
 }
 
 void ProblemBuilder::add_part(PartSpec part) { parts_.push_back(std::move(part)); }

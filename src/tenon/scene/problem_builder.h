@@ -65,6 +65,14 @@ struct AssemblyOperationSpec {
   SourceLocation inputs_where{};
 };
 
+// Where each field of the discretization was given; unknown for a field left at its default.
+struct DiscretizationWhere {
+  SourceLocation base_distance_step{};
+  SourceLocation base_yaw_step{};
+  SourceLocation grasp_step{};
+  SourceLocation max_candidates{};
+};
+
 // Makes a consistent Problem (see problem.h) from its parts, obstacles and operations, in any
 // order of the add_* calls. build() does the modelling:
 //   - names are unique among parts, among obstacles, among operations, and among assemblies
@@ -77,6 +85,9 @@ struct AssemblyOperationSpec {
 //   - assemblies with their producer and consumer, and the sequential pairs, are derived;
 //   - the scene can exist: at every operation no part penetrates an obstacle, the floor or
 //     another part of the operation deeper than kPenetrationTolerance (scene_check.h);
+//   - the work is bounded: the candidate base poses the discretization asks for (an upper
+//     estimate, work_estimate.h) are at most discretization.max_candidates, else an error at the
+//     field that asks for the most;
 //   - grasps are generated for parts without explicit grasps (at the discretization's
 //     grasp_step, for the team's gripper), and explicit grasps are measured (closing width,
 //     primitive); a part must end up with a grasp.
@@ -88,7 +99,8 @@ class ProblemBuilder {
   void set_source_file(std::string file);
   void set_team(RobotTeam team, SourceLocation where = {});
   void set_floor_height(double height, SourceLocation where = {});  // world z (m)
-  void set_discretization(const Discretization& discretization, SourceLocation where = {});
+  void set_discretization(const Discretization& discretization, SourceLocation where = {},
+                          DiscretizationWhere fields = {});
 
   void add_part(PartSpec part);
   void add_obstacle(ObstacleSpec obstacle);
@@ -108,6 +120,7 @@ class ProblemBuilder {
   SourceLocation floor_where_;
   Discretization discretization_;
   SourceLocation discretization_where_;
+  DiscretizationWhere discretization_fields_;
   std::vector<PartSpec> parts_;
   std::vector<ObstacleSpec> obstacles_;
   std::vector<std::variant<PickSpec, AssemblyOperationSpec>> operations_;  // in add order

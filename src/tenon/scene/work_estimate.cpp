@@ -1,0 +1,78 @@
+#include "tenon/scene/work_estimate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+namespace tenon::scene {
+namespace {
+
+// Positions along a face of this length: one per step, and the one at the centre.
+double positions(double length, double step) { return length / step + 1; }
+
+// Mirrors box_grasps() in grasps.cpp: per closing axis that fits, per approach axis, both
+// approach signs and finger orientations, two depths, positions along the third axis.
+double box_bound(const geometry::Box& box, double max_opening, double step) {
+  double count = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (box.size[i] > max_opening) continue;
+    for (int j = 0; j < 3; ++j) {
+      if (j != i) count += 2 * 2 * 2 * positions(box.size[3 - i - j], step);
+    }
+  }
+  return count;
+}
+
+// Mirrors cylinder_grasps(): approach angles by arc (at least 8, rounded up to a multiple of 4).
+double cylinder_bound(const geometry::Cylinder& cylinder, double max_opening, double step) {
+  const double angles = std::max(8.0, 2 * kPi * cylinder.radius / step + 4);
+  double count = 0;
+  if (2 * cylinder.radius <= max_opening) count += angles * 2 * 2 * positions(cylinder.length, step);
+  if (cylinder.length <= max_opening) count += angles * 2 * 2;
+  return count;
+}
+
+}  // namespace
+
+double grasp_count_bound(const geometry::CompositeShape& shape,
+                         const robot::GripperGeometry& gripper, double grasp_step) {
+  double count = 0;
+  for (const geometry::Primitive& primitive : shape.primitives) {
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, geometry::Box>) {
+            count += box_bound(s, gripper.max_opening, grasp_step);
+          } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
+            count += cylinder_bound(s, gripper.max_opening, grasp_step);
+          }
+        },
+        primitive.shape);
+  }
+  return count;
+}
+
+double candidate_bound(const Problem& problem, const std::vector<std::size_t>& explicit_grasps,
+                       const Discretization& discretization) {
+  const robot::RobotModel& model = *problem.team.model;
+  const double per_grasp = model.base_placement_work_bound(
+      {discretization.base_distance_step, discretization.base_yaw_step});
+  std::vector<double> grasps(problem.parts.size());
+  for (std::size_t p = 0; p < problem.parts.size(); ++p) {
+    grasps[p] = explicit_grasps[p] > 0
+                    ? static_cast<double>(explicit_grasps[p])
+                    : grasp_count_bound(problem.parts[p].shape, model.gripper(),
+                                        discretization.grasp_step);
+  }
+  double candidates = 0;
+  for (const Operation& operation : problem.operations) {
+    for (const OperationInput& input : operation.inputs) {
+      for (const PartPlacement& placement : problem.assembly(input.assembly).parts) {
+        candidates += grasps[placement.part.index()] * per_grasp;
+      }
+    }
+  }
+  return candidates;
+}
+
+}  // namespace tenon::scene
