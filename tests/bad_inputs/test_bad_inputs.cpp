@@ -49,7 +49,7 @@ std::string test_name(const std::string& file) {
   return name;
 }
 
-TEST(BadInputs, TheTableListsCases) { EXPECT_GE(read_cases().size(), 7u); }
+TEST(BadInputs, TheTableListsCases) { EXPECT_GE(read_cases().size(), 16u); }
 
 class BadInputFile : public ::testing::TestWithParam<BadInput> {};
 

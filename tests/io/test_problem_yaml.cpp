@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -567,6 +568,70 @@ TEST(WorkCap, MaxCandidatesLowersOrRaisesTheCap) {
       chair_with_discretization("{base_yaw_step_deg: 0.5, max_candidates: 1e12}"), "chair.yaml"));
   expect_input_error(chair_with_discretization("{max_candidates: 0}"),
                      line_of(low, "discretization:"), {"max_candidates must be positive"});
+}
+
+// ---- The loader's own guards.
+
+TEST(LoaderGuards, ANameThatIsNotUtf8IsRefusedAtItsLine) {
+  expect_input_error(with_line(4, "  - {name: b\xe9r, shapes: [{box: [0.3, 0.02, 0.02]}]}"), 4,
+                     {"part name is not valid UTF-8 text"});
+  expect_input_error(with_line(4, "  - {name: bar\xed\xa0\x80, shapes: [{box: [0.3, 0.02, 0.02]}]}"),
+                     4, {"not valid UTF-8"});  // an encoded surrogate
+  // Well-formed UTF-8 is a name like any other.
+  const std::string accented = "  - {name: b\xc3\xa9r, shapes: [{box: [0.3, 0.02, 0.02]}]}";
+  auto lines = base_lines();
+  lines[3] = accented;
+  lines[6] = "  - {name: pick_bar, pick: b\xc3\xa9r, pose: {xyz: [0, 0, 0.01]}}";
+  lines[10] = "      - {assembly: b\xc3\xa9r, pose: {xyz: [0, 0, 0.3]}}";
+  EXPECT_NO_THROW((void)load_problem_from_string(join_lines(lines), "accented.yaml"));
+}
+
+TEST(LoaderGuards, ASecondDocumentIsRefusedNotIgnored) {
+  expect_input_error(with_appended({"---", "tenon: 1"}), 13, {"more than one YAML document"});
+  expect_input_error("---\n" + join_lines(base_lines()) + "---\n", 14,
+                     {"more than one YAML document"});
+  EXPECT_NO_THROW((void)load_problem_from_string("---\n" + join_lines(base_lines()), "one.yaml"));
+}
+
+TEST(LoaderGuards, DeepNestingGetsAClearMessage) {
+  expect_input_error("tenon: 1\nname: " + std::string(5000, '[') + std::string(5000, ']') + "\n", 2,
+                     {"levels deep, more than the parser accepts"});
+}
+
+TEST(LoaderGuards, AMeshPathThatIsNotARegularFileSaysSo) {
+  for (const std::string& path : {std::string("/dev/null"), std::string("/dev/zero"), kData}) {
+    expect_input_error(with_line(5, "  - {name: rod, shapes: [{mesh: {file: " + path + "}}]}"), 5,
+                       {"is not a regular file"});
+  }
+  expect_input_error(with_line(5, "  - {name: rod, shapes: [{mesh: {file: no_such.stl}}]}"), 5,
+                     {"not found"});
+}
+
+TEST(LoaderGuards, AFileAbove2MiBIsRefusedBeforeParsing) {
+  // A 20 MiB list: the parser would spend 15 s and 3 GB on it.
+  std::string huge = "tenon: 1\nname: [";
+  while (huge.size() < (20u << 20)) huge += "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, ";
+  huge += "0]\n";
+  try {
+    (void)load_problem_from_string(huge, "huge.yaml");
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 2 MiB"), std::string::npos) << e.what();
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / "tenon-huge-problem.yaml").string();
+  std::ofstream(path, std::ios::binary) << huge;
+  EXPECT_THROW((void)load_problem(path), InputError);
+  std::filesystem::remove(path);
+  // A device that never ends is read only up to the limit.
+  EXPECT_THROW((void)load_problem("/dev/zero"), InputError);
+}
+
+TEST(LoaderGuards, AListLongerThan100000EntriesIsRefused) {
+  std::string parts = "parts: [";
+  for (int i = 0; i < 100001; ++i) parts += "{}, ";  // 400 KB, under the size limit
+  parts += "{}]";
+  expect_input_error("tenon: 1\nrobots: {count: 2}\n" + parts + "\noperations: []\n", 3,
+                     {"parts lists 100002 entries; at most 100000"});
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "tenon/io/problem_yaml.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +26,11 @@ namespace fs = std::filesystem;
 
 using problem_text::kFormatVersion;
 constexpr double kUnitQuaternionTolerance = 1e-6;
+// Input-size guards, so that a huge file is refused before the parser spends minutes and
+// gigabytes on it (yaml-cpp takes about 0.7 s and 160 MB per MiB of a list of numbers). The
+// examples are below 20 KiB and list fewer than 1000 entries.
+constexpr std::size_t kMaxProblemBytes = 2u << 20;  // 2 MiB
+constexpr std::size_t kMaxListEntries = 100000;
 
 std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
 
@@ -167,9 +174,37 @@ bool read_bool(const Source& source, const YAML::Node& node, const std::string& 
   return value;
 }
 
+// Well-formed UTF-8: no stray continuation byte, overlong form, surrogate or code point above
+// U+10FFFF. Plans and reports are JSON, which holds UTF-8 only.
+bool is_utf8(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const int length = byte < 0x80 ? 1 : byte >= 0xC2 && byte < 0xE0 ? 2
+                                     : byte >= 0xE0 && byte < 0xF0 ? 3
+                                     : byte >= 0xF0 && byte < 0xF5 ? 4 : 0;
+    if (length == 0 || i + static_cast<std::size_t>(length) > text.size()) return false;
+    unsigned code = length == 1 ? byte : byte & (0x7Fu >> length);
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = (code << 6) | (next & 0x3Fu);
+    }
+    const unsigned smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+      return false;
+    }
+    i += static_cast<std::size_t>(length);
+  }
+  return true;
+}
+
 std::string read_text(const Source& source, const YAML::Node& node, const std::string& what) {
   if (!node.IsScalar() || node.Scalar().empty()) {
     source.fail(node, "expected a non-empty text for " + what + ", got " + describe(node));
+  }
+  if (!is_utf8(node.Scalar())) {
+    source.fail(node, what + " is not valid UTF-8 text; save the file as UTF-8");
   }
   return node.Scalar();
 }
@@ -187,6 +222,10 @@ const YAML::Node& require_list(const Source& source, const YAML::Node& node,
                                const std::string& what) {
   if (!node.IsSequence()) {
     source.fail(node, "expected a list for " + what + ", got " + describe(node));
+  }
+  if (node.size() > kMaxListEntries) {
+    source.fail(node, what + " lists " + std::to_string(node.size()) + " entries; at most " +
+                          std::to_string(kMaxListEntries) + " are accepted");
   }
   return node;
 }
@@ -275,10 +314,14 @@ ReadMesh read_mesh(const Source& source, const YAML::Node& node, const std::stri
   }
   const fs::path path = source.resolve(mesh.file.path);
   std::error_code error;
-  if (!fs::is_regular_file(path, error)) {
+  if (!fs::exists(path, error)) {
     source.fail(file_node, "mesh file " + in_quotes(mesh.file.path) + " of " + what +
                                " not found (looked for " + path.string() +
                                "); mesh paths are relative to the problem file");
+  }
+  if (!fs::is_regular_file(path, error)) {
+    source.fail(file_node, "mesh file " + in_quotes(mesh.file.path) + " of " + what + " (" +
+                               path.string() + ") is not a regular file (a folder or a device)");
   }
   try {
     mesh.shape = geometry::load_mesh(path.string(), mesh.file.scale);
@@ -350,13 +393,7 @@ class ProblemLoader {
       : source_(source), robots_(robots) {}
 
   scene::Problem load(const std::string& text) {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      throw InputError({source_.file(), e.mark.line + 1, e.mark.column + 1},
-                       "YAML syntax error: " + e.msg);
-    }
+    const YAML::Node root = parse_one_document(text);
     if (root.IsNull()) {
       source_.fail(root, "the problem file is empty; it must be a map starting with 'tenon: " +
                              std::to_string(kFormatVersion) + "'");
@@ -370,6 +407,46 @@ class ProblemLoader {
   }
 
  private:
+  // The file's one YAML document; a second one (after `---`) is an error, not ignored.
+  YAML::Node parse_one_document(const std::string& text) const {
+    std::vector<YAML::Node> documents;
+    try {
+      documents = YAML::LoadAll(text);
+    } catch (const YAML::DeepRecursion& e) {
+      throw InputError({source_.file(), e.mark.line + 1, e.mark.column + 1},
+                       "the YAML nests " + std::to_string(e.depth()) +
+                           " levels deep, more than the parser accepts; a problem file needs a "
+                           "handful");
+    } catch (const YAML::Exception& e) {
+      throw InputError({source_.file(), e.mark.line + 1, e.mark.column + 1},
+                       "YAML syntax error: " + e.msg);
+    }
+    if (documents.size() > 1) {
+      throw InputError({source_.file(), second_document_line(text), 1},
+                       "the problem file holds more than one YAML document (a second one starts "
+                       "after '---'); give one problem per file");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
+  }
+
+  // The line of the second document start marker, or of the first when the file does not begin
+  // with one; 0 when there is none (a document ended with '...' and another begun without '---').
+  static int second_document_line(const std::string& text) {
+    std::istringstream lines(text);
+    std::string line;
+    int number = 0, markers = 0;
+    bool content_seen = false;
+    while (std::getline(lines, line)) {
+      ++number;
+      const bool marker = line.rfind("---", 0) == 0 &&
+                          (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+      if (marker && (++markers == 2 || content_seen)) return number;
+      const auto first = line.find_first_not_of(" \t\r");
+      if (!marker && first != std::string::npos && line[first] != '#') content_seen = true;
+    }
+    return 0;
+  }
+
   scene::Problem load_root(const YAML::Node& root) const {
     const MapView top(source_, root, "the problem file",
                       {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles",
@@ -611,6 +688,15 @@ scene::Problem load_with_source(const std::string& text, const std::string& file
   return ProblemLoader(source, robots).load(text);
 }
 
+void check_size(std::size_t bytes, const std::string& file) {
+  if (bytes > kMaxProblemBytes) {
+    throw InputError({file, 0, 0}, "the problem file is larger than " +
+                                       std::to_string(kMaxProblemBytes >> 20) +
+                                       " MiB; a problem file needs far less (meshes go in their "
+                                       "own files)");
+  }
+}
+
 }  // namespace
 
 scene::Problem load_problem(const std::string& path, const robot::RobotRegistry& robots) {
@@ -620,13 +706,20 @@ scene::Problem load_problem(const std::string& path, const robot::RobotRegistry&
     throw InputError({path, 0, 0}, "cannot read the problem file " + in_quotes(path) +
                                        ": it does not exist or is not a readable file");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_with_source(text.str(), path, robots);
+  // Read at most one byte past the limit, so that a device or pipe that never ends is refused too.
+  std::string text;
+  std::array<char, 1 << 16> buffer{};
+  while (text.size() <= kMaxProblemBytes &&
+         (in.read(buffer.data(), buffer.size()) || in.gcount() > 0)) {
+    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  check_size(text.size(), path);
+  return load_with_source(text, path, robots);
 }
 
 scene::Problem load_problem_from_string(const std::string& text, const std::string& name,
                                         const robot::RobotRegistry& robots) {
+  check_size(text.size(), name);
   return load_with_source(text, name, robots);
 }
 
