@@ -13,7 +13,8 @@ namespace tenon::io {
 // model is made by `robots` from its name and options. The reader only parses: the modelling
 // (order, links, grasps, invariants) is scene::ProblemBuilder's, whose errors point at the file's
 // entries. Throws tenon::InputError (exit code kInvalidInput) with the file, line and column of
-// the offending entry for anything that does not make sense; nothing is written.
+// the offending entry for anything that does not make sense, including a file above 2 MiB (refused
+// before parsing), a second YAML document and text that is not UTF-8; nothing is written.
 scene::Problem load_problem(const std::string& path,
                             const robot::RobotRegistry& robots = robot::default_robot_registry());
 
