@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <string>
 #include <thread>
 
 #include "tenon/core/error.h"
@@ -51,6 +54,40 @@ TEST(Math, RpyMatchesUrdfConvention) {
   EXPECT_TRUE(r.isApprox(expected, 1e-12));
   const Pose X = make_pose_xyz_rpy(1, 2, 3, 0, 0, kPi / 2);
   EXPECT_TRUE((X * Vec3(1, 0, 0)).isApprox(Vec3(1, 3, 3), 1e-12));
+}
+
+TEST(Math, SampleCountInRangeConvertsExactly) {
+  EXPECT_EQ(checked_sample_count(0.0, 0.0, 0.1, 10, "x"), 0);
+  EXPECT_EQ(checked_sample_count(std::floor(0.3 / 0.1) + 1, 0.3, 0.1, 10, "x"), 3);
+  EXPECT_EQ(checked_sample_count(10.0, 1.0, 0.1, 10, "x"), 10);
+  EXPECT_EQ(checked_sample_count(kMaxSamplesPerAxis, 1.0, 1e-7, kMaxSamplesPerAxis, "x"),
+            kMaxSamplesPerAxis);
+}
+
+std::string refusal(double count, double extent, double step, int cap) {
+  try {
+    (void)checked_sample_count(count, extent, step, cap, "grasp_step (m), along a face");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    return e.what();
+  }
+  ADD_FAILURE() << "count " << count << " was not refused";
+  return {};
+}
+
+TEST(Math, SampleCountBeyondTheCapOrNotFiniteIsRefusedWithTheField) {
+  const std::string over = refusal(11.0, 1.1, 0.1, 10);
+  EXPECT_NE(over.find("grasp_step (m), along a face: 1.1 at a step of 0.1 needs 11 samples, "
+                      "more than the 10 allowed"),
+            std::string::npos)
+      << over;
+  // Far beyond int: converting these is undefined behaviour, so they must never get that far.
+  EXPECT_NE(refusal(1e300, 1.0, 1e-300, kMaxSamplesPerAxis).find("1e+300 samples"),
+            std::string::npos);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(refusal(inf, inf, 0.1, 10).find("not a finite number (inf)"), std::string::npos);
+  EXPECT_NE(refusal(std::nan(""), inf, inf, 10).find("not a finite number"), std::string::npos);
+  EXPECT_NE(refusal(-1.0, -0.1, 0.1, 10).find("negative"), std::string::npos);
 }
 
 TEST(Stop, DeadlineFlagAndAnyCompose) {

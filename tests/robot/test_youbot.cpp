@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "tenon/core/error.h"
 #include "tenon/core/random.h"
@@ -389,6 +390,51 @@ TEST(YouBotBasePlacement, UnreachableHeightGivesNothing) {
   const Pose high = make_pose(Vec3(0, 0, 1.5), rot_y(kPi / 2));
   EXPECT_TRUE(robot->base_placements(high, {}).empty());
   EXPECT_THROW((void)robot->base_placements(high, {.distance_step = 0}), InputError);
+}
+
+// The refusal a too fine resolution gets: an InputError naming the step and the count it needs.
+void expect_refused(const RobotModel& robot, const Pose& X_WG,
+                    const BasePlacementResolution& resolution,
+                    const std::vector<std::string>& fragments) {
+  try {
+    (void)robot.base_placements(X_WG, resolution);
+    ADD_FAILURE() << "expected the resolution to be refused";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const std::string& fragment : fragments) {
+      EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
+    }
+  }
+}
+
+TEST(YouBotBasePlacement, YawStepTooFineForAnIntIsRefusedNotOutOfReach) {
+  // 1e-12 rad asks for 5.9e12 yaws: converted to int it wrapped and gave no placement at all.
+  const auto robot = make_youbot();
+  Rng rng(5);
+  const Target target = random_target(*robot, rng, false);
+  ASSERT_FALSE(robot->base_placements(target.X_WG, {}).empty());
+  expect_refused(*robot, target.X_WG, {.distance_step = 0.02, .yaw_step = 1e-12},
+                 {"yaw_step", "joint-1 window", "5.89921e+12 samples", "10000000 allowed"});
+}
+
+TEST(YouBotBasePlacement, AzimuthsOfAVerticalApproachAreCountedSafely) {
+  // A step just fine enough for the joint-1 window but not for the full turn of azimuths.
+  const auto robot = make_youbot();
+  const double window = robot->joint_limits()[0].upper - robot->joint_limits()[0].lower;
+  const double yaw_step = 2 * kPi / (1.02 * kMaxSamplesPerAxis);
+  ASSERT_LT(window / yaw_step + 1, kMaxSamplesPerAxis);
+  Rng rng(10);
+  const Target target = random_target(*robot, rng, true);
+  expect_refused(*robot, target.X_WG, {.distance_step = 0.02, .yaw_step = yaw_step},
+                 {"yaw_step", "azimuths of a vertical approach", "1.02e+07 samples"});
+}
+
+TEST(YouBotBasePlacement, DistanceStepTooFineIsRefusedAtTheReachScan) {
+  const auto robot = make_youbot();
+  Rng rng(5);
+  const Target target = random_target(*robot, rng, false);
+  expect_refused(*robot, target.X_WG, {.distance_step = 1e-300, .yaw_step = 0.2},
+                 {"distance_step", "reach scan", "at a step of 5e-301"});
 }
 
 TEST(YouBotCollision, NamedPosesAreFreeAndFoldingIntoTheBaseCollides) {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "tenon/core/error.h"
 #include "tenon/geometry/collision.h"
 #include "tenon/robot/youbot.h"
 #include "tenon/scene/grasps.h"
@@ -239,6 +240,42 @@ TEST(GenerateGrasps, NonPositiveStepIsRefused) {
   GraspGenerationOptions options;
   options.step = 0.0;
   EXPECT_THROW(generate_grasps(part.shape, part.body, youbot_gripper(), options), Error);
+}
+
+// Generating grasps with a sample count no int holds is refused with the field and the count,
+// where it once reached std::vector::reserve with a wrapped count.
+void expect_sample_count_refused(const TestPart& part, double step,
+                                 const std::vector<std::string>& fragments) {
+  GraspGenerationOptions options;
+  options.step = step;
+  try {
+    (void)generate_grasps(part.shape, part.body, youbot_gripper(), options);
+    ADD_FAILURE() << "expected the sample count to be refused";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const std::string& fragment : fragments) {
+      EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;
+    }
+  }
+}
+
+TEST(GenerateGrasps, FaceTooLongForTheStepIsRefused) {
+  const TestPart long_panel = make_part({{Box{Vec3(1e9, 0.012, 0.25)}, Pose::Identity(), "long"}});
+  expect_sample_count_refused(long_panel, 0.01,
+                              {"grasp_step", "positions along a face", "1e+11 samples",
+                               "10000000 allowed"});
+}
+
+TEST(GenerateGrasps, StepTooFineForTheFaceIsRefused) {
+  expect_sample_count_refused(panel(), 1e-300,
+                              {"grasp_step", "positions along a face", "at a step of 1e-300"});
+}
+
+TEST(GenerateGrasps, CylinderAnglesTooManyForTheStepAreRefused) {
+  const TestPart dowel = make_part({{Cylinder{0.008, 0.2}, Pose::Identity(), "dowel"}});
+  expect_sample_count_refused(dowel, 1e-300, {"grasp_step", "angles around a cylinder"});
+  const TestPart drum = make_part({{Cylinder{1e9, 0.015}, Pose::Identity(), "drum"}});
+  expect_sample_count_refused(drum, 0.01, {"angles around a cylinder", "6.28319e+11 samples"});
 }
 
 // A grasp from above on the panel's top edge, G's z pointing down, closing across the thickness.

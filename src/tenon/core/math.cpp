@@ -1,6 +1,10 @@
 #include "tenon/core/math.h"
 
 #include <cmath>
+#include <sstream>
+#include <string>
+
+#include "tenon/core/error.h"
 
 namespace tenon {
 
@@ -39,6 +43,24 @@ double rotation_distance(const Pose& a, const Pose& b) {
 
 double translation_distance(const Pose& a, const Pose& b) {
   return (a.translation() - b.translation()).norm();
+}
+
+int checked_sample_count(double count, double extent, double step, int cap, std::string_view what) {
+  if (std::isfinite(count) && count >= 0.0 && count <= static_cast<double>(cap)) {
+    return static_cast<int>(count);
+  }
+  std::ostringstream message;
+  message.precision(6);
+  message << what << ": " << extent << " at a step of " << step << " needs ";
+  if (!std::isfinite(count)) {
+    message << "a sample count that is not a finite number (" << count << ")";
+  } else if (count < 0.0) {
+    message << "a negative sample count (" << count << ")";
+  } else {
+    message << count << " samples, more than the " << cap << " allowed along one axis";
+  }
+  message << "; use a coarser step";
+  throw InputError({}, message.str());
 }
 
 }  // namespace tenon

@@ -452,7 +452,10 @@ class YouBot::PlacementSampler {
         p5_(X_WG.translation() - R_ * kTcp),
         height_(p5_.z() - kBaseHeight - kJ1Axis.z()),
         // Joint 1 holds theta1 = azimuth - yaw inside [kJ1 - upper, kJ1 - lower].
-        yaw_width_(robot.limits_[0].upper - robot.limits_[0].lower - 2 * kPlacementMargin) {}
+        yaw_width_(robot.limits_[0].upper - robot.limits_[0].lower - 2 * kPlacementMargin),
+        num_yaws_(checked_sample_count(std::floor(yaw_width_ / resolution.yaw_step) + 1,
+                                       yaw_width_, resolution.yaw_step, kMaxSamplesPerAxis,
+                                       "base yaw_step (rad), yaws in the joint-1 window")) {}
 
   std::vector<PlanarPose> sample();
 
@@ -480,6 +483,7 @@ class YouBot::PlacementSampler {
   const Vec3 p5_;        // the wrist point (arm_link_5 origin)
   const double height_;  // of p5 above the joint-1 axis point kJ1Axis
   const double yaw_width_;
+  const int num_yaws_;  // over one family's yaw window
   std::vector<PlanarPose> placements_;
 };
 
@@ -497,7 +501,10 @@ std::vector<PlanarPose> YouBot::PlacementSampler::sample() {
     const double phi = approach.z() > 0 ? 0.0 : kPi;
     const double sign = std::cos(phi);
     const double start = std::atan2(sign * R_(1, 0), sign * R_(0, 0));
-    const int num_azimuths = std::max(1, static_cast<int>(std::ceil(kTwoPi / resolution_.yaw_step - 1e-9)));
+    const int num_azimuths = std::max(
+        1, checked_sample_count(std::ceil(kTwoPi / resolution_.yaw_step - 1e-9), kTwoPi,
+                                resolution_.yaw_step, kMaxSamplesPerAxis,
+                                "base yaw_step (rad), azimuths of a vertical approach"));
     for (int k = 0; k < num_azimuths; ++k) {
       const double azimuth = wrap_angle(start + k * kTwoPi / num_azimuths);
       sample_line(azimuth, {make_family(azimuth, phi, 1.0), make_family(azimuth + kPi, phi, -1.0)},
@@ -587,7 +594,9 @@ double YouBot::PlacementSampler::feasible_edge(const Families& families, double 
 YouBot::PlacementSampler::Intervals YouBot::PlacementSampler::feasible_intervals(
     const Families& families, double low, double high) const {
   const double scan_step = std::min(resolution_.distance_step / 2, 0.005);
-  const int num_scan = static_cast<int>(std::ceil((high - low) / scan_step)) + 1;
+  const int num_scan =
+      checked_sample_count(std::ceil((high - low) / scan_step) + 1, high - low, scan_step,
+                           kMaxSamplesPerAxis, "base distance_step (m), reach scan at half the step");
   const double step = (high - low) / (num_scan - 1);
   Intervals intervals;
   bool previous = false;
@@ -610,7 +619,9 @@ void YouBot::PlacementSampler::sample_intervals(double line_azimuth, const Famil
   for (const auto& [first, last] : intervals) {
     const double length = last - first - 2 * kPlacementMargin;
     if (length < 0) continue;
-    const int num_sigmas = static_cast<int>(std::floor(length / resolution_.distance_step)) + 1;
+    const int num_sigmas = checked_sample_count(
+        std::floor(length / resolution_.distance_step) + 1, length, resolution_.distance_step,
+        kMaxSamplesPerAxis, "base distance_step (m), reaches over a feasible interval");
     const double sigma_offset =
         first + kPlacementMargin + (length - (num_sigmas - 1) * resolution_.distance_step) / 2;
     for (int k = 0; k < num_sigmas; ++k) {
@@ -625,12 +636,11 @@ void YouBot::PlacementSampler::sample_intervals(double line_azimuth, const Famil
 // front family already covers is not repeated for the flipped one.
 void YouBot::PlacementSampler::sample_yaws(const Vec3& axis, const Families& families,
                                            const std::array<bool, 2>& usable) {
-  const int num_yaws = static_cast<int>(std::floor(yaw_width_ / resolution_.yaw_step)) + 1;
-  const double yaw_offset = (yaw_width_ - (num_yaws - 1) * resolution_.yaw_step) / 2;
+  const double yaw_offset = (yaw_width_ - (num_yaws_ - 1) * resolution_.yaw_step) / 2;
   for (int f = 0; f < 2; ++f) {
     if (!usable[static_cast<std::size_t>(f)]) continue;
     const ReachFamily& family = families[static_cast<std::size_t>(f)];
-    for (int j = 0; j < num_yaws; ++j) {
+    for (int j = 0; j < num_yaws_; ++j) {
       const double yaw = family.yaw_low + yaw_offset + j * resolution_.yaw_step;
       if (f == 1 && usable[0] && in_window(yaw, families[0])) continue;
       const PlanarPose base{axis.x() - kJ1Axis.x() * std::cos(yaw),

@@ -58,9 +58,12 @@ double palm_front_z(const robot::GripperGeometry& gripper) {
 // face, so results are symmetric and deterministic.
 std::vector<double> positions_along_face(double length, double half_pad, double step) {
   const double free_length = length - 2.0 * std::min(half_pad, 0.5 * length);
-  const int intervals = static_cast<int>(std::floor(free_length / step + 1e-9));
+  const int samples = checked_sample_count(std::floor(free_length / step + 1e-9) + 1.0,
+                                           free_length, step, kMaxSamplesPerAxis,
+                                           "grasp_step (m), positions along a face");
+  const int intervals = samples - 1;
   std::vector<double> positions;
-  positions.reserve(static_cast<std::size_t>(intervals) + 1);
+  positions.reserve(static_cast<std::size_t>(samples));
   for (int m = 0; m <= intervals; ++m) positions.push_back((m - 0.5 * intervals) * step);
   return positions;
 }
@@ -159,7 +162,10 @@ void box_grasps(const Context& c, const Box& box, const Pose& X_PS, int primitiv
 }
 
 int angle_count(double radius, double step) {
-  const int by_arc = static_cast<int>(std::ceil(2.0 * kPi * radius / step));
+  const double circumference = 2.0 * kPi * radius;
+  const int by_arc = checked_sample_count(std::ceil(circumference / step), circumference, step,
+                                          kMaxSamplesPerAxis,
+                                          "grasp_step (m), approach angles around a cylinder");
   return std::max(8, 4 * ((by_arc + 3) / 4));  // a multiple of 4 keeps the axes themselves
 }
 
