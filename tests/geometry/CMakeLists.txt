@@ -1,1 +1,1 @@
-tenon_test(geometry SOURCES test_collision.cpp DEPENDS tenon::geometry)
+tenon_test(geometry SOURCES test_collision.cpp test_solid_mesh.cpp DEPENDS tenon::geometry)

@@ -56,19 +56,21 @@ TEST(Collision, MeshAgreesWithTheEquivalentBoxOnRandomPoses) {
   const CollisionShape cube(Box{Vec3(1, 1, 1)});
   const CollisionShape probe(Box{Vec3(0.3, 0.2, 0.1)});
   Rng rng(11);
-  int hits = 0, disagreements = 0;
+  int hits = 0, wholly_inside = 0, disagreements = 0;
   for (int i = 0; i < 300; ++i) {
     const Pose X = make_pose(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
                              rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
-    // Skip poses where the probe lies wholly inside the cube: a surface mesh reports no contact.
+    // A probe wholly inside the cube crosses none of the mesh's triangles: the mesh is a solid
+    // all the same.
     const Aabb probe_box = probe.local_aabb().transformed(X);
-    if ((probe_box.min.array() > -0.5).all() && (probe_box.max.array() < 0.5).all()) continue;
+    wholly_inside += (probe_box.min.array() > -0.5).all() && (probe_box.max.array() < 0.5).all();
     const bool with_box = intersects(cube, Pose::Identity(), probe, X);
     const bool with_mesh = intersects(mesh, Pose::Identity(), probe, X);
     hits += with_box;
     disagreements += with_box != with_mesh;
   }
   EXPECT_GT(hits, 30);
+  EXPECT_GT(wholly_inside, 5);
   EXPECT_EQ(disagreements, 0);
 }
 

@@ -65,6 +65,43 @@ TEST(LoadMesh, FileWithoutTrianglesIsRefused) {
   }
 }
 
+// The error load_mesh throws for `file`, or an empty string (and a failure) when it loads.
+std::string refusal(const std::string& file, double scale = 1.0) {
+  try {
+    (void)load_mesh(kData + file, scale);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput) << e.what();
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    return message;
+  }
+  ADD_FAILURE() << file << " was loaded";
+  return {};
+}
+
+TEST(LoadMesh, StlFacesShareTheirEdgesSoTheCubeIsASolid) {
+  // STL stores every corner once per facet; welded by position, the 12 facets close up.
+  const auto mesh = load_mesh(kData + "block_15mm.stl", 0.001);
+  EXPECT_EQ(mesh->vertices.size(), 8u);
+  const CollisionShape cube{Shape(mesh)};
+  const CollisionShape probe(Box{Vec3::Constant(0.004)});
+  EXPECT_TRUE(intersects(cube, Pose::Identity(), probe, make_pose(Vec3(0.001, 0, -0.002))));
+}
+
+TEST(LoadMesh, OpenMeshIsRefusedNamingTheFileAndTheDefect) {
+  const std::string message = refusal("open_box.obj");
+  EXPECT_NE(message.find("not closed: 4 edges belong to one triangle only"), std::string::npos)
+      << message;
+}
+
+TEST(LoadMesh, NonFiniteVertexIsRefused) {
+  const std::string message = refusal("nan_vertex.obj");
+  EXPECT_NE(message.find("1 vertex is not finite"), std::string::npos) << message;
+  // A finite file scaled past the range of a double is refused the same way.
+  const std::string scaled = refusal("block_15mm.stl", 1e308);
+  EXPECT_NE(scaled.find("8 vertices are not finite"), std::string::npos) << scaled;
+}
+
 TEST(LoadMesh, NonPositiveScaleIsRefused) {
   EXPECT_THROW((void)load_mesh(kData + "block_15mm.stl", 0.0), Error);
   EXPECT_THROW((void)load_mesh(kData + "block_15mm.stl", -1.0), Error);

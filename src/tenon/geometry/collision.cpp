@@ -10,12 +10,16 @@
 #include <string>
 
 #include "tenon/core/error.h"
+#include "tenon/geometry/solid_mesh.h"
 
 namespace tenon::geometry {
 
 struct CollisionShape::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   fcl::NODE_TYPE type = fcl::BV_UNKNOWN;
+  Shape shape;                                   // unset for the floor
+  std::shared_ptr<const MeshInterior> interior;  // meshes only
+  std::vector<Vec3> inner_points;  // in the shape's frame: one point inside each connected piece
 };
 
 namespace {
@@ -28,9 +32,11 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
     return std::make_shared<fcl::Cylinderd>(c->radius, c->length);
   }
   const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
-  if (!mesh || mesh->triangles.empty()) {
-    throw Error("collision geometry: a mesh has no triangles" +
-                (mesh ? " ('" + mesh->source + "')" : std::string()));
+  if (!mesh) throw Error("collision geometry: a mesh primitive holds no mesh");
+  if (const std::string problem = solid_mesh_problem(*mesh); !problem.empty()) {
+    throw Error("collision geometry: mesh '" + mesh->source + "' does not bound a solid: " +
+                    problem,
+                ExitCode::kInvalidInput);
   }
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Vector3d> vertices(mesh->vertices.begin(), mesh->vertices.end());
@@ -72,6 +78,32 @@ std::string type_name(fcl::NODE_TYPE t) {
   }
 }
 
+// True if p_S, in the shape's frame, lies inside the solid shape (or on its surface).
+bool solid_contains(const CollisionShape::Impl& impl, const Vec3& p_S) {
+  if (impl.interior) return impl.interior->contains(p_S);
+  if (const auto* box = std::get_if<Box>(&impl.shape)) {
+    return (p_S.cwiseAbs().array() <= 0.5 * box->size.array()).all();
+  }
+  const auto& cylinder = std::get<Cylinder>(impl.shape);
+  return std::abs(p_S.z()) <= 0.5 * cylinder.length &&
+         p_S.head<2>().squaredNorm() <= cylinder.radius * cylinder.radius;
+}
+
+// True if one of `inner`'s inner points lies inside `outer`: with no surfaces crossing, the piece
+// of `inner` it belongs to then lies inside `outer` as a whole. Only points inside outer's bounding
+// box are tested.
+bool holds_a_point_of(const CollisionShape& outer, const Pose& X_WO, const CollisionShape& inner,
+                      const Pose& X_WI) {
+  const Pose X_OI = X_WO.inverse(Eigen::Isometry) * X_WI;
+  const Aabb& box = outer.local_aabb();
+  for (const Vec3& p_I : inner.impl().inner_points) {
+    const Vec3 p_O = X_OI * p_I;
+    if ((p_O.array() < box.min.array()).any() || (p_O.array() > box.max.array()).any()) continue;
+    if (solid_contains(outer.impl(), p_O)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 CollisionShape::CollisionShape(const Shape& shape) {
@@ -81,6 +113,13 @@ CollisionShape::CollisionShape(const Shape& shape) {
   auto impl = std::make_shared<Impl>();
   impl->geometry = make_fcl_geometry(shape);
   impl->type = impl->geometry->getNodeType();
+  impl->shape = shape;
+  if (const auto* mesh = std::get_if<std::shared_ptr<const TriangleMesh>>(&shape)) {
+    impl->interior = std::make_shared<const MeshInterior>(*mesh);
+    impl->inner_points = impl->interior->piece_points();
+  } else {
+    impl->inner_points = {Vec3::Zero()};  // boxes and cylinders are centred on their frame
+  }
   impl_ = std::move(impl);
   local_aabb_ = geometry::local_aabb(shape);
 }
@@ -112,7 +151,11 @@ bool intersects(const CollisionShape& a, const Pose& X_WA, const CollisionShape&
   fcl::CollisionRequestd request;  // one contact, no penetration depth: a yes/no question
   fcl::CollisionResultd result;
   fcl::collide(ia.geometry.get(), pose_a, ib.geometry.get(), pose_b, request, result);
-  return result.isCollision();
+  if (result.isCollision()) return true;
+  // FCL meets a mesh only where surfaces cross: a body wholly inside a mesh, or a mesh wholly
+  // inside a body, touches no triangle. Boxes, cylinders and the floor are solid to FCL already.
+  if (a.is_half_space() || b.is_half_space() || (!ia.interior && !ib.interior)) return false;
+  return holds_a_point_of(a, X_WA, b, X_WB) || holds_a_point_of(b, X_WB, a, X_WA);
 }
 
 CollisionBody::CollisionBody(std::string name, std::vector<Primitive> primitives)

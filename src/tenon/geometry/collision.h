@@ -10,7 +10,11 @@ namespace tenon::geometry {
 
 // The collision layer: our own interface over FCL. Every query is answered by FCL's narrow phase
 // on the real shapes. A shape pair FCL has no algorithm for throws UnsupportedQuery; it is never
-// reported as "no contact".
+// reported as "no contact". Meshes are solids: FCL finds where surfaces cross, and when a mesh is
+// involved and they do not, a point of each connected piece of one shape is tested for lying
+// inside the other (MeshInterior), so a body wholly inside a mesh, or a mesh wholly inside a body,
+// collides too. Building a CollisionShape of a mesh that does not bound a solid throws Error with
+// ExitCode::kInvalidInput.
 //
 // CollisionShape is immutable after construction and safe to share between threads.
 class CollisionShape {

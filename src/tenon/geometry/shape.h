@@ -20,7 +20,9 @@ struct Cylinder {
   double length = 0.0;
 };
 
-// A closed triangle mesh in its own frame (m), e.g. loaded from STL or OBJ.
+// A closed triangle mesh in its own frame (m), e.g. loaded from STL or OBJ: the surface of a solid,
+// with each edge shared by two triangles listed the same way round (see solid_mesh_problem).
+// Collision treats it as the solid; CollisionShape refuses a mesh that is not closed.
 struct TriangleMesh {
   std::vector<Vec3> vertices;
   std::vector<Eigen::Vector3i> triangles;
