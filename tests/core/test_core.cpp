@@ -67,7 +67,7 @@ TEST(Math, SampleCountInRangeConvertsExactly) {
 std::string refusal(double count, double extent, double step, int cap) {
   try {
     (void)checked_sample_count(count, extent, step, cap, "grasp_step (m), along a face");
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
     return e.what();
   }

@@ -392,14 +392,15 @@ TEST(YouBotBasePlacement, UnreachableHeightGivesNothing) {
   EXPECT_THROW((void)robot->base_placements(high, {.distance_step = 0}), InputError);
 }
 
-// The refusal a too fine resolution gets: an InputError naming the step and the count it needs.
+// The refusal a too fine resolution gets: an input error naming the step and the count it needs.
 void expect_refused(const RobotModel& robot, const Pose& X_WG,
                     const BasePlacementResolution& resolution,
                     const std::vector<std::string>& fragments) {
   try {
     (void)robot.base_placements(X_WG, resolution);
     ADD_FAILURE() << "expected the resolution to be refused";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
     const std::string message = e.what();
     for (const std::string& fragment : fragments) {
       EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;

@@ -251,7 +251,8 @@ void expect_sample_count_refused(const TestPart& part, double step,
   try {
     (void)generate_grasps(part.shape, part.body, youbot_gripper(), options);
     ADD_FAILURE() << "expected the sample count to be refused";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
     const std::string message = e.what();
     for (const std::string& fragment : fragments) {
       EXPECT_NE(message.find(fragment), std::string::npos) << fragment << " in: " << message;

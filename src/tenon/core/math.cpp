@@ -60,7 +60,7 @@ int checked_sample_count(double count, double extent, double step, int cap, std:
     message << count << " samples, more than the " << cap << " allowed along one axis";
   }
   message << "; use a coarser step";
-  throw InputError({}, message.str());
+  throw Error(message.str(), ExitCode::kInvalidInput);
 }
 
 }  // namespace tenon

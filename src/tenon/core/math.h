@@ -47,8 +47,9 @@ inline constexpr int kMaxSamplesPerAxis = 10'000'000;
 // A sample count computed in double by the caller's own rounding (for instance
 // std::floor(extent / step) + 1), as an int. Converting a double that is not finite or out of
 // int's range is undefined behaviour, and a count anywhere near it asks for more memory and time
-// than exist, so a count that is not finite, negative or above `cap` throws InputError:
-// "<what>: <extent> at a step of <step> needs <count> samples, more than the <cap> allowed ...".
+// than exist, so a count that is not finite, negative or above `cap` throws Error with
+// ExitCode::kInvalidInput: "<what>: <extent> at a step of <step> needs <count> samples, more than
+// the <cap> allowed ...".
 // `what` names the field and what it samples, e.g. "grasp_step (m), along a box face"; the text
 // is only read on refusal, so a literal costs nothing on the hot path.
 int checked_sample_count(double count, double extent, double step, int cap, std::string_view what);
