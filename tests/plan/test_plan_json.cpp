@@ -175,6 +175,21 @@ TEST(PlanJson, RefusesTextThatIsNotJson) {
   EXPECT_THROW(parse_plan("{\"format\": \"tenon-plan\",", "bad.json"), InputError);
 }
 
+TEST(PlanJson, RefusesANumberNoDoubleHolds) {
+  std::string text = to_json(sample_plan());
+  const std::size_t seconds = text.find("\"seconds\": ");
+  ASSERT_NE(seconds, std::string::npos);
+  text.insert(seconds + 11, "1e999, \"ignored\": ");
+  try {
+    (void)parse_plan(text, "bad.json");
+    FAIL() << "expected an input error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), ExitCode::kInvalidInput);
+    EXPECT_NE(e.message().find("out of range"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("1e999"), std::string::npos) << e.message();
+  }
+}
+
 TEST(PlanFile, ReadsAFileAndNamesAMissingOne) {
   TempFolder folder;
   const std::string path = folder.file("plan.json");

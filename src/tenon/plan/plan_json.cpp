@@ -249,6 +249,8 @@ PlanDocument parse_plan(const std::string& text, const std::string& name) {
     document = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError({name, 0, 0}, std::string("not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {  // 1e999: valid JSON, but no double holds it
+    throw InputError({name, 0, 0}, std::string("a number is out of range: ") + e.what());
   }
   const Reader r(name);
   PlanDocument plan;
