@@ -31,13 +31,8 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
   if (const auto* c = std::get_if<Cylinder>(&shape)) {
     return std::make_shared<fcl::Cylinderd>(c->radius, c->length);
   }
+  // Only reached for a mesh that MeshInterior accepted as the surface of a solid.
   const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
-  if (!mesh) throw Error("collision geometry: a mesh primitive holds no mesh");
-  if (const std::string problem = solid_mesh_problem(*mesh); !problem.empty()) {
-    throw Error("collision geometry: mesh '" + mesh->source + "' does not bound a solid: " +
-                    problem,
-                ExitCode::kInvalidInput);
-  }
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Vector3d> vertices(mesh->vertices.begin(), mesh->vertices.end());
   std::vector<fcl::Triangle> triangles;
@@ -111,15 +106,15 @@ CollisionShape::CollisionShape(const Shape& shape) {
     throw Error("collision geometry: " + describe(shape) + " has no positive size");
   }
   auto impl = std::make_shared<Impl>();
-  impl->geometry = make_fcl_geometry(shape);
-  impl->type = impl->geometry->getNodeType();
-  impl->shape = shape;
   if (const auto* mesh = std::get_if<std::shared_ptr<const TriangleMesh>>(&shape)) {
-    impl->interior = std::make_shared<const MeshInterior>(*mesh);
+    impl->interior = std::make_shared<const MeshInterior>(*mesh);  // refuses a mesh with no inside
     impl->inner_points = impl->interior->piece_points();
   } else {
     impl->inner_points = {Vec3::Zero()};  // boxes and cylinders are centred on their frame
   }
+  impl->geometry = make_fcl_geometry(shape);
+  impl->type = impl->geometry->getNodeType();
+  impl->shape = shape;
   impl_ = std::move(impl);
   local_aabb_ = geometry::local_aabb(shape);
 }

@@ -7,6 +7,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "tenon/core/error.h"
+
 namespace tenon::geometry {
 namespace {
 
@@ -167,11 +169,28 @@ std::string solid_mesh_problem(const TriangleMesh& mesh) {
   return edge_problem(mesh);
 }
 
+namespace {
+
+
+// The mesh, once it is known to bound a solid: everything below relies on that.
+std::shared_ptr<const TriangleMesh> checked_solid(std::shared_ptr<const TriangleMesh> mesh) {
+  if (!mesh) throw Error("a mesh primitive holds no mesh", ExitCode::kInvalidInput);
+  if (const std::string problem = solid_mesh_problem(*mesh); !problem.empty()) {
+    throw Error("mesh '" + mesh->source + "' does not bound a solid: " + problem,
+                ExitCode::kInvalidInput);
+  }
+  return mesh;
+}
+
+}  // namespace
+
 MeshInterior::MeshInterior(std::shared_ptr<const TriangleMesh> mesh)
-    : mesh_(std::move(mesh)), piece_points_(first_vertex_of_each_piece(*mesh_)) {
+    : mesh_(checked_solid(std::move(mesh))), piece_points_(first_vertex_of_each_piece(*mesh_)) {
   for (const Vec3& vertex : mesh_->vertices) box_.extend(vertex);
-  const double cells = std::clamp(std::ceil(std::sqrt(static_cast<double>(mesh_->triangles.size()))),
-                                  1.0, static_cast<double>(kMaxCellsPerAxis));
+  // About one triangle per cell for a mesh spread evenly over its (y, z) extent.
+  const double triangles = static_cast<double>(mesh_->triangles.size());
+  const double cells =
+      std::clamp(std::ceil(std::sqrt(triangles)), 1.0, static_cast<double>(kMaxCellsPerAxis));
   const double extent_y = box_.max.y() - box_.min.y();
   const double extent_z = box_.max.z() - box_.min.z();
   if (std::isfinite(extent_y) && extent_y > 0.0) {

@@ -15,7 +15,7 @@ namespace tenon::geometry {
 // edges or vertices have it, and one of them by its coordinates.
 std::string solid_mesh_problem(const TriangleMesh& mesh);
 
-// The inside of a closed mesh (one that solid_mesh_problem accepts), for the containment test the
+// The inside of a closed mesh, for the containment test the
 // collision layer adds to FCL's surface test: a body wholly inside a mesh crosses none of its
 // triangles. A point is inside when a ray from it along +x crosses the surface an odd number of
 // times. A ray through an edge or a vertex is resolved as if the point were moved by an
@@ -24,6 +24,8 @@ std::string solid_mesh_problem(const TriangleMesh& mesh);
 // limits each query to the triangles above one cell.
 class MeshInterior {
  public:
+  // Throws Error with ExitCode::kInvalidInput, naming the mesh's source and the defect, when the
+  // mesh does not bound a solid.
   explicit MeshInterior(std::shared_ptr<const TriangleMesh> mesh);
 
   // True if p_M, in the mesh's frame, lies inside the solid (or on its surface).
