@@ -594,9 +594,9 @@ double YouBot::PlacementSampler::feasible_edge(const Families& families, double 
 YouBot::PlacementSampler::Intervals YouBot::PlacementSampler::feasible_intervals(
     const Families& families, double low, double high) const {
   const double scan_step = std::min(resolution_.distance_step / 2, 0.005);
-  const int num_scan =
-      checked_sample_count(std::ceil((high - low) / scan_step) + 1, high - low, scan_step,
-                           kMaxSamplesPerAxis, "base distance_step (m), reach scan at half the step");
+  const int num_scan = checked_sample_count(std::ceil((high - low) / scan_step) + 1, high - low,
+                                            scan_step, kMaxSamplesPerAxis,
+                                            "base distance_step (m), reach scan at half the step");
   const double step = (high - low) / (num_scan - 1);
   Intervals intervals;
   bool previous = false;
