@@ -11,6 +11,7 @@ endif()
 
 option(TENON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TENON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TENON_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang++)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
@@ -58,6 +59,11 @@ function(tenon_write_module_graph path)
 endfunction()
 
 configure_file(src/tenon/core/version.h.in ${PROJECT_BINARY_DIR}/generated/tenon/core/version.h @ONLY)
+
+# Before the modules, so that they are instrumented for the fuzzers too.
+if(TENON_BUILD_FUZZERS)
+  include(tests/fuzz/fuzzers.cmake)
+endif()
 
 # Modules in dependency order: each may use only the ones above it.
 set(TENON_MODULES core geometry robot scene plan domain csp planners io validate experiments cli)

@@ -1,0 +1,32 @@
+// libFuzzer target: problem text in, a loaded problem or an input error out. Anything else (a
+// crash, a sanitizer report, a leak, an exception that is not tenon's own refusal of bad input,
+// or a refusal with another exit code) is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "tenon/core/error.h"
+#include "tenon/io/problem_yaml.h"
+
+namespace {
+
+// Mesh paths in the seeds (block_15mm.stl) resolve against this problem file's folder.
+const std::string kProblemName = std::string(TENON_SOURCE_DIR) + "/tests/data/fuzz-input.yaml";
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    (void)tenon::io::load_problem_from_string(text, kProblemName);
+  } catch (const tenon::Error& e) {
+    if (e.exit_code() != tenon::ExitCode::kInvalidInput) {
+      std::fprintf(stderr, "fuzz_problem: refused with exit code %d, not 2: %s\n",
+                   static_cast<int>(e.exit_code()), e.what());
+      std::abort();
+    }
+  }
+  return 0;
+}
