@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package tenon needs to build, test and plot. Run as root on Debian 12.
+# clang and libclang-rt-14-dev (libFuzzer and clang's sanitizer runtimes) are for scripts/fuzz.sh;
+# GCC's sanitizer runtimes, for scripts/test-sanitized.sh, come with build-essential.
 # Idempotent: packages already present are left alone.
 set -euo pipefail
 
@@ -8,6 +10,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  clang libclang-rt-14-dev
 )
 
 missing=()
