@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package tenon needs to build, test and plot, and the browser tests' npm
-# packages from their lock file. Run as root on Debian 12. Idempotent: packages already present
-# are left alone.
+# packages from their lock file. Run as root on Debian 12. clang and libclang-rt-14-dev (libFuzzer
+# and clang's sanitizer runtimes) are for scripts/fuzz.sh; GCC's sanitizer runtimes, for
+# scripts/test-sanitized.sh, come with build-essential. Idempotent: packages already present are
+# left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,6 +13,7 @@ packages=(
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   libjs-three chromium
+  clang libclang-rt-14-dev
 )
 # The browser tests run on node and npm. A node that is already installed (another build of
 # nodejs that bundles npm, say) is kept: Debian's npm package would conflict with it.
