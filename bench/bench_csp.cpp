@@ -79,7 +79,8 @@ BENCHMARK(BM_BacktrackingRandom)
     ->ArgNames({"vars", "tight%"})
     ->Args({40, 30})
     ->Args({40, 45})
-    ->Args({40, 55})->Unit(benchmark::kMillisecond);
+    ->Args({40, 55})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_MinConflictsRandom(benchmark::State& state) {
   const auto variables = static_cast<std::size_t>(state.range(0));
@@ -99,7 +100,8 @@ BENCHMARK(BM_MinConflictsRandom)
     ->Args({40, 30, 0})
     ->Args({40, 30, 5})
     ->Args({40, 45, 0})
-    ->Args({40, 45, 5})->Unit(benchmark::kMillisecond);
+    ->Args({40, 45, 5})
+    ->Unit(benchmark::kMillisecond);
 
 // Four robots on one operation, 1000 configurations each, every pair constrained; then the same
 // with an imposed transfer (equal labels) from a fixed variable of the previous operation.
@@ -109,7 +111,8 @@ Instance grasp_like_operation(bool with_transfer) {
     std::vector<std::int64_t> labels(1000);
     for (std::size_t v = 0; v < labels.size(); ++v) labels[v] = static_cast<std::int64_t>(v % 8);
     const VariableId previous = instance.model.add_variable(std::move(labels));
-    instance.spec.imposed.push_back(instance.model.add_soft_constraint(previous, VariableId(std::size_t{0})));
+    instance.spec.imposed.push_back(
+        instance.model.add_soft_constraint(previous, VariableId(std::size_t{0})));
     instance.spec.given = Assignment(instance.model.num_variables());
     instance.spec.given.assign(previous, ValueId(std::size_t{3}));
   }

@@ -51,7 +51,12 @@ void BM_BuildChairDomains(benchmark::State& state) {
   state.counters["smallest_domain"] = static_cast<double>(smallest);
   state.counters["largest_domain"] = static_cast<double>(largest);
 }
-BENCHMARK(BM_BuildChairDomains)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_BuildChairDomains)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 struct Query {
   VariableId x, y;
@@ -132,14 +137,17 @@ void print_cold_latency_distribution() {
     nanoseconds.push_back(std::chrono::duration<double, std::nano>(stop - start).count());
   }
   std::sort(nanoseconds.begin(), nanoseconds.end());
-  auto at = [&](double share) { return nanoseconds[static_cast<std::size_t>(share * (nanoseconds.size() - 1))]; };
+  auto at = [&](double share) {
+    return nanoseconds[static_cast<std::size_t>(share * (nanoseconds.size() - 1))];
+  };
   double total = 0;
   for (double t : nanoseconds) total += t;
   const auto& s = query.statistics();
   std::printf(
       "robot-robot collision query, %zu first-time random pairs of attach_side (one core):\n"
       "  median %.0f ns, p90 %.0f ns, p99 %.0f ns, mean %.0f ns; %.1f%% reached the narrow phase\n",
-      nanoseconds.size(), at(0.5), at(0.9), at(0.99), total / static_cast<double>(nanoseconds.size()),
+      nanoseconds.size(), at(0.5), at(0.9), at(0.99),
+      total / static_cast<double>(nanoseconds.size()),
       100.0 * static_cast<double>(s.narrow_phase_queries) / static_cast<double>(s.queries));
 }
 

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const tenon::Error& e) {
     // The kind says what went wrong: bad input, an infeasible problem, I/O, ...
-    std::fprintf(stderr, "%s error: %s\n", std::string(tenon::to_string(e.kind())).c_str(), e.what());
+    std::fprintf(stderr, "%s error: %s\n", std::string(tenon::to_string(e.kind())).c_str(),
+                 e.what());
     return e.kind() == tenon::ErrorKind::kInput ? 2 : 1;
   }
 }

@@ -13,7 +13,7 @@ packages=(
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   libjs-three chromium
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 # The browser tests run on node and npm. A node that is already installed (another build of
 # nodejs that bundles npm, say) is kept: Debian's npm package would conflict with it.

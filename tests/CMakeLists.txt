@@ -42,3 +42,12 @@ foreach(dir ${module_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The house style (.clang-format): fails naming every C++ file clang-format would change.
+find_program(TENON_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(NOT TENON_CLANG_FORMAT)
+  set(TENON_CLANG_FORMAT "")
+endif()
+add_test(NAME format COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -DCLANG_FORMAT=${TENON_CLANG_FORMAT} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
+set_tests_properties(format PROPERTIES LABELS quick TIMEOUT 300)

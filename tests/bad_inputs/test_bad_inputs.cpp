@@ -49,7 +49,9 @@ std::string test_name(const std::string& file) {
   return name;
 }
 
-TEST(BadInputs, TheTableListsCases) { EXPECT_GE(read_cases().size(), 16u); }
+TEST(BadInputs, TheTableListsCases) {
+  EXPECT_GE(read_cases().size(), 16u);
+}
 
 class BadInputFile : public ::testing::TestWithParam<BadInput> {};
 
@@ -59,10 +61,12 @@ TEST_P(BadInputFile, DomainsRefusesItAsTheTableSays) {
   const auto run = run_tenon({"domains", path});
   EXPECT_EQ(run.exit_code, input.exit_code) << run.err;
   EXPECT_NE(run.err.find(input.fragment), std::string::npos)
-      << "expected '" << input.fragment << "' in:\n" << run.err;
+      << "expected '" << input.fragment << "' in:\n"
+      << run.err;
   if (input.line != "-") {
     EXPECT_NE(run.err.find(path + ":" + input.line + ":"), std::string::npos)
-        << "expected " << path << ":" << input.line << ": in:\n" << run.err;
+        << "expected " << path << ":" << input.line << ": in:\n"
+        << run.err;
   }
   EXPECT_TRUE(run.out.empty()) << run.out;
 }

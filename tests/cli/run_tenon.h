@@ -18,7 +18,9 @@ extern char** environ;
 
 namespace tenon::testing {
 
-inline std::string tenon_executable() { return std::string(TENON_BINARY_DIR) + "/tenon"; }
+inline std::string tenon_executable() {
+  return std::string(TENON_BINARY_DIR) + "/tenon";
+}
 
 struct ProcessResult {
   int exit_code = -1;  // -1 when the process did not exit normally
@@ -56,7 +58,8 @@ class TempFolder {
 
 // Starts `tenon args...` with the given file actions, which it then destroys. Returns the child's
 // process id, or -1 when it could not be started.
-inline pid_t spawn_tenon(const std::vector<std::string>& args, posix_spawn_file_actions_t& actions) {
+inline pid_t spawn_tenon(const std::vector<std::string>& args,
+                         posix_spawn_file_actions_t& actions) {
   std::vector<std::string> argv_strings{tenon_executable()};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;

@@ -177,8 +177,9 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
   // exists while it runs. The progress line comes from the planner, after the SIGINT handler is
   // installed and the domains are built: the interrupt arrives during planning, before any plan,
   // however slowly either process runs.
-  const std::vector<std::string> args{"plan",      kChair, "--out", out, "--planner",
-                                      std::string(planners::kNaivePlanner), "--time-limit", "600"};
+  const std::vector<std::string> args{
+      "plan",         kChair, "--out", out, "--planner", std::string(planners::kNaivePlanner),
+      "--time-limit", "600"};
   SCOPED_TRACE(command_line(args));
   const auto run = interrupt_when(args, "no plan yet");
   ASSERT_TRUE(run.triggered) << run.err;
@@ -191,16 +192,18 @@ TEST(Interrupt, CtrlCBeforeAnyPlanExitsFiveAndWritesNothing) {
 
 // The chair run of CtrlCAfterTheFirstPlanKeepsItAndExitsZero, which ends only on a signal.
 std::vector<std::string> endless_chair_run(const std::string& out) {
-  return {"plan", kChair, "--out", out, "--min-conflicts-steps", "1000000000", "--time-limit", "600"};
+  return {"plan",       kChair,         "--out", out, "--min-conflicts-steps",
+          "1000000000", "--time-limit", "600"};
 }
 
 void expect_interrupted_plan(const InterruptedRun& run, const std::string& out) {
   ASSERT_TRUE(run.triggered) << "no first plan was reported:\n" << run.err;
   EXPECT_EQ(run.exit_code, 0) << run.err;
   ASSERT_TRUE(std::filesystem::exists(out)) << run.err;
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()),
-                          std::filesystem::directory_iterator()),
-            1)
+  EXPECT_EQ(
+      std::distance(std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()),
+                    std::filesystem::directory_iterator()),
+      1)
       << "a temporary was left beside the plan";
   EXPECT_EQ(plan::read_plan_file(out).stopped_by, "interrupt") << run.err;
   const auto validated = run_tenon({"validate", kChair, out});
@@ -222,7 +225,8 @@ TEST(Interrupt, RepeatedSignalsAfterTheFirstPlanStillKeepIt) {
     TempFolder folder;
     const std::string out = folder.file("plan.json");
     SCOPED_TRACE(command_line(endless_chair_run(out)) + ", signal " + std::to_string(signal));
-    expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", signal, true), out);
+    expect_interrupted_plan(signal_when(endless_chair_run(out), "new best plan", signal, true),
+                            out);
   }
 }
 
@@ -232,8 +236,9 @@ TEST(Interrupt, RepeatedSignalsAfterTheFirstPlanStillKeepIt) {
 TEST(Interrupt, SigtermBeforeAnyPlanExitsFiveAndWritesNothing) {
   TempFolder folder;
   const std::string out = folder.file("plan.json");
-  const std::vector<std::string> args{"plan",      kChair, "--out", out, "--planner",
-                                      std::string(planners::kNaivePlanner), "--time-limit", "600"};
+  const std::vector<std::string> args{
+      "plan",         kChair, "--out", out, "--planner", std::string(planners::kNaivePlanner),
+      "--time-limit", "600"};
   SCOPED_TRACE(command_line(args));
   const auto run = signal_when(args, "building the domains", SIGTERM, true);
   ASSERT_TRUE(run.triggered) << run.err;
@@ -272,14 +277,26 @@ TEST(Plan, OptionsFromAPlanFileRepeatTheRun) {
   TempFolder folder;
   const std::string first = folder.file("first.json");
   const std::string again = folder.file("again.json");
-  const std::vector<std::string> chosen{"--seed", "3", "--min-conflicts-walk", "0.1",
-                                        "--restart-nodes", "8", "--max-reroutes", "1",
-                                        "--min-conflicts-passes", "2", "--value-order", "shuffled",
-                                        "--label-arc-consistency", "--target-regrasps", "0"};
+  const std::vector<std::string> chosen{"--seed",
+                                        "3",
+                                        "--min-conflicts-walk",
+                                        "0.1",
+                                        "--restart-nodes",
+                                        "8",
+                                        "--max-reroutes",
+                                        "1",
+                                        "--min-conflicts-passes",
+                                        "2",
+                                        "--value-order",
+                                        "shuffled",
+                                        "--label-arc-consistency",
+                                        "--target-regrasps",
+                                        "0"};
   std::vector<std::string> args{"plan", kSmallChain, "--out", first, "--quiet"};
   args.insert(args.end(), chosen.begin(), chosen.end());
   ASSERT_EQ(run_tenon(args).exit_code, 0);
-  const auto run = run_tenon({"plan", kSmallChain, "--options-from", first, "--out", again, "--quiet"});
+  const auto run =
+      run_tenon({"plan", kSmallChain, "--options-from", first, "--out", again, "--quiet"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto a = plan::read_plan_file(first);
   const auto b = plan::read_plan_file(again);
@@ -414,7 +431,8 @@ TEST_P(BadProblemFile, PlanExitsTwoNamingTheLineAndWritesNothing) {
   const auto run = run_tenon({"plan", problem_, "--out", out});
   expect_input_error(run);
   for (const auto& entry : std::filesystem::directory_iterator(folder_.path())) {
-    EXPECT_EQ(entry.path().filename().string().rfind("out.json", 0), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().rfind("out.json", 0), std::string::npos)
+        << entry.path();
   }
   EXPECT_TRUE(run.out.empty()) << run.out;
 }
@@ -537,7 +555,8 @@ TEST(Output, GenerateViewAndBenchRefuseAnUnwritableOutBeforeAnyWork) {
   std::ofstream(file) << "a file, not a folder";
   run = run_tenon({"bench", kSmallPair, "--out", file, "--seeds", "1"});
   EXPECT_EQ(run.exit_code, 2) << run.err;
-  EXPECT_NE(run.err.find("cannot write '" + file + "': it is a file, not a folder"), std::string::npos)
+  EXPECT_NE(run.err.find("cannot write '" + file + "': it is a file, not a folder"),
+            std::string::npos)
       << run.err;
   EXPECT_EQ(slurp(file), "a file, not a folder");
 }

@@ -215,7 +215,8 @@ inline std::unique_ptr<RandomCsp> make_random_csp(Rng& rng, RandomCspShape shape
       csp->is_free[x] = 1;
       csp->spec.free.emplace_back(x);
       // Free variables sometimes come with a value: a start for local search, ignored otherwise.
-      if (rng.below(2) == 1) csp->spec.given.assign(VariableId(x), ValueId(rng.index(csp->domain[x])));
+      if (rng.below(2) == 1)
+        csp->spec.given.assign(VariableId(x), ValueId(rng.index(csp->domain[x])));
     } else if (role < 0.9) {
       csp->given[x] = static_cast<int>(rng.index(csp->domain[x]));
       csp->spec.given.assign(VariableId(x), ValueId(static_cast<std::size_t>(csp->given[x])));

@@ -35,11 +35,17 @@ struct Variant {
 };
 
 TEST(Decomposed, FindsASolutionExactlyWhenBruteForceDoes) {
-  const std::vector<Variant> variants{
-      {"dense", {}, ValueOrder::kDomain, {}},
-      {"blocky", kBlocky, ValueOrder::kDomain, {}},
-      {"blocky shuffled, restarts", kBlocky, ValueOrder::kShuffled, {.restart_nodes = 1, .block_node_budget = std::nullopt}},
-      {"blocky label-AC", kBlocky, ValueOrder::kShuffled, {.restart_nodes = 2, .block_node_budget = std::nullopt}, true}};
+  const std::vector<Variant> variants{{"dense", {}, ValueOrder::kDomain, {}},
+                                      {"blocky", kBlocky, ValueOrder::kDomain, {}},
+                                      {"blocky shuffled, restarts",
+                                       kBlocky,
+                                       ValueOrder::kShuffled,
+                                       {.restart_nodes = 1, .block_node_budget = std::nullopt}},
+                                      {"blocky label-AC",
+                                       kBlocky,
+                                       ValueOrder::kShuffled,
+                                       {.restart_nodes = 2, .block_node_budget = std::nullopt},
+                                       true}};
   int satisfiable = 0;
   int infeasible = 0;
   int multi_block = 0;
@@ -129,10 +135,12 @@ TEST(Decomposed, SolvesAChainOfBlocksWithWorkLinearInItsLength) {
   const SearchOutcome outcome = decomposed_search(model, spec, rng);
   ASSERT_TRUE(outcome.solved());
   EXPECT_TRUE(check_assignment(model, outcome.assignment, spec.imposed).none());
-  for (VariableId x : spec.free) EXPECT_EQ(model.label(x, outcome.assignment.value(x)), kLabels - 1);
+  for (VariableId x : spec.free)
+    EXPECT_EQ(model.label(x, outcome.assignment.value(x)), kLabels - 1);
   // Each block once per label of its one open class, at most kLabels x (values per label + 1)
   // nodes for each of them.
-  EXPECT_LE(outcome.stats.nodes, static_cast<std::uint64_t>(kBlocks * kLabels * (2 * kValuesPerLabel + 2)));
+  EXPECT_LE(outcome.stats.nodes,
+            static_cast<std::uint64_t>(kBlocks * kLabels * (2 * kValuesPerLabel + 2)));
   const SearchOutcome whole = backtracking(model, spec, rng);
   ASSERT_TRUE(whole.solved());
 }
@@ -146,8 +154,10 @@ TEST(Decomposed, ABlockOutOfItsBudgetIsNoProofOfInfeasibility) {
   const VariableId b = model.add_variable(one_label);
   const VariableId c = model.add_variable(one_label);
   const VariableId d = model.add_variable(one_label);
-  auto any = std::make_shared<FunctionOracle>([](VariableId, ValueId, VariableId, ValueId) { return true; });
-  auto never = std::make_shared<FunctionOracle>([](VariableId, ValueId, VariableId, ValueId) { return false; });
+  auto any = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId, VariableId, ValueId) { return true; });
+  auto never = std::make_shared<FunctionOracle>(
+      [](VariableId, ValueId, VariableId, ValueId) { return false; });
   model.add_hard_constraint(a, b, any);
   model.add_hard_constraint(c, d, never);
   SearchSpec spec;
@@ -231,8 +241,8 @@ TEST(Decomposed, ACallerStopThatReadsBudgetStopsItWithThatReason) {
       csp->spec.stop = stop_when([checks, checks_before_stop] {
         return ++*checks > checks_before_stop ? StopReason::kBudget : StopReason::kNone;
       });
-      const SearchOutcome outcome =
-          decomposed_search(csp->model, csp->spec, rng, {.restart_nodes = 1, .block_node_budget = std::nullopt});
+      const SearchOutcome outcome = decomposed_search(
+          csp->model, csp->spec, rng, {.restart_nodes = 1, .block_node_budget = std::nullopt});
       if (outcome.status != SearchStatus::kStopped) continue;
       ++stopped;
       EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);

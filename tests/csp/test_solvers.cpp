@@ -206,8 +206,10 @@ TEST(CompleteSolvers, IndependentGroupsAreSolvedApart) {
   const VariableId b = model.add_variable(20);
   auto never = std::make_shared<FunctionOracle>(
       [](VariableId, ValueId, VariableId, ValueId) { return false; });
-  auto last_pair = std::make_shared<FunctionOracle>(
-      [](VariableId, ValueId u, VariableId, ValueId v) { return u.value() == 19 && v.value() == 19; });
+  auto last_pair =
+      std::make_shared<FunctionOracle>([](VariableId, ValueId u, VariableId, ValueId v) {
+        return u.value() == 19 && v.value() == 19;
+      });
   model.add_hard_constraint(a, b, never);
   model.add_hard_constraint(c, d, last_pair);
   SearchSpec spec;
@@ -337,7 +339,8 @@ TEST(MinConflicts, PreferenceNeverBreaksCorrectness) {
     const auto scores = least_constraining_scores(csp->model, csp->spec.free, 3, rng, nullptr);
     ASSERT_TRUE(scores.has_value());
     const std::size_t count = csp->count_solutions();
-    const SearchOutcome outcome = min_conflicts(csp->model, csp->spec, rng, {.preference = &*scores});
+    const SearchOutcome outcome =
+        min_conflicts(csp->model, csp->spec, rng, {.preference = &*scores});
     if (count > 0) ++satisfiable;
     if (check_min_conflicts_outcome(*csp, outcome, count, kBudget)) ++solved;
   }
@@ -352,7 +355,8 @@ TEST(MinConflicts, AlignedStartNeverBreaksCorrectness) {
     int satisfiable = 0;
     int solved = 0;
     for (int seed = 0; seed < kRandomInstances; ++seed) {
-      SCOPED_TRACE(std::string(random_start ? "random" : "empty") + " start, seed " + std::to_string(seed));
+      SCOPED_TRACE(std::string(random_start ? "random" : "empty") + " start, seed " +
+                   std::to_string(seed));
       Rng rng(static_cast<std::uint64_t>(seed));
       auto csp = make_random_csp(rng);
       csp->spec.node_budget = kBudget;
@@ -360,7 +364,8 @@ TEST(MinConflicts, AlignedStartNeverBreaksCorrectness) {
       SearchSpec spec = csp->spec;
       if (random_start) {
         for (VariableId x : spec.free) {
-          if (csp->model.domain_size(x) > 0) spec.given.assign(x, ValueId(rng.index(csp->model.domain_size(x))));
+          if (csp->model.domain_size(x) > 0)
+            spec.given.assign(x, ValueId(rng.index(csp->model.domain_size(x))));
         }
       }
       const SearchOutcome outcome =
@@ -394,7 +399,8 @@ TEST(MinConflicts, AlignedStartMovesAChainOntoTheLabelWithFewestConflicts) {
   spec.given = Assignment(model.num_variables());
   for (int i = 0; i < kChain; ++i) {
     spec.given.assign(VariableId(static_cast<std::size_t>(2 * i + 1)), ValueId(std::size_t{0}));
-    spec.given.assign(chain[static_cast<std::size_t>(i)], ValueId(i < 3 ? std::size_t{0} : std::size_t{2}));
+    spec.given.assign(chain[static_cast<std::size_t>(i)],
+                      ValueId(i < 3 ? std::size_t{0} : std::size_t{2}));
   }
   for (int i = 0; i + 1 < kChain; ++i) {
     spec.imposed.push_back(model.add_soft_constraint(chain[static_cast<std::size_t>(i)],

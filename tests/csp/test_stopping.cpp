@@ -22,10 +22,8 @@ const std::vector<std::pair<std::string, Solver>>& all_solvers() {
   static const std::vector<std::pair<std::string, Solver>> solvers = {
       {"backtracking", backtracking},
       {"complete_local_search", complete_local_search},
-      {"min_conflicts",
-       [](const Model& model, const SearchSpec& spec, Rng& rng) {
-         return min_conflicts(model, spec, rng);
-       }},
+      {"min_conflicts", [](const Model& model, const SearchSpec& spec,
+                           Rng& rng) { return min_conflicts(model, spec, rng); }},
       {"min_conflicts with random walk", [](const Model& model, const SearchSpec& spec, Rng& rng) {
          return min_conflicts(model, spec, rng, {.random_walk = 0.1});
        }}};
@@ -37,12 +35,13 @@ const std::vector<std::pair<std::string, Solver>>& all_solvers() {
 struct Pigeonhole {
   Model model;
   SearchSpec spec;
-  std::shared_ptr<std::atomic<std::uint64_t>> calls = std::make_shared<std::atomic<std::uint64_t>>(0);
+  std::shared_ptr<std::atomic<std::uint64_t>> calls =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
 
   Pigeonhole(int pigeons, int holes) {
     auto counter = calls;
-    auto differ = std::make_shared<FunctionOracle>(
-        [counter](VariableId, ValueId u, VariableId, ValueId v) {
+    auto differ =
+        std::make_shared<FunctionOracle>([counter](VariableId, ValueId u, VariableId, ValueId v) {
           counter->fetch_add(1, std::memory_order_relaxed);
           return u != v;
         });
@@ -80,7 +79,8 @@ TEST(VariableOrder, FewestRemainingValuesFirstThenMoreConstraintsThenLowerId) {
   Pigeonhole fits(5, 5);
   const SearchOutcome in_order = backtracking(fits.model, fits.spec, rng);
   ASSERT_TRUE(in_order.solved());
-  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(in_order.assignment.value(VariableId(i)), ValueId(i));
+  for (std::size_t i = 0; i < 5; ++i)
+    EXPECT_EQ(in_order.assignment.value(VariableId(i)), ValueId(i));
 
   // A one-valued variable that rules out every value of another: refuted after one node, if and
   // only if it is chosen first.
@@ -104,7 +104,8 @@ TEST(VariableOrder, FewestRemainingValuesFirstThenMoreConstraintsThenLowerId) {
   auto differ = std::make_shared<FunctionOracle>(
       [](VariableId, ValueId u, VariableId, ValueId v) { return u != v; });
   for (int i = 0; i < 4; ++i) star_spec.free.push_back(star.add_variable(2));
-  for (int i = 0; i < 3; ++i) star.add_hard_constraint(VariableId(std::size_t(i)), VariableId(std::size_t{3}), differ);
+  for (int i = 0; i < 3; ++i)
+    star.add_hard_constraint(VariableId(std::size_t(i)), VariableId(std::size_t{3}), differ);
   const SearchOutcome centred = backtracking(star, star_spec, rng);
   ASSERT_TRUE(centred.solved());
   EXPECT_EQ(centred.assignment.value(VariableId(std::size_t{3})), ValueId(std::size_t{0}));
@@ -193,7 +194,8 @@ TEST(Determinism, SameSeedSameOutcome) {
       SCOPED_TRACE(name + ", seed " + std::to_string(seed));
       Rng instance_rng(static_cast<std::uint64_t>(seed));
       auto csp = testing::make_random_csp(
-          instance_rng, {.min_variables = 12, .max_variables = 16, .min_domain = 5, .max_domain = 9});
+          instance_rng,
+          {.min_variables = 12, .max_variables = 16, .min_domain = 5, .max_domain = 9});
       csp->spec.value_order = ValueOrder::kShuffled;
       csp->spec.node_budget = 3000;
       Rng first_rng(1000 + static_cast<std::uint64_t>(seed));

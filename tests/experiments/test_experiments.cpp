@@ -83,8 +83,9 @@ TEST(Instances, CheckedInExamplesEqualFreshOutput) {
 // The operation and transfer counts of the paper's Table I: 3 potential transfers per step and 5
 // per grid cell, with every part picked once.
 TEST(Instances, CountsMatchTableOne) {
-  const std::vector<std::pair<std::string, int>> potential{
-      {"stairs-4", 12}, {"stairs-9", 27}, {"stairs-16", 48}, {"stairs-25", 75}, {"grid-2x2", 20}, {"grid-3x3", 45}};
+  const std::vector<std::pair<std::string, int>> potential{{"stairs-4", 12},  {"stairs-9", 27},
+                                                           {"stairs-16", 48}, {"stairs-25", 75},
+                                                           {"grid-2x2", 20},  {"grid-3x3", 45}};
   for (const auto& [kind, size] : table_one_instances()) {
     const std::string name = instance_name(kind, size);
     SCOPED_TRACE(name);
@@ -106,7 +107,8 @@ TEST(Instances, CountsMatchTableOne) {
     EXPECT_EQ(problem.team.count, robots_per_operation);
     for (const auto& operation : problem.operations) {
       if (operation.inputs.size() > 1) {
-        EXPECT_EQ(static_cast<int>(operation.inputs.size()), robots_per_operation) << operation.name;
+        EXPECT_EQ(static_cast<int>(operation.inputs.size()), robots_per_operation)
+            << operation.name;
       }
     }
   }
@@ -208,7 +210,8 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   EXPECT_EQ(table[0].anytime_runs, 2);
   EXPECT_EQ(table[0].naive_runs, 0);
   EXPECT_EQ(table[0].potential_transfers, 12);
-  EXPECT_DOUBLE_EQ(table[0].transfers_solved, (runs[0].transfers_solved + runs[1].transfers_solved) / 2.0);
+  EXPECT_DOUBLE_EQ(table[0].transfers_solved,
+                   (runs[0].transfers_solved + runs[1].transfers_solved) / 2.0);
   std::ostringstream printed;
   print_table_one(printed, table);
   EXPECT_NE(printed.str().find("stairs-4"), std::string::npos);
@@ -262,7 +265,8 @@ TEST(Bench, TableOneSplitsRunsByWhetherThePlannerIsAnytime) {
   EXPECT_EQ(table[0].naive_finished, 1);
   EXPECT_DOUBLE_EQ(table[0].naive_seconds, 3.0);
   // Fig. 5 is drawn from the anytime runs only.
-  const auto series = regrasp_series({synthetic_run(1, {{1.0, 10, 0}, {2.0, 1, 9}}), naive}, "chair");
+  const auto series =
+      regrasp_series({synthetic_run(1, {{1.0, 10, 0}, {2.0, 1, 9}}), naive}, "chair");
   ASSERT_EQ(series.size(), 1u);
   EXPECT_EQ(series[0].runs, 1);
 }

@@ -87,15 +87,17 @@ TEST(Collision, DegenerateShapeIsRejected) {
 
 TEST(Collision, BodyAabbRejectAgreesWithPrimitiveByPrimitiveFcl) {
   // An L-shaped body: its AABB overlaps the probe in the notch, the primitives do not.
-  const CollisionBody ell("ell", {{Box{Vec3(0.4, 0.1, 0.1)}, make_pose(Vec3(0.2, 0.05, 0)), "bar"},
-                                  {Box{Vec3(0.1, 0.4, 0.1)}, make_pose(Vec3(0.05, 0.2, 0)), "post"}});
+  const CollisionBody ell("ell",
+                          {{Box{Vec3(0.4, 0.1, 0.1)}, make_pose(Vec3(0.2, 0.05, 0)), "bar"},
+                           {Box{Vec3(0.1, 0.4, 0.1)}, make_pose(Vec3(0.05, 0.2, 0)), "post"}});
   const CollisionBody probe("probe", {{Box{Vec3(0.05, 0.05, 0.05)}, Pose::Identity(), ""}});
   EXPECT_FALSE(intersects(ell, Pose::Identity(), probe, make_pose(Vec3(0.3, 0.3, 0))));
   EXPECT_TRUE(intersects(ell, Pose::Identity(), probe, make_pose(Vec3(0.3, 0.1, 0))));
   Rng rng(5);
   for (int i = 0; i < 500; ++i) {
-    const Pose X = make_pose(Vec3(rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.2)),
-                             rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    const Pose X =
+        make_pose(Vec3(rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.6), rng.uniform(-0.2, 0.2)),
+                  rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
     bool brute = false;
     for (std::size_t k = 0; k < ell.shapes().size(); ++k) {
       brute = brute || intersects(ell.shapes()[k], ell.primitives()[k].X_FS, probe.shapes()[0], X);
@@ -109,7 +111,8 @@ TEST(PenetrationDepth, BoxesOverlappingAlongOneAxis) {
   const CollisionShape cube(Box{Vec3(0.1, 0.1, 0.1)});
   for (const double x : {0.05, 0.09, 0.0995}) {
     EXPECT_NEAR(penetration_depth(cube, Pose::Identity(), cube, make_pose(Vec3(x, 0, 0))), 0.1 - x,
-                1e-6) << x;
+                1e-6)
+        << x;
   }
   EXPECT_EQ(penetration_depth(cube, Pose::Identity(), cube, make_pose(Vec3(0.1005, 0, 0))), 0.0);
 }
@@ -132,9 +135,9 @@ TEST(PenetrationDepth, ShapesBelowTheFloor) {
   const CollisionShape floor = CollisionShape::half_space_below(0.0);
   const CollisionShape rod(Cylinder{0.009, 0.2});
   const Pose X_rod_along_x = make_pose(Vec3::Zero(), rot_rpy(0, kPi / 2, 0));
-  EXPECT_NEAR(penetration_depth(rod, make_pose(Vec3(0, 0, 0.004)) * X_rod_along_x, floor,
-                                Pose::Identity()),
-              0.005, 1e-6);
+  EXPECT_NEAR(
+      penetration_depth(rod, make_pose(Vec3(0, 0, 0.004)) * X_rod_along_x, floor, Pose::Identity()),
+      0.005, 1e-6);
   EXPECT_EQ(penetration_depth(rod, make_pose(Vec3(0, 0, 0.0095)) * X_rod_along_x, floor,
                               Pose::Identity()),
             0.0);

@@ -41,8 +41,8 @@ std::shared_ptr<const TriangleMesh> shared(TriangleMesh mesh) {
 // two of its vertices, where four triangles meet.
 TriangleMesh octahedron(double r) {
   TriangleMesh mesh;
-  mesh.vertices = {Vec3(r, 0, 0), Vec3(-r, 0, 0), Vec3(0, r, 0),
-                   Vec3(0, -r, 0), Vec3(0, 0, r), Vec3(0, 0, -r)};
+  mesh.vertices = {Vec3(r, 0, 0),  Vec3(-r, 0, 0), Vec3(0, r, 0),
+                   Vec3(0, -r, 0), Vec3(0, 0, r),  Vec3(0, 0, -r)};
   for (const int x : {0, 1}) {
     for (const int y : {2, 3}) {
       for (const int z : {4, 5}) {
@@ -122,10 +122,10 @@ TEST(SolidMesh, BadCornersAreRefused) {
 
 TEST(MeshInterior, RaysThroughVerticesAndEdgesCountOnce) {
   const MeshInterior octa(shared(octahedron(1.0)));
-  EXPECT_TRUE(octa.contains(Vec3::Zero()));          // the ray leaves through the vertex (1, 0, 0)
+  EXPECT_TRUE(octa.contains(Vec3::Zero()));  // the ray leaves through the vertex (1, 0, 0)
   EXPECT_TRUE(octa.contains(Vec3(-0.9, 0, 0)));
   EXPECT_FALSE(octa.contains(Vec3(-1.0 - 1e-9, 0, 0)));  // both vertices ahead: even
-  EXPECT_TRUE(octa.contains(Vec3(0, 0.5, 0)));       // through the edge from (1,0,0) to (0,1,0)
+  EXPECT_TRUE(octa.contains(Vec3(0, 0.5, 0)));           // through the edge from (1,0,0) to (0,1,0)
   EXPECT_FALSE(octa.contains(Vec3(0, 1.0 + 1e-9, 0)));
   // The cube's centre sees the diagonal of the +x face's two triangles.
   const MeshInterior box(shared(cube(1.0)));
@@ -173,8 +173,8 @@ TEST(MeshCollision, BoxWhollyInsideAClosedMeshCollides) {
   const CollisionShape mesh(Shape(shared(cube(1.0))));
   const CollisionShape probe(Box{Vec3(0.1, 0.1, 0.1)});
   EXPECT_TRUE(intersects(mesh, Pose::Identity(), probe, Pose::Identity()));
-  EXPECT_TRUE(intersects(probe, make_pose(Vec3(0.2, -0.3, 0.1), rot_z(0.4)), mesh,
-                         Pose::Identity()));
+  EXPECT_TRUE(
+      intersects(probe, make_pose(Vec3(0.2, -0.3, 0.1), rot_z(0.4)), mesh, Pose::Identity()));
   EXPECT_FALSE(intersects(mesh, Pose::Identity(), probe, make_pose(Vec3(0.7, 0, 0))));
 }
 
@@ -217,8 +217,7 @@ TEST(MeshCollision, OpenOrNonFiniteMeshIsRefusedAsInvalidInput) {
       ADD_FAILURE() << "expected the mesh to be refused";
     } catch (const Error& e) {
       EXPECT_EQ(e.kind(), ErrorKind::kInput);
-      EXPECT_NE(std::string(e.what()).find("mesh 'cube' does not bound a solid"),
-                std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("mesh 'cube' does not bound a solid"), std::string::npos)
           << e.what();
     }
   }

@@ -13,8 +13,9 @@
 namespace tenon::testing {
 
 inline void expect_same_pose(const Pose& expected, const Pose& actual, const std::string& what) {
-  EXPECT_TRUE(expected.matrix() == actual.matrix())
-      << what << ":\n" << expected.matrix() << "\nvs\n" << actual.matrix();
+  EXPECT_TRUE(expected.matrix() == actual.matrix()) << what << ":\n"
+                                                    << expected.matrix() << "\nvs\n"
+                                                    << actual.matrix();
 }
 
 inline void expect_same_shape(const geometry::Shape& expected, const geometry::Shape& actual,

@@ -85,8 +85,10 @@ scene::Problem awkward_problem() {
                     .options = {{.name = "collision_padding", .value = 0.001},
                                 {.name = "hardware_joint_limits", .value = true}}});
   builder.set_floor_height(-0.125);
-  builder.set_discretization(
-      {.base_distance_step = 0.05, .base_yaw_step = 0.3, .grasp_step = 0.015, .max_candidates = 5e10});
+  builder.set_discretization({.base_distance_step = 0.05,
+                              .base_yaw_step = 0.3,
+                              .grasp_step = 0.015,
+                              .max_candidates = 5e10});
   const geometry::Primitive bar{geometry::Box{Vec3(0.3, 0.02, 0.02)},
                                 make_pose(Vec3(0.1, 0, 0), rot_z(1.0 / 3.0)), "bar: long"};
   const geometry::Primitive post{geometry::Cylinder{.radius = 0.008, .length = 0.2},
@@ -103,7 +105,8 @@ scene::Problem awkward_problem() {
        .output = "null",
        .inputs = {{.assembly = "true"}, {.assembly = "1e3", .X_OI = make_pose(Vec3(0, 0.3, 0))}},
        .X_WO = make_pose(Vec3(1, 1, 0.4), Quat(0.5, 0.5, -0.5, 0.5))});
-  builder.add_pick({.name = "pick", .part = "1e3", .X_WP = make_pose(Vec3(1, 2, 0.01), rot_z(2.5))});
+  builder.add_pick(
+      {.name = "pick", .part = "1e3", .X_WP = make_pose(Vec3(1, 2, 0.01), rot_z(2.5))});
   return builder.build();
 }
 
@@ -126,8 +129,8 @@ scene::Problem boxes_at(const std::vector<Mat3>& rotations) {
   builder.set_team({.model = robot::default_robot_registry().make("youbot", {}),
                     .model_name = "youbot",
                     .count = 1});
-  builder.add_part({.name = "bar",
-                    .shape = {{{geometry::Box{Vec3(0.3, 0.02, 0.02)}, Pose::Identity(), ""}}}});
+  builder.add_part(
+      {.name = "bar", .shape = {{{geometry::Box{Vec3(0.3, 0.02, 0.02)}, Pose::Identity(), ""}}}});
   builder.add_pick({.name = "pick_bar", .part = "bar", .X_WP = make_pose(Vec3(0, 0, 0.01))});
   builder.add_obstacle(std::move(boxes));
   return builder.build();
@@ -141,9 +144,11 @@ TEST(ProblemWriter, RotationsFromDegreesRadiansAndOneAxisAreWrittenExactly) {
   std::uniform_int_distribution<int> centidegrees(-36000, 36000);
   std::vector<Mat3> rotations;
   for (int i = 0; i < 150; ++i) {
-    const Vec3 whole(centidegrees(random) / 100, centidegrees(random) / 100, centidegrees(random) / 100);
+    const Vec3 whole(centidegrees(random) / 100, centidegrees(random) / 100,
+                     centidegrees(random) / 100);
     rotations.push_back(problem_text::rotation_from_rpy_deg(whole));
-    const Vec3 fine(centidegrees(random) / 100.0, centidegrees(random) / 100.0, centidegrees(random) / 100.0);
+    const Vec3 fine(centidegrees(random) / 100.0, centidegrees(random) / 100.0,
+                    centidegrees(random) / 100.0);
     rotations.push_back(problem_text::rotation_from_rpy_deg(fine));
     rotations.push_back(problem_text::rotation_from_rpy_deg(Vec3(whole.x(), 90, whole.z())));
     rotations.push_back(rot_rpy(angle(random), angle(random) / 2, angle(random)));
@@ -161,8 +166,11 @@ TEST(ProblemWriter, AnyRotationReadsBackWithinRounding) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<Mat3> rotations;
   for (int i = 0; i < 300; ++i) {
-    rotations.push_back(Quat(unit(random), unit(random), unit(random), unit(random)).normalized().toRotationMatrix());
-    rotations.push_back(rot_x(3 * unit(random)) * rot_z(3 * unit(random)) * rot_y(3 * unit(random)));
+    rotations.push_back(Quat(unit(random), unit(random), unit(random), unit(random))
+                            .normalized()
+                            .toRotationMatrix());
+    rotations.push_back(rot_x(3 * unit(random)) * rot_z(3 * unit(random)) *
+                        rot_y(3 * unit(random)));
   }
   const scene::Problem built = boxes_at(rotations);
   const scene::Problem read = round_trip(built, kData);
@@ -171,7 +179,8 @@ TEST(ProblemWriter, AnyRotationReadsBackWithinRounding) {
   ASSERT_EQ(written.size(), back.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < written.size(); ++i) {
-    worst = std::max(worst, (written[i].X_FS.matrix() - back[i].X_FS.matrix()).cwiseAbs().maxCoeff());
+    worst =
+        std::max(worst, (written[i].X_FS.matrix() - back[i].X_FS.matrix()).cwiseAbs().maxCoeff());
   }
   EXPECT_LE(worst, 1e-15);
 }

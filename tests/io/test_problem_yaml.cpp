@@ -19,11 +19,15 @@ namespace {
 
 const std::string kData = std::string(TENON_SOURCE_DIR) + "/tests/data/";
 
-bool near(const Pose& a, const Pose& b) { return a.isApprox(b, 1e-9); }
+bool near(const Pose& a, const Pose& b) {
+  return a.isApprox(b, 1e-9);
+}
 
 class FrameAssembly : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { problem_ = new scene::Problem(load_problem(kData + "frame_assembly.yaml")); }
+  static void SetUpTestSuite() {
+    problem_ = new scene::Problem(load_problem(kData + "frame_assembly.yaml"));
+  }
   static void TearDownTestSuite() { delete problem_; }
   static const scene::Problem& problem() { return *problem_; }
   static OperationId op(const std::string& name) { return problem().find_operation(name).value(); }
@@ -72,8 +76,8 @@ TEST_F(FrameAssembly, OrdersOperationsSoInputsComeFirst) {
   const scene::Problem& p = problem();
   std::vector<std::string> names;
   for (const scene::Operation& o : p.operations) names.push_back(o.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"pick_panel", "pick_side", "attach_side",
-                                             "insert_dowel"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"pick_panel", "pick_side", "attach_side", "insert_dowel"}));
   EXPECT_EQ(p.operation(op("attach_side")).where.line, 33);
 }
 
@@ -152,7 +156,8 @@ TEST_F(FrameAssembly, AssembledPartsBlockSomeOfEachOthersGrasps) {
 
 TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
   const auto text = [](const std::string& step) {
-    return "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\ndiscretization: {grasp_step: " + step +
+    return "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\ndiscretization: {grasp_step: " +
+           step +
            "}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
            "operations:\n  - {name: pick_bar, pick: bar}\n";
   };
@@ -165,8 +170,10 @@ TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
 TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   const auto load_pose = [](const std::string& pose) {
     const std::string text =
-        "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\nparts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, "
-        "0.02]}]}\noperations:\n  - {name: pick_bar, pick: bar, pose: " + pose + "}\n";
+        "tenon: 1\nrobots: {count: 1}\nfloor: {height: -1}\nparts:\n  - {name: bar, shapes: [{box: "
+        "[0.3, 0.02, "
+        "0.02]}]}\noperations:\n  - {name: pick_bar, pick: bar, pose: " +
+        pose + "}\n";
     return load_problem_from_string(text, "pose.yaml").operations[0].X_WO;
   };
   const double s = std::sqrt(0.5);
@@ -241,8 +248,9 @@ TEST(RobotRegistryInProblems, TheModelDecidesWhichKeysRobotsMayHold) {
     (void)load_problem_from_string(team_problem("{model: youbot_driver, count: 2}"), "bad.yaml");
     FAIL() << "the default registry knows no youbot_driver";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown robot model 'youbot_driver'; known models: youbot"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("unknown robot model 'youbot_driver'; known models: youbot"),
+        std::string::npos)
         << e.what();
   }
 }
@@ -252,18 +260,18 @@ TEST(RobotRegistryInProblems, TheModelDecidesWhichKeysRobotsMayHold) {
 // A small valid problem, line by line; cases below change one line.
 std::vector<std::string> base_lines() {
   return {
-      "tenon: 1",                                                   // 1
-      "robots: {model: youbot, count: 2}",                          // 2
-      "parts:",                                                     // 3
-      "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 4
-      "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}]}",        // 5
-      "operations:",                                                // 6
-      "  - {name: pick_bar, pick: bar, pose: {xyz: [0, 0, 0.01]}}", // 7
-      "  - name: join",                                             // 8
-      "    output: frame",                                          // 9
-      "    inputs:",                                                // 10
-      "      - {assembly: bar, pose: {xyz: [0, 0, 0.3]}}",          // 11
-      "      - {assembly: rod, pose: {xyz: [0, 0.1, 0.3]}}",        // 12
+      "tenon: 1",                                                    // 1
+      "robots: {model: youbot, count: 2}",                           // 2
+      "parts:",                                                      // 3
+      "  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}",         // 4
+      "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}]}",         // 5
+      "operations:",                                                 // 6
+      "  - {name: pick_bar, pick: bar, pose: {xyz: [0, 0, 0.01]}}",  // 7
+      "  - name: join",                                              // 8
+      "    output: frame",                                           // 9
+      "    inputs:",                                                 // 10
+      "      - {assembly: bar, pose: {xyz: [0, 0, 0.3]}}",           // 11
+      "      - {assembly: rod, pose: {xyz: [0, 0.1, 0.3]}}",         // 12
   };
 }
 
@@ -318,8 +326,8 @@ TEST(BadProblem, UnknownAssembly) {
 }
 
 TEST(BadProblem, AssemblyUsedByTwoOperations) {
-  expect_input_error(with_appended({"  - name: join_again", "    output: frame2", "    inputs:",
-                                    "      - {assembly: rod}"}),
+  expect_input_error(with_appended({"  - name: join_again", "    output: frame2",
+                                    "    inputs:", "      - {assembly: rod}"}),
                      16, {"'rod'", "join_again", "already an input of operation 'join'"});
 }
 
@@ -329,17 +337,15 @@ TEST(BadProblem, PickDoesNotCountAsAUseButTwoPicksAreRefused) {
 }
 
 TEST(BadProblem, AssemblyUsedBeforeItIsProducedInACycle) {
-  expect_input_error(with_appended({"  - name: first", "    output: x", "    inputs:",
-                                    "      - {assembly: y}",
-                                    "  - name: second", "    output: y", "    inputs:",
-                                    "      - {assembly: x}"}),
-                     13, {"cycle", "'first' needs the output of 'second'",
-                          "which needs the output of 'first'"});
+  expect_input_error(
+      with_appended({"  - name: first", "    output: x", "    inputs:", "      - {assembly: y}",
+                     "  - name: second", "    output: y", "    inputs:", "      - {assembly: x}"}),
+      13, {"cycle", "'first' needs the output of 'second'", "which needs the output of 'first'"});
 }
 
 TEST(BadProblem, OperationConsumingItsOwnOutput) {
-  expect_input_error(with_appended({"  - name: selfish", "    output: loop", "    inputs:",
-                                    "      - {assembly: loop}"}),
+  expect_input_error(with_appended({"  - name: selfish", "    output: loop",
+                                    "    inputs:", "      - {assembly: loop}"}),
                      13, {"cycle", "'selfish' needs the output of 'selfish'"});
 }
 
@@ -381,8 +387,9 @@ TEST(BadProblem, NonPositiveMeshScale) {
 }
 
 TEST(BadProblem, NonUnitQuaternion) {
-  expect_input_error(with_line(7, "  - {name: pick_bar, pick: bar, pose: {quaternion: [1, 0, 0.1, 0]}}"),
-                     7, {"quaternion of pose of operation 'pick_bar'", "norm", "unit quaternion"});
+  expect_input_error(
+      with_line(7, "  - {name: pick_bar, pick: bar, pose: {quaternion: [1, 0, 0.1, 0]}}"), 7,
+      {"quaternion of pose of operation 'pick_bar'", "norm", "unit quaternion"});
 }
 
 TEST(BadProblem, TwoRotationsInOnePose) {
@@ -394,15 +401,17 @@ TEST(BadProblem, TwoRotationsInOnePose) {
 TEST(BadProblem, ExplicitGraspTheGripperCannotClose) {
   // From above on the bar, but 0.2 m too high: nothing between the fingers.
   expect_input_error(
-      with_line(5, "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
-                   "[0, 0, 0.2], rpy_deg: [180, 0, 0]}}]}"),
+      with_line(5,
+                "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
+                "[0, 0, 0.2], rpy_deg: [180, 0, 0]}}]}"),
       5, {"grasp 1 of part 'rod' cannot be executed", "nothing lies between the fingers"});
 }
 
 TEST(BadProblem, ExplicitGraspWiderThanTheGripper) {
   expect_input_error(
-      with_line(5, "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
-                   "[0, 0, 0.005], rpy_deg: [180, 0, 90]}}]}"),
+      with_line(5,
+                "  - {name: rod, shapes: [{box: [0.3, 0.02, 0.02]}], grasps: [{pose: {xyz: "
+                "[0, 0, 0.005], rpy_deg: [180, 0, 90]}}]}"),
       5, {"grasp 1 of part 'rod' cannot be executed", "wider than the gripper opens"});
 }
 
@@ -428,8 +437,8 @@ TEST(BadProblem, OutputNamedLikeAPart) {
 }
 
 TEST(BadProblem, TwoOperationsWithTheSameOutput) {
-  expect_input_error(with_appended({"  - name: join_more", "    output: frame", "    inputs:",
-                                    "      - {assembly: bar}"}),
+  expect_input_error(with_appended({"  - name: join_more", "    output: frame",
+                                    "    inputs:", "      - {assembly: bar}"}),
                      14, {"duplicate assembly name 'frame'", "the output of operation 'join'"});
 }
 
@@ -444,8 +453,8 @@ TEST(BadProblem, QuotedNumberIsText) {
 }
 
 TEST(BadProblem, ListWhereAMapBelongs) {
-  expect_input_error(with_line(2, "robots: [youbot, 2]"), 2, {"expected a map for robots",
-                                                                "a list"});
+  expect_input_error(with_line(2, "robots: [youbot, 2]"), 2,
+                     {"expected a map for robots", "a list"});
 }
 
 TEST(BadProblem, UnknownKeyListsTheAllowedOnes) {
@@ -459,8 +468,7 @@ TEST(BadProblem, MissingRequiredField) {
 }
 
 TEST(BadProblem, MissingFormatVersion) {
-  expect_input_error(with_line(1, "name: unversioned"), 1,
-                     {"missing required field 'tenon'"});
+  expect_input_error(with_line(1, "name: unversioned"), 1, {"missing required field 'tenon'"});
 }
 
 TEST(BadProblem, UnsupportedFormatVersion) {
@@ -494,8 +502,8 @@ TEST(BadProblem, UnknownRobotModel) {
 }
 
 TEST(BadProblem, MeshFileMissing) {
-  expect_input_error(with_line(5, "  - {name: rod, shapes: [{mesh: {file: missing_seat.stl}}]}"),
-                     5, {"mesh file 'missing_seat.stl'", "part 'rod'", "not found"});
+  expect_input_error(with_line(5, "  - {name: rod, shapes: [{mesh: {file: missing_seat.stl}}]}"), 5,
+                     {"mesh file 'missing_seat.stl'", "part 'rod'", "not found"});
 }
 
 TEST(BadProblem, YamlSyntaxError) {
@@ -531,7 +539,8 @@ std::string chair_with_discretization(const std::string& discretization) {
   text << in.rdbuf();
   std::string chair = text.str();
   const std::string floor = "floor: {height: 0.0}\n";
-  chair.replace(chair.find(floor), floor.size(), floor + "discretization: " + discretization + "\n");
+  chair.replace(chair.find(floor), floor.size(),
+                floor + "discretization: " + discretization + "\n");
   return chair;
 }
 
@@ -541,8 +550,8 @@ int line_of(const std::string& text, const std::string& what) {
 }
 
 TEST(WorkCap, AbsurdStepsOnTheChairAreRefusedAtTheirField) {
-  for (const std::string field : {"grasp_step: 1e-9", "base_yaw_step_deg: 1e-6",
-                                  "base_distance_step: 1e-9"}) {
+  for (const std::string field :
+       {"grasp_step: 1e-9", "base_yaw_step_deg: 1e-6", "base_distance_step: 1e-9"}) {
     const std::string text = chair_with_discretization("{" + field + "}");
     const std::string name = field.substr(0, field.find(':'));
     const std::string named = name == "base_yaw_step_deg" ? "base_yaw_step" : name;
@@ -553,7 +562,8 @@ TEST(WorkCap, AbsurdStepsOnTheChairAreRefusedAtTheirField) {
 }
 
 TEST(WorkCap, TheErrorPointsAtTheFieldsColumn) {
-  const std::string text = chair_with_discretization("{base_distance_step: 0.04,\n  grasp_step: 1e-9}");
+  const std::string text =
+      chair_with_discretization("{base_distance_step: 0.04,\n  grasp_step: 1e-9}");
   expect_input_error(text, line_of(text, "  grasp_step: 1e-9"), {"coarsen grasp_step"});
 }
 
@@ -575,8 +585,9 @@ TEST(WorkCap, MaxCandidatesLowersOrRaisesTheCap) {
 TEST(LoaderGuards, ANameThatIsNotUtf8IsRefusedAtItsLine) {
   expect_input_error(with_line(4, "  - {name: b\xe9r, shapes: [{box: [0.3, 0.02, 0.02]}]}"), 4,
                      {"part name is not valid UTF-8 text"});
-  expect_input_error(with_line(4, "  - {name: bar\xed\xa0\x80, shapes: [{box: [0.3, 0.02, 0.02]}]}"),
-                     4, {"not valid UTF-8"});  // an encoded surrogate
+  expect_input_error(
+      with_line(4, "  - {name: bar\xed\xa0\x80, shapes: [{box: [0.3, 0.02, 0.02]}]}"), 4,
+      {"not valid UTF-8"});  // an encoded surrogate
   // Well-formed UTF-8 is a name like any other.
   const std::string accented = "  - {name: b\xc3\xa9r, shapes: [{box: [0.3, 0.02, 0.02]}]}";
   auto lines = base_lines();
@@ -618,7 +629,8 @@ TEST(LoaderGuards, AFileAbove2MiBIsRefusedBeforeParsing) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("larger than 2 MiB"), std::string::npos) << e.what();
   }
-  const std::string path = (std::filesystem::temp_directory_path() / "tenon-huge-problem.yaml").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "tenon-huge-problem.yaml").string();
   std::ofstream(path, std::ios::binary) << huge;
   EXPECT_THROW((void)load_problem(path), InputError);
   std::filesystem::remove(path);

@@ -67,8 +67,8 @@ std::string include_problem(const ModuleGraph& graph, const std::string& module,
     return "upward include: " + includes + ", but '" + used + "' comes after '" + module +
            "' in the module list";
   }
-  return "undeclared include: " + includes + ", but '" + module + "' does not depend on '" +
-         used + "' (src/tenon/" + module + "/CMakeLists.txt declares what it depends on)";
+  return "undeclared include: " + includes + ", but '" + module + "' does not depend on '" + used +
+         "' (src/tenon/" + module + "/CMakeLists.txt declares what it depends on)";
 }
 
 void check_file(const ModuleGraph& graph, const std::string& module,

@@ -57,7 +57,8 @@ TEST(WriteFileAtomically, ConcurrentWritersEachLeaveAWholeFile) {
   TempFolder folder;
   const std::string path = folder.file("plan.json");
   std::vector<std::string> contents;
-  for (int w = 0; w < 8; ++w) contents.push_back(std::string(100000 + w, static_cast<char>('a' + w)));
+  for (int w = 0; w < 8; ++w)
+    contents.push_back(std::string(100000 + w, static_cast<char>('a' + w)));
   std::vector<std::thread> writers;
   std::atomic<int> failures{0};
   for (int w = 0; w < 8; ++w) {
@@ -148,7 +149,8 @@ TEST(CheckOutputFile, RefusesAnInputFileAlsoByAnotherPath) {
   EXPECT_NE(output_refusal(other_path, {problem}).find("it is the input file '" + problem + "'"),
             std::string::npos);
   std::filesystem::create_hard_link(problem, folder.file("hard.yaml"));
-  EXPECT_NE(output_refusal(folder.file("hard.yaml"), {"", problem}).find("input file"), std::string::npos);
+  EXPECT_NE(output_refusal(folder.file("hard.yaml"), {"", problem}).find("input file"),
+            std::string::npos);
   EXPECT_EQ(output_refusal(folder.file("plan.json"), {problem}), "");
 }
 
@@ -167,10 +169,12 @@ TEST(Sha256OfFile, MatchesTheStandardTestVectors) {
   TempFolder folder;
   const std::string empty = folder.file("empty");
   std::ofstream(empty).close();
-  EXPECT_EQ(sha256_of_file(empty), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_of_file(empty),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   const std::string abc = folder.file("abc");
   std::ofstream(abc) << "abc";
-  EXPECT_EQ(sha256_of_file(abc), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_of_file(abc),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Sha256OfFile, HashesMoreThanOneReadBuffer) {
@@ -178,7 +182,8 @@ TEST(Sha256OfFile, HashesMoreThanOneReadBuffer) {
   TempFolder folder;
   const std::string path = folder.file("long");
   std::ofstream(path) << std::string(200000, 'a');
-  EXPECT_EQ(sha256_of_file(path), "2287d207f24a941ff3b56c04c8a25ad56b63e3023207b3bb5b4ac0c9869d74be");
+  EXPECT_EQ(sha256_of_file(path),
+            "2287d207f24a941ff3b56c04c8a25ad56b63e3023207b3bb5b4ac0c9869d74be");
 }
 
 TEST(Sha256OfFile, AMissingFileIsAnError) {

@@ -26,7 +26,8 @@ PlannedInput held(const std::string& assembly, const std::string& part, int gras
   input.q.gripper_opening = 0.0123;
   input.part = part;
   input.grasp_index = GraspId(grasp);
-  input.X_PG = make_pose(Vec3(0.01, -0.02, 0.3), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())));
+  input.X_PG =
+      make_pose(Vec3(0.01, -0.02, 0.3), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())));
   return input;
 }
 
@@ -135,7 +136,9 @@ std::string refusal(const nlohmann::json& document) {
   return "";
 }
 
-nlohmann::json sample_json() { return nlohmann::json::parse(to_json(sample_plan())); }
+nlohmann::json sample_json() {
+  return nlohmann::json::parse(to_json(sample_plan()));
+}
 
 TEST(PlanJson, AMissingFieldIsNamedWithItsPath) {
   auto document = sample_json();
@@ -168,10 +171,12 @@ TEST(PlanJson, RefusesAnUnknownPairKindAndANonUnitQuaternion) {
             "$.sequential_pairs[0].kind: expected \"transfer\" or \"regrasp\", found \"handover\"");
   document = sample_json();
   document["operations"][0]["inputs"][0]["grasp"]["X_PG"]["quaternion"] = {1.0, 1.0, 0.0, 0.0};
-  EXPECT_EQ(refusal(document), "$.operations[0].inputs[0].grasp.X_PG.quaternion: not a unit quaternion");
+  EXPECT_EQ(refusal(document),
+            "$.operations[0].inputs[0].grasp.X_PG.quaternion: not a unit quaternion");
 }
 
-// The document's text with the string value "@" replaced by `raw`: JSON the library would not write.
+// The document's text with the string value "@" replaced by `raw`: JSON the library would not
+// write.
 std::string with_raw(const nlohmann::json& document, const std::string& raw) {
   std::string text = document.dump();
   const auto at = text.find("\"@\"");
@@ -193,8 +198,9 @@ std::string refusal_of_text(const std::string& text) {
 TEST(PlanJson, RefusesIntegersOutOfRangeInsteadOfWrappingThem) {
   auto document = sample_json();
   document["operations"][1]["inputs"][0]["grasp"]["index"] = 4294967299ll;
-  EXPECT_EQ(refusal(document), "$.operations[1].inputs[0].grasp.index: expected an integer from 0 "
-                               "to 2147483647, found 4294967299");
+  EXPECT_EQ(refusal(document),
+            "$.operations[1].inputs[0].grasp.index: expected an integer from 0 "
+            "to 2147483647, found 4294967299");
   document = sample_json();
   document["regrasps"] = 4294967297ll;
   EXPECT_NE(refusal(document).find("$.regrasps: expected an integer from 0"), std::string::npos);
@@ -203,7 +209,8 @@ TEST(PlanJson, RefusesIntegersOutOfRangeInsteadOfWrappingThem) {
   EXPECT_NE(refusal(document).find("$.transfers: expected an integer from 0"), std::string::npos);
   document = sample_json();
   document["trace"][1]["transfers_imposed"] = 18446744073709551615ull;
-  EXPECT_NE(refusal(document).find("$.trace[1].transfers_imposed: expected an integer"), std::string::npos);
+  EXPECT_NE(refusal(document).find("$.trace[1].transfers_imposed: expected an integer"),
+            std::string::npos);
   document = sample_json();
   document["planner"]["seed"] = -1;
   EXPECT_EQ(refusal(document), "$.planner.seed: expected an integer from 0 to 2^64 - 1");
@@ -213,15 +220,18 @@ TEST(PlanJson, ANumberBeyondADoubleIsInputNamingItsPath) {
   auto document = sample_json();
   document["operations"][0]["inputs"][0]["configuration"]["joints"][2] = "@";
   EXPECT_EQ(refusal_of_text(with_raw(document, "1e999")),
-            "$.operations[0].inputs[0].configuration.joints[2]: number 1e999 is out of range of a double");
+            "$.operations[0].inputs[0].configuration.joints[2]: number 1e999 is out of range of a "
+            "double");
   document = sample_json();
   document["operations"][1]["inputs"][1]["configuration"]["gripper_opening"] = "@";
-  EXPECT_EQ(refusal_of_text(with_raw(document, "-1e999")),
-            "$.operations[1].inputs[1].configuration.gripper_opening: number -1e999 is out of range "
-            "of a double");
+  EXPECT_EQ(
+      refusal_of_text(with_raw(document, "-1e999")),
+      "$.operations[1].inputs[1].configuration.gripper_opening: number -1e999 is out of range "
+      "of a double");
   document = sample_json();
   document["trace"][0]["t"] = "@";
-  EXPECT_EQ(refusal_of_text(with_raw(document, "1e400")), "$.trace[0].t: number 1e400 is out of range of a double");
+  EXPECT_EQ(refusal_of_text(with_raw(document, "1e400")),
+            "$.trace[0].t: number 1e400 is out of range of a double");
 }
 
 TEST(PlanJson, RefusesFieldsTheFormatDoesNotDefine) {
@@ -236,8 +246,9 @@ TEST(PlanJson, RefusesFieldsTheFormatDoesNotDefine) {
   EXPECT_EQ(refusal(document), "$.operations[0].inputs[0].configuration.base: unknown field 'z'");
   document = sample_json();
   document["sequential_pairs"][1]["via_input"] = "seat";
-  EXPECT_EQ(refusal(document), "$.sequential_pairs[1].via_input: a regrasp keeps no grasp: via_input "
-                               "belongs to a transfer only");
+  EXPECT_EQ(refusal(document),
+            "$.sequential_pairs[1].via_input: a regrasp keeps no grasp: via_input "
+            "belongs to a transfer only");
   document = sample_json();
   document["stopped_by"] = "bored";
   EXPECT_EQ(refusal(document), "$.stopped_by: unknown reason \"bored\"");
@@ -255,18 +266,21 @@ TEST(PlanJson, RefusesAFieldGivenTwiceInOneObject) {
 TEST(PlanJson, RefusesDuplicatedOperationsInputsAndPairs) {
   auto document = sample_json();
   document["operations"][1]["name"] = "pick_leg";
-  EXPECT_EQ(refusal(document), "$.operations[1].name: operation 'pick_leg' appears twice, first at "
-                               "$.operations[0].name");
+  EXPECT_EQ(refusal(document),
+            "$.operations[1].name: operation 'pick_leg' appears twice, first at "
+            "$.operations[0].name");
   document = sample_json();
   document["operations"][1]["inputs"][1]["assembly"] = "leg";
-  EXPECT_EQ(refusal(document), "$.operations[1].inputs[1].assembly: input 'leg' appears twice, first "
-                               "at $.operations[1].inputs[0].assembly");
+  EXPECT_EQ(refusal(document),
+            "$.operations[1].inputs[1].assembly: input 'leg' appears twice, first "
+            "at $.operations[1].inputs[0].assembly");
   document = sample_json();
   document["sequential_pairs"].push_back(document["sequential_pairs"][0]);
   document["sequential_pairs"][2]["kind"] = "regrasp";
   document["sequential_pairs"][2].erase("via_input");
-  EXPECT_EQ(refusal(document), "$.sequential_pairs[2]: the pair 'pick_leg' -> 'attach' appears twice, "
-                               "first at $.sequential_pairs[0]");
+  EXPECT_EQ(refusal(document),
+            "$.sequential_pairs[2]: the pair 'pick_leg' -> 'attach' appears twice, "
+            "first at $.sequential_pairs[0]");
 }
 
 TEST(PlanJson, RefusesTextThatIsNotJson) {

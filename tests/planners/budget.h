@@ -30,7 +30,8 @@ inline planners::PlannerResult solve_within(planners::Planner& planner, planners
                                             const BudgetedRun& run) {
   auto progress = std::make_shared<planners::PlannerProgress>();
   std::vector<StopConditionPtr> stops = run.also;
-  if (run.target_regrasps) stops.push_back(planners::stop_on_target(progress, *run.target_regrasps));
+  if (run.target_regrasps)
+    stops.push_back(planners::stop_on_target(progress, *run.target_regrasps));
   stops.push_back(planners::stop_on_budget(progress, run.budget));
   stops.push_back(stop_after(kSafetyNetSeconds));
   return planner.solve(csp, options, stop_any(std::move(stops)), run.observer, progress);

@@ -23,7 +23,9 @@ namespace {
 
 const std::string kChair = std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml";
 
-const tenon::testing::LoadedProblem& chair() { return tenon::testing::loaded(kChair); }
+const tenon::testing::LoadedProblem& chair() {
+  return tenon::testing::loaded(kChair);
+}
 
 using tenon::testing::solve_within;
 
@@ -111,8 +113,9 @@ TEST(Chair, NaiveWithLabelArcConsistencyProvesTheMinimumAnytimeReaches) {
   {
     GraspCsp csp(p.problem, p.domains);
     const auto planner = make_planner(kAnytimePlanner);
-    const auto result = solve_within(*planner, csp, {.seed = 2},
-                                     {.budget = {.solver_calls = kChairCalls}, .target_regrasps = 1});
+    const auto result =
+        solve_within(*planner, csp, {.seed = 2},
+                     {.budget = {.solver_calls = kChairCalls}, .target_regrasps = 1});
     ASSERT_TRUE(result.best.has_value());
     ASSERT_EQ(result.regrasps, 1) << "anytime (seed 2) did not reach the lower bound";
     EXPECT_TRUE(validate::validate_plan(

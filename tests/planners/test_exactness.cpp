@@ -113,8 +113,8 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
         int best = kInfinity;
         std::size_t t = 0;
         for (const auto& produced : out.tuples[producer]) {
-          const bool kept = std::find(produced.begin(), produced.end(),
-                                      tuple[input.index()]) != produced.end();
+          const bool kept =
+              std::find(produced.begin(), produced.end(), tuple[input.index()]) != produced.end();
           best = std::min(best, cost[producer][t] + (kept ? 0 : 1));
           ++t;
         }
@@ -236,8 +236,9 @@ TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {
       GraspCsp csp(p().problem, p().domains);
       const auto planner = make_planner(which.planner);
       ASSERT_TRUE(planner->proves_optimality({.local_search = which.local_search}));
-      const auto result = solve_within(*planner, csp, {.seed = seed, .local_search = which.local_search},
-                                       {.budget = {.solver_calls = kFinishCalls}});
+      const auto result =
+          solve_within(*planner, csp, {.seed = seed, .local_search = which.local_search},
+                       {.budget = {.solver_calls = kFinishCalls}});
       std::cout << "[ figures  ] " << GetParam() << " " << which.planner << " "
                 << to_string(which.local_search) << " seed " << seed << ": " << result.solver_calls
                 << " solver calls\n";
@@ -253,13 +254,16 @@ TEST_P(Exactness, MinConflictsNeverBeatsTheMinimum) {
   const int minimum = brute_force_of(GetParam()).minimum_regrasps;
   ASSERT_GE(minimum, 0);
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    SCOPED_TRACE(reproduce(GetParam(), std::string(kAnytimePlanner), LocalSearch::kMinConflicts, seed));
+    SCOPED_TRACE(
+        reproduce(GetParam(), std::string(kAnytimePlanner), LocalSearch::kMinConflicts, seed));
     GraspCsp csp(p().problem, p().domains);
     const auto planner = make_planner(kAnytimePlanner);
-    const auto result = solve_within(*planner, csp, {.seed = seed, .local_search = LocalSearch::kMinConflicts},
-                                     {.budget = {.solver_calls = kFinishCalls}});
-    std::cout << "[ figures  ] " << GetParam() << " " << kAnytimePlanner << " min-conflicts seed " << seed << ": "
-              << result.solver_calls << " solver calls, stopped by " << to_string(result.stopped_by) << "\n";
+    const auto result =
+        solve_within(*planner, csp, {.seed = seed, .local_search = LocalSearch::kMinConflicts},
+                     {.budget = {.solver_calls = kFinishCalls}});
+    std::cout << "[ figures  ] " << GetParam() << " " << kAnytimePlanner << " min-conflicts seed "
+              << seed << ": " << result.solver_calls << " solver calls, stopped by "
+              << to_string(result.stopped_by) << "\n";
     ASSERT_TRUE(result.best.has_value());
     EXPECT_GE(result.regrasps, minimum);
     for (const auto& point : result.trace) EXPECT_GE(point.regrasps, minimum);

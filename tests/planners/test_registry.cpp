@@ -86,11 +86,11 @@ TEST(Parameters, NamesAreUniqueAndFlagsAreTheNamesWithDashes) {
     EXPECT_EQ(parameter.flag(), flag);
   }
   // The flags `tenon plan` had before the registry, and the three it added.
-  for (const char* flag : {"--planner", "--time-limit", "--seed", "--regrasp-cost",
-                           "--target-regrasps", "--local-search", "--min-conflicts-steps",
-                           "--min-conflicts-walk", "--label-arc-consistency", "--value-order",
-                           "--min-conflicts-start", "--restart-nodes", "--max-reroutes",
-                           "--min-conflicts-passes"}) {
+  for (const char* flag :
+       {"--planner", "--time-limit", "--seed", "--regrasp-cost", "--target-regrasps",
+        "--local-search", "--min-conflicts-steps", "--min-conflicts-walk",
+        "--label-arc-consistency", "--value-order", "--min-conflicts-start", "--restart-nodes",
+        "--max-reroutes", "--min-conflicts-passes"}) {
     bool found = false;
     for (const Parameter& parameter : parameters()) found = found || parameter.flag() == flag;
     EXPECT_TRUE(found) << flag;
@@ -99,14 +99,20 @@ TEST(Parameters, NamesAreUniqueAndFlagsAreTheNamesWithDashes) {
 
 TEST(Parameters, DefaultsAreThoseOfTheOptionStructs) {
   const auto texts = option_texts(RunOptions{});
-  const std::map<std::string, std::string> expected{
-      {"planner", "anytime"},           {"time_limit", "60.000000"},
-      {"seed", "1"},                    {"regrasp_cost", "off"},
-      {"target_regrasps", "off"},       {"local_search", "min-conflicts"},
-      {"min_conflicts_steps", "50"},    {"min_conflicts_walk", "0.020000"},
-      {"label_arc_consistency", "off"}, {"value_order", "least-constraining"},
-      {"min_conflicts_start", "aligned"}, {"restart_nodes", "32"},
-      {"max_reroutes", "2"},            {"min_conflicts_passes", "16"}};
+  const std::map<std::string, std::string> expected{{"planner", "anytime"},
+                                                    {"time_limit", "60.000000"},
+                                                    {"seed", "1"},
+                                                    {"regrasp_cost", "off"},
+                                                    {"target_regrasps", "off"},
+                                                    {"local_search", "min-conflicts"},
+                                                    {"min_conflicts_steps", "50"},
+                                                    {"min_conflicts_walk", "0.020000"},
+                                                    {"label_arc_consistency", "off"},
+                                                    {"value_order", "least-constraining"},
+                                                    {"min_conflicts_start", "aligned"},
+                                                    {"restart_nodes", "32"},
+                                                    {"max_reroutes", "2"},
+                                                    {"min_conflicts_passes", "16"}};
   EXPECT_EQ(texts, expected);
   for (const Parameter& parameter : parameters()) {
     EXPECT_EQ(parameter.check(parameter.default_text()), "") << parameter.name;
@@ -224,7 +230,8 @@ TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
     }
     // With room to spare, the same run goes to its end.
     GraspCsp third_csp(p.problem, p.domains);
-    const auto whole = solve_within(*planner, third_csp, {.seed = 5}, {.budget = {.solver_calls = 1000}});
+    const auto whole =
+        solve_within(*planner, third_csp, {.seed = 5}, {.budget = {.solver_calls = 1000}});
     EXPECT_EQ(whole.stopped_by, StopReason::kCompleted);
     EXPECT_TRUE(whole.best.has_value());
     EXPECT_GE(whole.trace.size(), first.trace.size());
@@ -240,7 +247,8 @@ TEST(Budget, ARunStoppedByItsBudgetNeverClaimsOptimality) {
     SCOPED_TRACE(std::string(to_string(local_search)));
     GraspCsp whole_csp(p.problem, p.domains);
     const PlannerOptions options{.seed = 2, .local_search = local_search};
-    const auto whole = solve_within(*planner, whole_csp, options, {.budget = {.solver_calls = 1000}});
+    const auto whole =
+        solve_within(*planner, whole_csp, options, {.budget = {.solver_calls = 1000}});
     ASSERT_EQ(whole.stopped_by, StopReason::kCompleted);
     ASSERT_TRUE(whole.optimal);
     for (std::uint64_t calls = 1; calls < whole.solver_calls; ++calls) {
@@ -257,8 +265,7 @@ TEST(Budget, SearchNodesAreCountedAndStopARun) {
   const auto& p = loaded(data_file("small_chain.yaml"));
   GraspCsp csp(p.problem, p.domains);
   const auto planner = make_planner(kAnytimePlanner);
-  const auto result =
-      solve_within(*planner, csp, {.seed = 1}, {.budget = {.search_nodes = 1}});
+  const auto result = solve_within(*planner, csp, {.seed = 1}, {.budget = {.search_nodes = 1}});
   EXPECT_EQ(result.stopped_by, StopReason::kBudget);
   EXPECT_FALSE(result.best.has_value());
   EXPECT_LE(result.solver_calls, 2u);  // the first call used nodes; the next saw them spent

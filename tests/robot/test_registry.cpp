@@ -38,9 +38,9 @@ TEST(RobotRegistry, DefaultRegistryShipsTheYouBot) {
   EXPECT_EQ(&registry, &default_robot_registry());  // built once
   const RobotModelType* youbot = registry.find("youbot");
   ASSERT_NE(youbot, nullptr);
-  EXPECT_EQ(youbot->option_names(), (std::vector<std::string>{
-                                        "max_gripper_opening", "hardware_joint_limits",
-                                        "collision_padding"}));
+  EXPECT_EQ(youbot->option_names(),
+            (std::vector<std::string>{"max_gripper_opening", "hardware_joint_limits",
+                                      "collision_padding"}));
 }
 
 TEST(RobotRegistry, OptionsNotGivenTakeTheModelsDefaults) {
@@ -51,9 +51,9 @@ TEST(RobotRegistry, OptionsNotGivenTakeTheModelsDefaults) {
 }
 
 TEST(RobotRegistry, GivenOptionsReachTheModel) {
-  const RobotModelPtr made = default_robot_registry().make(
-      "youbot", {{.name = "max_gripper_opening", .value = 0.02},
-                 {.name = "hardware_joint_limits", .value = true}});
+  const RobotModelPtr made =
+      default_robot_registry().make("youbot", {{.name = "max_gripper_opening", .value = 0.02},
+                                               {.name = "hardware_joint_limits", .value = true}});
   EXPECT_EQ(made->gripper().max_opening, 0.02);
   EXPECT_TRUE(same_limits(*made, *make_youbot({.hardware_joint_limits = true})));
   EXPECT_FALSE(same_limits(*made, *make_youbot()));
@@ -66,9 +66,9 @@ TEST(RobotRegistry, UnknownModelListsTheKnownOnes) {
 }
 
 TEST(RobotRegistry, UnknownOptionListsTheAllowedOnesAtTheOption) {
-  const InputError error = make_error(default_robot_registry(), "youbot",
-                                      {{.name = "wrist_camera", .value = true,
-                                        .where = {"team.yaml", 2, 40}}});
+  const InputError error =
+      make_error(default_robot_registry(), "youbot",
+                 {{.name = "wrist_camera", .value = true, .where = {"team.yaml", 2, 40}}});
   EXPECT_EQ(error.message(),
             "unknown option 'wrist_camera' of robot model 'youbot'; allowed options: "
             "max_gripper_opening, hardware_joint_limits, collision_padding");
@@ -77,10 +77,12 @@ TEST(RobotRegistry, UnknownOptionListsTheAllowedOnesAtTheOption) {
 
 TEST(RobotRegistry, OptionsAreCheckedAgainstTheirKindAndBound) {
   const RobotRegistry& registry = default_robot_registry();
-  EXPECT_EQ(make_error(registry, "youbot", {{.name = "max_gripper_opening", .value = 0.0}}).message(),
-            "max_gripper_opening (m) must be positive, got 0");
-  EXPECT_EQ(make_error(registry, "youbot", {{.name = "collision_padding", .value = -0.5}}).message(),
-            "collision_padding (m) must be zero or positive, got -0.5");
+  EXPECT_EQ(
+      make_error(registry, "youbot", {{.name = "max_gripper_opening", .value = 0.0}}).message(),
+      "max_gripper_opening (m) must be positive, got 0");
+  EXPECT_EQ(
+      make_error(registry, "youbot", {{.name = "collision_padding", .value = -0.5}}).message(),
+      "collision_padding (m) must be zero or positive, got -0.5");
   EXPECT_EQ(
       make_error(registry, "youbot", {{.name = "hardware_joint_limits", .value = 1.0}}).message(),
       "expected true or false for hardware_joint_limits, got 1");

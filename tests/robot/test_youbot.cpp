@@ -54,8 +54,7 @@ Pose arm_link_5_in_base(const RobotModel& robot, const JointVector& arm) {
 
 // The closed-form forward kinematics of the planar arm, written independently of the URDF chain.
 Pose closed_form_arm_link_5(const JointVector& q) {
-  const double t1 = kJ1 - q[0], t2 = q[1] - kJ2, t3 = q[2] + kJ3, t4 = q[3] - kJ4,
-               t5 = kJ5 - q[4];
+  const double t1 = kJ1 - q[0], t2 = q[1] - kJ2, t3 = q[2] + kJ3, t4 = q[3] - kJ4, t5 = kJ5 - q[4];
   const Vec3 c(0.167, 0, 0.142), z = Vec3::UnitZ();
   const Vec3 u(std::cos(t1), std::sin(t1), 0), n(-std::sin(t1), std::cos(t1), 0);
   const double phi = t2 + t3 + t4;
@@ -237,8 +236,7 @@ void check_round_trip(const RobotModel& robot, std::uint64_t seed, int count,
 
 TEST(YouBotIk, RoundTripOfRandomConfigurations) {
   const auto robot = make_youbot();
-  check_round_trip(*robot, 20150526, 5000,
-                   [&](Rng& rng) { return random_joints(*robot, rng); });
+  check_round_trip(*robot, 20150526, 5000, [&](Rng& rng) { return random_joints(*robot, rng); });
 }
 
 TEST(YouBotIk, RoundTripWithDriverLimits) {
@@ -276,8 +274,7 @@ TEST(YouBotIk, FindsBothElbowsAndTheFlippedBranch) {
 
   // The arm leaning back over itself with the approach pointing toward the joint-1 axis.
   const JointVector back = from_net(0, -30 * kDeg, -40 * kDeg, -20 * kDeg, 0);
-  const auto back_solutions =
-      robot->inverse_kinematics(robot->gripper_pose({base, back, 0}), base);
+  const auto back_solutions = robot->inverse_kinematics(robot->gripper_pose({base, back, 0}), base);
   bool flipped = false;
   for (const auto& s : back_solutions) flipped |= (s.branch & 1) != 0;
   EXPECT_TRUE(flipped);
@@ -296,8 +293,8 @@ TEST(YouBotIk, PoseOutsideTheArmPlaneHasNoSolution) {
   EXPECT_TRUE(robot->inverse_kinematics(shifted, base).empty());
   // Tilt the approach out of the plane about the approach-perpendicular in-plane axis.
   Pose tilted = X_WG;
-  tilted.linear() = Eigen::AngleAxisd(1e-4, X_WG.linear().col(0)).toRotationMatrix() *
-                    X_WG.linear();
+  tilted.linear() =
+      Eigen::AngleAxisd(1e-4, X_WG.linear().col(0)).toRotationMatrix() * X_WG.linear();
   tilted.translation() = X_WG.translation();
   EXPECT_TRUE(robot->inverse_kinematics(tilted, base).empty());
   // Out of reach.
@@ -341,8 +338,8 @@ void check_placements(bool vertical, std::uint64_t seed, int count) {
     double nearest = 1e300;
     for (const PlanarPose& base : placements) {
       const auto solutions = robot->inverse_kinematics(target.X_WG, base);
-      ASSERT_FALSE(solutions.empty()) << context << " base " << base.x << " " << base.y << " "
-                                      << base.yaw;
+      ASSERT_FALSE(solutions.empty())
+          << context << " base " << base.x << " " << base.y << " " << base.yaw;
       for (const IkSolution& s : solutions) {
         const Pose X = robot->gripper_pose({base, s.arm, 0.0});
         ASSERT_LT(translation_distance(X, target.X_WG), 1e-8) << context;
@@ -377,9 +374,13 @@ TEST(YouBotBasePlacement, WorkBoundCoversThePlacementsReturned) {
   EXPECT_GT(robot->base_placement_work_bound({.distance_step = 1e-9, .yaw_step = 1e-8}), 1e20);
 }
 
-TEST(YouBotBasePlacement, EveryPlacementReachesNonVerticalPoses) { check_placements(false, 9, 300); }
+TEST(YouBotBasePlacement, EveryPlacementReachesNonVerticalPoses) {
+  check_placements(false, 9, 300);
+}
 
-TEST(YouBotBasePlacement, EveryPlacementReachesVerticalPoses) { check_placements(true, 10, 60); }
+TEST(YouBotBasePlacement, EveryPlacementReachesVerticalPoses) {
+  check_placements(true, 10, 60);
+}
 
 TEST(YouBotBasePlacement, DeterministicAndInvariantToWorldShift) {
   const auto robot = make_youbot();

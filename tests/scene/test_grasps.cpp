@@ -77,8 +77,8 @@ void expect_valid_grasps(const std::vector<Grasp>& grasps, const TestPart& part,
     EXPECT_NEAR(R.col(1).dot(R.col(2)), 0.0, 1e-12);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
     // Opened by the clearance, neither fingers nor palm touch the part...
-    EXPECT_FALSE(gripper_touches(grasp, part.body, grasp.width + 2 * options.clearance,
-                                 options.clearance));
+    EXPECT_FALSE(
+        gripper_touches(grasp, part.body, grasp.width + 2 * options.clearance, options.clearance));
     // ...and closed a little past the width, the fingers do: they sit on the faces.
     const CollisionBody closed("closed", gripper.fingers(grasp.width - 0.0005));
     EXPECT_TRUE(geometry::intersects(closed, grasp.X_PG, part.body, Pose::Identity()));
@@ -144,8 +144,8 @@ TEST(GenerateGrasps, MeshPrimitivesGetNoGeneratedGrasps) {
   auto mesh = std::make_shared<geometry::TriangleMesh>();
   mesh->vertices = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)};
   mesh->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  const TestPart part = make_part({{std::shared_ptr<const geometry::TriangleMesh>(mesh),
-                                    Pose::Identity(), "tetrahedron"}});
+  const TestPart part = make_part(
+      {{std::shared_ptr<const geometry::TriangleMesh>(mesh), Pose::Identity(), "tetrahedron"}});
   EXPECT_TRUE(generate_grasps(part.shape, part.body, youbot_gripper(), {}).empty());
 }
 
@@ -263,9 +263,9 @@ void expect_sample_count_refused(const TestPart& part, double step,
 
 TEST(GenerateGrasps, FaceTooLongForTheStepIsRefused) {
   const TestPart long_panel = make_part({{Box{Vec3(1e9, 0.012, 0.25)}, Pose::Identity(), "long"}});
-  expect_sample_count_refused(long_panel, 0.01,
-                              {"grasp_step", "positions along a face", "1e+11 samples",
-                               "10000000 allowed"});
+  expect_sample_count_refused(
+      long_panel, 0.01,
+      {"grasp_step", "positions along a face", "1e+11 samples", "10000000 allowed"});
 }
 
 TEST(GenerateGrasps, StepTooFineForTheFaceIsRefused) {
@@ -309,15 +309,15 @@ TEST(ExplicitGrasp, MeasuredWidthMatchesGeneratedGrasps) {
 
 TEST(ExplicitGrasp, OffCentreGraspIsRejected) {
   const TestPart part = panel();
-  const std::string reason = check_explicit_grasp(top_edge_grasp(0.05, 0.004, 0.12), part.body,
-                                                  youbot_gripper(), {});
+  const std::string reason =
+      check_explicit_grasp(top_edge_grasp(0.05, 0.004, 0.12), part.body, youbot_gripper(), {});
   EXPECT_NE(reason.find("not centred"), std::string::npos) << reason;
 }
 
 TEST(ExplicitGrasp, GraspAboveThePartHasNothingBetweenTheFingers) {
   const TestPart part = panel();
-  const std::string reason = check_explicit_grasp(top_edge_grasp(0.05, 0.0, 0.20), part.body,
-                                                  youbot_gripper(), {});
+  const std::string reason =
+      check_explicit_grasp(top_edge_grasp(0.05, 0.0, 0.20), part.body, youbot_gripper(), {});
   EXPECT_NE(reason.find("nothing lies between the fingers"), std::string::npos) << reason;
 }
 
@@ -339,8 +339,10 @@ TEST(ExplicitGrasp, PalmPenetratingThePartIsRejected) {
 
 // The work estimate counts at least the grasps generation makes, at every step.
 TEST(GraspCountBound, CoversTheGeneratedGrasps) {
-  const TestPart rod = make_part({{Cylinder{.radius = 0.009, .length = 0.2}, Pose::Identity(), ""}});
-  const TestPart disc = make_part({{Cylinder{.radius = 0.05, .length = 0.015}, Pose::Identity(), ""}});
+  const TestPart rod =
+      make_part({{Cylinder{.radius = 0.009, .length = 0.2}, Pose::Identity(), ""}});
+  const TestPart disc =
+      make_part({{Cylinder{.radius = 0.05, .length = 0.015}, Pose::Identity(), ""}});
   for (const TestPart& part : {panel(), h_frame(), rod, disc}) {
     for (const double step : {0.05, 0.02, 0.007}) {
       GraspGenerationOptions options;

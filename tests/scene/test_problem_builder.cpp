@@ -151,7 +151,8 @@ TEST(ProblemBuilderErrors, DuplicateNamesCiteTheFirstDefinitionWhenItHasALocatio
   located.add_part({.name = "bar", .shape = bar_shape(), .name_where = {"f.yaml", 4, 11}});
   located.add_part({.name = "bar", .shape = bar_shape(), .name_where = {"f.yaml", 5, 11}});
   located.add_pick({.name = "pick_bar", .part = "bar"});
-  expect_words(build_error(located), {"duplicate part name 'bar'", "already defined at f.yaml:4:11"});
+  expect_words(build_error(located),
+               {"duplicate part name 'bar'", "already defined at f.yaml:4:11"});
 }
 
 TEST(ProblemBuilderErrors, AnAssemblyIsUsedOnceAndAPartPickedOnce) {
@@ -176,15 +177,17 @@ TEST(ProblemBuilderErrors, CyclesAreNamed) {
   ProblemBuilder builder = two_bars();
   builder.add_assembly_operation({.name = "first", .output = "x", .inputs = {{.assembly = "y"}}});
   builder.add_assembly_operation({.name = "second", .output = "y", .inputs = {{.assembly = "x"}}});
-  expect_words(build_error(builder), {"operations form a cycle", "'first' needs the output of 'second'",
-                                      "which needs the output of 'first'"});
+  expect_words(build_error(builder),
+               {"operations form a cycle", "'first' needs the output of 'second'",
+                "which needs the output of 'first'"});
 }
 
 TEST(ProblemBuilderErrors, UnknownInputListsPartsAndOutputs) {
   ProblemBuilder builder = two_bars();
-  builder.add_assembly_operation({.name = "more", .output = "frame3", .inputs = {{.assembly = "seat"}}});
-  expect_words(build_error(builder),
-               {"unknown assembly 'seat' in input 1 of operation 'more'", "(bar, rod)", "(frame, frame3)"});
+  builder.add_assembly_operation(
+      {.name = "more", .output = "frame3", .inputs = {{.assembly = "seat"}}});
+  expect_words(build_error(builder), {"unknown assembly 'seat' in input 1 of operation 'more'",
+                                      "(bar, rod)", "(frame, frame3)"});
 }
 
 TEST(ProblemBuilderErrors, WhatAFileCannotSayIsCheckedToo) {
@@ -194,7 +197,8 @@ TEST(ProblemBuilderErrors, WhatAFileCannotSayIsCheckedToo) {
   expect_words(build_error(no_team), {"problem 'no_team' has no robot model"});
 
   ProblemBuilder flat = two_bars();
-  flat.add_part({.name = "sheet", .shape = {{{geometry::Box{Vec3(0.1, 0.1, 0.0)}, Pose::Identity(), ""}}}});
+  flat.add_part(
+      {.name = "sheet", .shape = {{{geometry::Box{Vec3(0.1, 0.1, 0.0)}, Pose::Identity(), ""}}}});
   expect_words(build_error(flat), {"shape 1 of part 'sheet'", "positive size"});
 
   ProblemBuilder skewed = two_bars();
@@ -206,7 +210,8 @@ TEST(ProblemBuilderErrors, WhatAFileCannotSayIsCheckedToo) {
 
   ProblemBuilder no_inputs = two_bars();
   no_inputs.add_assembly_operation({.name = "empty", .output = "nothing"});
-  expect_words(build_error(no_inputs), {"inputs of operation 'empty' must list at least one entry"});
+  expect_words(build_error(no_inputs),
+               {"inputs of operation 'empty' must list at least one entry"});
 }
 
 TEST(ProblemBuilderErrors, PartWithoutGrasps) {

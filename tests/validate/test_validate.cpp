@@ -311,8 +311,9 @@ TEST_F(CorruptedChairPlan, APairTheProblemDoesNotHave) {
   plan_.pairs.push_back({"pick_seat", "pick_back", "seat", false, ""});
   const auto report = expect_rejected("transfer");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
-  EXPECT_NE(describe(report).find("the pair 'pick_seat' -> 'pick_back', which the problem does not have"),
-            std::string::npos)
+  EXPECT_NE(
+      describe(report).find("the pair 'pick_seat' -> 'pick_back', which the problem does not have"),
+      std::string::npos)
       << describe(report);
 }
 

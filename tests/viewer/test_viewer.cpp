@@ -17,8 +17,8 @@
 #include "tenon/core/error.h"
 #include "tenon/domain/domain.h"
 #include "tenon/io/problem_yaml.h"
-#include "tenon/viewer/page.h"
 #include "tenon/plan/plan_json.h"
+#include "tenon/viewer/page.h"
 #include "tenon/viewer/scene_document.h"
 
 namespace tenon::viewer {
@@ -34,11 +34,12 @@ const std::string kChair = kSource + "/examples/chair.yaml";
 const std::string kSmallPair = kSource + "/tests/data/small_pair.yaml";
 
 // `tenon plan` with a regrasp target as its stop (the time limit is a net that never decides).
-plan::PlanDocument plan_with_cli(const std::string& problem, int target_regrasps, const TempFolder& folder) {
+plan::PlanDocument plan_with_cli(const std::string& problem, int target_regrasps,
+                                 const TempFolder& folder) {
   const std::string out = folder.file(std::filesystem::path(problem).stem().string() + ".json");
-  const auto run = run_tenon({"plan", problem, "--seed", "1", "--target-regrasps",
-                              std::to_string(target_regrasps), "--time-limit", "1000", "--quiet",
-                              "--out", out});
+  const auto run =
+      run_tenon({"plan", problem, "--seed", "1", "--target-regrasps",
+                 std::to_string(target_regrasps), "--time-limit", "1000", "--quiet", "--out", out});
   EXPECT_EQ(run.exit_code, 0) << run.err;
   return plan::read_plan_file(out);
 }
@@ -74,7 +75,8 @@ void expect_same_shape(const Json& shapes, const Json& index, const geometry::Sh
   const Json& drawn = shapes.at(index.get<std::size_t>());
   if (const auto* box = std::get_if<geometry::Box>(&shape)) {
     ASSERT_EQ(drawn.at("type"), "box") << what;
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(drawn.at("size").at(k).get<double>(), box->size[k]) << what;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(drawn.at("size").at(k).get<double>(), box->size[k]) << what;
   } else if (const auto* cylinder = std::get_if<geometry::Cylinder>(&shape)) {
     ASSERT_EQ(drawn.at("type"), "cylinder") << what;
     EXPECT_EQ(drawn.at("radius").get<double>(), cylinder->radius) << what;
@@ -100,7 +102,8 @@ void expect_robot_is_collision_model(const scene::Problem& problem, const Json& 
     const auto& primitives = bodies[b].geometry.primitives();
     ASSERT_EQ(drawn_bodies[b].at("primitives").size(), primitives.size()) << bodies[b].name;
     for (std::size_t p = 0; p < primitives.size(); ++p, ++k) {
-      const std::string where = what + ", body " + bodies[b].name + ", primitive " + std::to_string(p);
+      const std::string where =
+          what + ", body " + bodies[b].name + ", primitive " + std::to_string(p);
       expect_same_shape(document.at("shapes"), drawn_bodies[b]["primitives"][p].at("shape"),
                         primitives[p].shape, where);
       Pose X_WS = X_WB[b] * primitives[p].X_FS;
@@ -118,7 +121,8 @@ robot::RobotConfiguration configuration_of(const Json& robot) {
   q.base = {robot["base"]["x"].get<double>(), robot["base"]["y"].get<double>(),
             robot["base"]["yaw"].get<double>()};
   q.arm.size = static_cast<int>(robot["joints"].size());
-  for (int j = 0; j < q.arm.size; ++j) q.arm[j] = robot["joints"][static_cast<std::size_t>(j)].get<double>();
+  for (int j = 0; j < q.arm.size; ++j)
+    q.arm[j] = robot["joints"][static_cast<std::size_t>(j)].get<double>();
   q.gripper_opening = robot["gripper_opening"].get<double>();
   return q;
 }
@@ -152,7 +156,8 @@ TEST(SceneDocument, TheGripperDrawnSitsOnThePlannedGrasp) {
       const auto placement = std::find_if(assembly.parts.begin(), assembly.parts.end(),
                                           [&](const auto& p) { return p.part == part; });
       ASSERT_NE(placement, assembly.parts.end());
-      const Pose X_WG_expected = operation.X_WO * operation.inputs[i].X_OI * placement->X_AP * planned.X_PG;
+      const Pose X_WG_expected =
+          operation.X_WO * operation.inputs[i].X_OI * placement->X_AP * planned.X_PG;
       const Pose drawn = pose_from_array(c.document["operations"][o]["inputs"][i]["robot"]["X_WG"]);
       EXPECT_LT(translation_gap(drawn, X_WG_expected), 1e-6) << operation.name;
       EXPECT_LT(rotation_gap(drawn, X_WG_expected), 1e-6) << operation.name;
@@ -170,7 +175,8 @@ TEST(SceneDocument, EachChairOperationHasItsRobotsAndParts) {
   for (const Json& operation : operations) {
     const std::string name = operation.at("name");
     const auto found = assembly_counts.find(name);
-    const auto expected = found == assembly_counts.end() ? std::pair<std::size_t, std::size_t>{1, 1} : found->second;
+    const auto expected =
+        found == assembly_counts.end() ? std::pair<std::size_t, std::size_t>{1, 1} : found->second;
     EXPECT_EQ(operation.at("kind"), found == assembly_counts.end() ? "pick" : "assembly") << name;
     EXPECT_EQ(operation.at("inputs").size(), expected.first) << name;
     EXPECT_EQ(operation.at("parts").size(), expected.second) << name;
@@ -202,7 +208,8 @@ TEST(SceneDocument, PartsAreDrawnWhereTheOperationHoldsThem) {
   }
 }
 
-void expect_refused(const scene::Problem& problem, const plan::PlanDocument& plan, const std::string& words) {
+void expect_refused(const scene::Problem& problem, const plan::PlanDocument& plan,
+                    const std::string& words) {
   try {
     (void)scene_document(problem, {.plan = &plan});
     ADD_FAILURE() << "the plan was not refused; expected a message with '" << words << "'";
@@ -217,7 +224,8 @@ TEST(SceneDocument, RefusesAPlanOfAnotherProblem) {
   TempFolder folder;
   const plan::PlanDocument small_pair_plan = plan_with_cli(kSmallPair, 0, folder);
   expect_refused(c.problem, small_pair_plan, "made for problem 'small_pair', not 'chair'");
-  expect_refused(io::load_problem(kSmallPair), c.plan, "made for problem 'chair', not 'small_pair'");
+  expect_refused(io::load_problem(kSmallPair), c.plan,
+                 "made for problem 'chair', not 'small_pair'");
 }
 
 TEST(SceneDocument, RefusesAPlanOfAnEditedProblemFile) {
@@ -248,9 +256,12 @@ TEST(SceneDocument, RefusesAPlanWhoseOperationsDoNotMatch) {
 scene::Problem raised_small_pair() {
   std::string text = slurp(kSmallPair);
   const std::vector<std::pair<std::string, std::string>> lifts = {
-      {"[2.0, -2.0, 0.08]", "[2.0, -2.0, 0.33]"}, {"[0.0, -2.0, 0.06]", "[0.0, -2.0, 0.31]"},
-      {"[2.0, -2.0, 0.169]", "[2.0, -2.0, 0.419]"}, {"[1.0, 0.0, 0.10]", "[1.0, 0.0, 0.35]"},
-      {"robots: {model: youbot, count: 2}", "robots: {model: youbot, count: 2}\nfloor: {height: 0.25}"}};
+      {"[2.0, -2.0, 0.08]", "[2.0, -2.0, 0.33]"},
+      {"[0.0, -2.0, 0.06]", "[0.0, -2.0, 0.31]"},
+      {"[2.0, -2.0, 0.169]", "[2.0, -2.0, 0.419]"},
+      {"[1.0, 0.0, 0.10]", "[1.0, 0.0, 0.35]"},
+      {"robots: {model: youbot, count: 2}",
+       "robots: {model: youbot, count: 2}\nfloor: {height: 0.25}"}};
   for (const auto& [from, to] : lifts) {
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -276,7 +287,8 @@ TEST(SceneDocument, ProblemOnlyWithDomainsHasSizesAndGhostsOnTheRaisedFloor) {
       EXPECT_EQ(sample.size(), std::min<std::size_t>(5, variable.values.size()));
       for (const Json& ghost : sample) {
         const auto& value = variable.values.at(ghost.at("value").get<std::size_t>());
-        expect_robot_is_collision_model(problem, document, ghost, value.q, variable.name + " ghost");
+        expect_robot_is_collision_model(problem, document, ghost, value.q,
+                                        variable.name + " ghost");
         ++ghosts;
       }
     }
@@ -298,7 +310,9 @@ TEST(Page, TheChairPageIsSelfContainedAndUnderThreeMegabytes) {
   const std::regex external(R"(<(script|link|img|iframe)[^>]*(src|href)\s*=)", std::regex::icase);
   EXPECT_FALSE(std::regex_search(page, external));
   std::size_t scripts = 0;
-  for (auto at = page.find("</script>"); at != std::string::npos; at = page.find("</script>", at + 1)) ++scripts;
+  for (auto at = page.find("</script>"); at != std::string::npos;
+       at = page.find("</script>", at + 1))
+    ++scripts;
   EXPECT_EQ(scripts, 4u);
 }
 
@@ -307,9 +321,12 @@ TEST(Page, NoNameInTheSceneCanCloseItsScriptElement) {
   scene["problem"]["name"] = "chair</script><script>alert(1)";
   const std::string page = page_html(scene);
   EXPECT_NE(page.find(R"(chair<\/script><script>alert(1))"), std::string::npos);
-  EXPECT_NE(page.find("<title>tenon: chair&lt;/script&gt;&lt;script&gt;alert(1)</title>"), std::string::npos);
+  EXPECT_NE(page.find("<title>tenon: chair&lt;/script&gt;&lt;script&gt;alert(1)</title>"),
+            std::string::npos);
   std::size_t scripts = 0;
-  for (auto at = page.find("</script>"); at != std::string::npos; at = page.find("</script>", at + 1)) ++scripts;
+  for (auto at = page.find("</script>"); at != std::string::npos;
+       at = page.find("</script>", at + 1))
+    ++scripts;
   EXPECT_EQ(scripts, 4u);
 }
 

@@ -73,11 +73,12 @@ void draw_plots(const BenchOptions& options, const std::vector<experiments::RunR
                 const std::vector<experiments::TableRow>& table) {
   for (const auto& row : table) {
     std::string error;
-    if (options.regrasp_plots &&
-        !experiments::plot_regrasps(runs, row.instance, options.out, row.instance + "-regrasps", error)) {
+    if (options.regrasp_plots && !experiments::plot_regrasps(runs, row.instance, options.out,
+                                                             row.instance + "-regrasps", error)) {
       std::cerr << "bench: warning: " << error << "\n";
     }
-    if (!experiments::plot_transfers(runs, row.instance, options.out, row.instance + "-transfers", error)) {
+    if (!experiments::plot_transfers(runs, row.instance, options.out, row.instance + "-transfers",
+                                     error)) {
       std::cerr << "bench: warning: " << error << "\n";
     }
   }
@@ -90,7 +91,8 @@ int run_bench_command(const BenchOptions& options) {
   experiments::BenchProgress progress;
   progress.status = [terminal](const std::string& line) {
     if (terminal) {
-      std::cerr << "\r\033[K" << "bench: " << line << std::flush;
+      std::cerr << "\r\033[K"
+                << "bench: " << line << std::flush;
     } else {
       std::cerr << "bench: " << line << "\n";
     }
@@ -101,8 +103,9 @@ int run_bench_command(const BenchOptions& options) {
   const auto table = experiments::table_one(runs);
   write_results(options, runs, table);
   if (options.plots) draw_plots(options, runs, table);
-  std::cerr << "bench: " << runs.size() << " runs; results in " << options.out << "/runs.csv, runs.json, table.txt"
-            << (options.plots ? " and the plots there" : "") << "\n";
+  std::cerr << "bench: " << runs.size() << " runs; results in " << options.out
+            << "/runs.csv, runs.json, table.txt" << (options.plots ? " and the plots there" : "")
+            << "\n";
   int invalid = 0;
   for (const auto& run : runs) invalid += run.plan_found && !run.plan_valid;
   if (invalid > 0) {
@@ -117,20 +120,23 @@ int run_bench_command(const BenchOptions& options) {
 Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* sub = app.add_subcommand(
-      "bench", "Run planners over problem files for several seeds, validate every plan, and write "
-               "a CSV and JSON row per run, the paper's Table I and plots");
+      "bench",
+      "Run planners over problem files for several seeds, validate every plan, and write "
+      "a CSV and JSON row per run, the paper's Table I and plots");
   sub->add_option("problems", options->problem_files, "problem files (YAML)")->required();
   sub->add_option("--planners", options->planners, "planners to run, of " + planner_list())
       ->check(CLI::IsMember(planners::planner_names()))
       ->capture_default_str();
-  sub->add_option("--seeds", options->seeds, "runs per planner and problem, seeds first-seed, +1, ...")
+  sub->add_option("--seeds", options->seeds,
+                  "runs per planner and problem, seeds first-seed, +1, ...")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--naive-seeds", options->naive_seeds,
                   "runs per problem of each planner that is not anytime, such as naive (default: "
                   "--seeds)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--first-seed", options->first_seed, "seed of the first run")->capture_default_str();
+  sub->add_option("--first-seed", options->first_seed, "seed of the first run")
+      ->capture_default_str();
   sub->add_option("--time-limit", options->time_limit, "seconds per run at most")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

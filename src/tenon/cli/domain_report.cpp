@@ -46,8 +46,12 @@ CLI::Validator number_check(bool allow_zero) {
 
 }  // namespace
 
-CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator positive_number() {
+  return number_check(false);
+}
 
-CLI::Validator non_negative_number() { return number_check(true); }
+CLI::Validator non_negative_number() {
+  return number_check(true);
+}
 
 }  // namespace tenon::cli

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
-#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/domain_report.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -31,7 +31,9 @@ GraspSet grasps_of(const domain::Variable& variable) {
   return seen;
 }
 
-std::size_t distinct_grasps(const domain::Variable& variable) { return grasps_of(variable).size(); }
+std::size_t distinct_grasps(const domain::Variable& variable) {
+  return grasps_of(variable).size();
+}
 
 // For a sequential pair: how many grasp identities the consumer's variable shares with each input
 // variable of the producer. A transfer needs at least one (a necessary, not sufficient, condition).
@@ -45,7 +47,8 @@ struct SharedGrasps {
   }
 };
 
-std::vector<SharedGrasps> shared_grasps(const scene::Problem& problem, const domain::Domains& domains) {
+std::vector<SharedGrasps> shared_grasps(const scene::Problem& problem,
+                                        const domain::Domains& domains) {
   std::vector<SharedGrasps> result;
   for (const auto& pair : problem.sequential_pairs) {
     SharedGrasps entry;
@@ -142,7 +145,8 @@ int run_domains(const DomainsOptions& options) {
     for (const auto& entry : shared_grasps(problem, domains)) {
       std::cout << "  " << problem.operation(entry.pair->producer).name << " -> "
                 << problem.operation(entry.pair->consumer).name << ":";
-      for (const auto& [name, count] : entry.by_producer_input) std::cout << " " << name << " " << count;
+      for (const auto& [name, count] : entry.by_producer_input)
+        std::cout << " " << name << " " << count;
       if (entry.total() == 0) std::cout << "  (no transfer possible: a regrasp is needed)";
       std::cout << "\n";
     }
@@ -155,8 +159,9 @@ int run_domains(const DomainsOptions& options) {
 Command add_domains_command(CLI::App& app) {
   auto options = std::make_shared<DomainsOptions>();
   CLI::App* sub = app.add_subcommand(
-      "domains", "Build every variable's domain of grasping configurations and report its size, "
-                 "the grasps it represents and why candidates were rejected");
+      "domains",
+      "Build every variable's domain of grasping configurations and report its size, "
+      "the grasps it represents and why candidates were rejected");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_flag("--json", options->json, "print JSON instead of a table");
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")

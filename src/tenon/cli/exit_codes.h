@@ -17,17 +17,24 @@ enum class ExitCode : int {
 
 constexpr ExitCode exit_code_for(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kInput: return ExitCode::kInvalidInput;
-    case ErrorKind::kInfeasible: return ExitCode::kInfeasible;
-    case ErrorKind::kInvalidPlan: return ExitCode::kInvalidPlan;
-    case ErrorKind::kStopped: return ExitCode::kNoPlan;
+    case ErrorKind::kInput:
+      return ExitCode::kInvalidInput;
+    case ErrorKind::kInfeasible:
+      return ExitCode::kInfeasible;
+    case ErrorKind::kInvalidPlan:
+      return ExitCode::kInvalidPlan;
+    case ErrorKind::kStopped:
+      return ExitCode::kNoPlan;
     case ErrorKind::kIo:
-    case ErrorKind::kInternal: return ExitCode::kFailure;
+    case ErrorKind::kInternal:
+      return ExitCode::kFailure;
   }
   return ExitCode::kFailure;
 }
 
 // The status a command's action returns to main.
-constexpr int status(ExitCode code) { return static_cast<int>(code); }
+constexpr int status(ExitCode code) {
+  return static_cast<int>(code);
+}
 
 }  // namespace tenon::cli

@@ -40,7 +40,8 @@ int report_instance(const GenerateOptions& options, const scene::Problem& proble
       << " variables, " << domains.total_values() << " values (domains built in "
       << std::setprecision(1) << build_seconds << " s)\n";
   std::size_t smallest = SIZE_MAX;
-  for (const auto& variable : domains.variables) smallest = std::min(smallest, variable.values.size());
+  for (const auto& variable : domains.variables)
+    smallest = std::min(smallest, variable.values.size());
   out << "  smallest domain: " << smallest << " values\n";
   for (const auto& op : report.operations) {
     out << "  " << std::left << std::setw(12) << op.operation << std::right << " " << op.variables
@@ -75,11 +76,13 @@ int run_generate(const GenerateOptions& options) {
 Command add_generate_command(CLI::App& app) {
   auto options = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "generate", "Write a scalability instance of the paper (Stairs-N, Grid-NxN) as a problem file");
+      "generate",
+      "Write a scalability instance of the paper (Stairs-N, Grid-NxN) as a problem file");
   sub->add_option("kind", options->kind, "stairs or grid")
       ->required()
       ->check(CLI::IsMember({"stairs", "grid"}));
-  sub->add_option("size", options->size, "steps of the staircase, or cells along a side of the grid")
+  sub->add_option("size", options->size,
+                  "steps of the staircase, or cells along a side of the grid")
       ->required()
       ->check(CLI::PositiveNumber);
   sub->add_option("--out", options->out, "problem file to write; standard output if omitted");

@@ -5,9 +5,12 @@ namespace {
 
 std::string type_name(const planners::Parameter& parameter) {
   switch (parameter.type) {
-    case planners::ParameterType::kInteger: return "UINT";
-    case planners::ParameterType::kReal: return "FLOAT";
-    default: return "TEXT";
+    case planners::ParameterType::kInteger:
+      return "UINT";
+    case planners::ParameterType::kReal:
+      return "FLOAT";
+    default:
+      return "TEXT";
   }
 }
 
@@ -22,7 +25,8 @@ CLI::Validator check_of(const planners::Parameter& parameter) {
 
 }  // namespace
 
-ParameterFlags::ParameterFlags(CLI::App& command, std::vector<const planners::Parameter*> parameters)
+ParameterFlags::ParameterFlags(CLI::App& command,
+                               std::vector<const planners::Parameter*> parameters)
     : parameters_(std::move(parameters)) {
   for (const planners::Parameter* parameter : parameters_) {
     if (parameter->type == planners::ParameterType::kBool) {
@@ -30,7 +34,8 @@ ParameterFlags::ParameterFlags(CLI::App& command, std::vector<const planners::Pa
           command.add_flag(parameter->flag(), switches_[parameter->name], parameter->help);
       continue;
     }
-    CLI::Option* option = command.add_option(parameter->flag(), texts_[parameter->name], parameter->help);
+    CLI::Option* option =
+        command.add_option(parameter->flag(), texts_[parameter->name], parameter->help);
     option->type_name(type_name(*parameter))->check(check_of(*parameter));
     if (!parameter->can_be_off) option->default_str(parameter->default_shown());
     options_[parameter->name] = option;

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "tenon/cli/commands.h"
-#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/domain_report.h"
+#include "tenon/cli/exit_codes.h"
 #include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
@@ -19,8 +19,8 @@
 #include "tenon/plan/files.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/planners/grasp_csp.h"
-#include "tenon/planners/plan_export.h"
 #include "tenon/planners/parameters.h"
+#include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
 
 namespace tenon::cli {
@@ -102,8 +102,9 @@ class ProgressLine final : public planners::PlannerObserver {
   void draw(int imposed, double seconds, bool force) {
     if (!force && seconds - last_draw_ < 0.1) return;
     std::ostringstream line;
-    line << "\r\033[K" << "tenon: best " << describe_best() << " | imposing " << imposed
-         << " transfers | " << std::fixed << std::setprecision(1) << seconds << " s";
+    line << "\r\033[K"
+         << "tenon: best " << describe_best() << " | imposing " << imposed << " transfers | "
+         << std::fixed << std::setprecision(1) << seconds << " s";
     std::cerr << line.str() << std::flush;
     drawn_ = true;
     last_draw_ = seconds;
@@ -149,8 +150,8 @@ domain::Domains build_domains(const scene::Problem& problem, const PlanOptions& 
               << (terminal ? "" : "\n") << std::flush;
     domain_options.progress = [terminal](std::size_t done, std::size_t total) {
       if (terminal) {
-        std::cerr << "\r\033[Ktenon: building domains: " << done << " of " << total
-                  << " variables" << (done == total ? "\n" : "") << std::flush;
+        std::cerr << "\r\033[Ktenon: building domains: " << done << " of " << total << " variables"
+                  << (done == total ? "\n" : "") << std::flush;
       }
     };
   }
@@ -160,8 +161,8 @@ domain::Domains build_domains(const scene::Problem& problem, const PlanOptions& 
 // Writes the plan to --out (atomically) or standard output.
 void write_plan(const PlanOptions& options, const planners::RunOptions& run,
                 const planners::GraspCsp& csp, const planners::PlannerResult& result) {
-  const auto document = planners::make_plan_document(csp, result, run.planner, run.planner_options.seed,
-                                               recorded_options(run, csp.problem()));
+  const auto document = planners::make_plan_document(
+      csp, result, run.planner, run.planner_options.seed, recorded_options(run, csp.problem()));
   const std::string json = plan::to_json(document);
   if (options.out.empty() || options.out == "-") {
     std::cout << json;
@@ -186,10 +187,12 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
   write_plan(options, run, csp, result);
   if (!options.quiet) {
     std::cerr << "tenon: " << count(result.regrasps, "regrasp") << ", " << result.transfers
-              << " of " << count(result.potential_transfers, "transfer") << (result.optimal ? " (optimal)" : "")
-              << "; stopped by " << to_string(result.stopped_by) << " after " << std::fixed
-              << std::setprecision(2) << result.seconds << " s";
-    if (!options.out.empty() && options.out != "-") std::cerr << "; plan written to " << options.out;
+              << " of " << count(result.potential_transfers, "transfer")
+              << (result.optimal ? " (optimal)" : "") << "; stopped by "
+              << to_string(result.stopped_by) << " after " << std::fixed << std::setprecision(2)
+              << result.seconds << " s";
+    if (!options.out.empty() && options.out != "-")
+      std::cerr << "; plan written to " << options.out;
     std::cerr << "\n";
   }
   return 0;
@@ -233,8 +236,9 @@ int run_plan(const PlanOptions& options) {
 Command add_plan_command(CLI::App& app) {
   auto options = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
-      "plan", "Plan robot configurations and grasps for every operation, with as few regrasps as "
-              "the planner finds; Ctrl-C or SIGTERM stops and keeps the best plan");
+      "plan",
+      "Plan robot configurations and grasps for every operation, with as few regrasps as "
+      "the planner finds; Ctrl-C or SIGTERM stops and keeps the best plan");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   options->flags = std::make_shared<ParameterFlags>(*sub, all_parameters());
   sub->add_option("--options-from", options->options_from,

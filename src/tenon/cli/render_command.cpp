@@ -12,9 +12,9 @@
 #include "tenon/cli/commands.h"
 #include "tenon/core/error.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/plan_json.h"
 #include "tenon/viewer/browser.h"
 #include "tenon/viewer/page.h"
-#include "tenon/plan/plan_json.h"
 #include "tenon/viewer/scene_document.h"
 
 namespace tenon::cli {
@@ -41,7 +41,8 @@ struct RenderOptions {
 void parse_size(const std::string& text, int& width, int& height) {
   static const std::regex pattern(R"(([0-9]{1,5})x([0-9]{1,5}))");
   std::smatch match;
-  if (!std::regex_match(text, match, pattern)) bad_option("--size: expected WIDTHxHEIGHT, e.g. 1280x800, found '" + text + "'");
+  if (!std::regex_match(text, match, pattern))
+    bad_option("--size: expected WIDTHxHEIGHT, e.g. 1280x800, found '" + text + "'");
   width = std::stoi(match[1]);
   height = std::stoi(match[2]);
   if (width < 64 || height < 64 || width > 8192 || height > 8192) {
@@ -65,13 +66,16 @@ void check_camera(const std::string& text) {
   }
   const bool shaped = numbers && (values.size() == 2 || values.size() == 3);
   if (!shaped || std::abs(values[1]) > 90 || (values.size() == 3 && values[2] <= 0)) {
-    bad_option("--camera: expected AZIMUTH,ELEVATION[,DISTANCE] (degrees, degrees in [-90, 90], "
-               "metres > 0), e.g. -120,35; found '" + text + "'");
+    bad_option(
+        "--camera: expected AZIMUTH,ELEVATION[,DISTANCE] (degrees, degrees in [-90, 90], "
+        "metres > 0), e.g. -120,35; found '" +
+        text + "'");
   }
 }
 
 std::string fragment_for(const std::string& operation, const RenderOptions& options) {
-  std::string fragment = "op=" + viewer::percent_encoded(operation) + "&render=1&size=" + options.size;
+  std::string fragment =
+      "op=" + viewer::percent_encoded(operation) + "&render=1&size=" + options.size;
   if (!options.camera.empty()) fragment += "&camera=" + viewer::percent_encoded(options.camera);
   if (options.no_labels) fragment += "&labels=0";
   return fragment;
@@ -84,7 +88,8 @@ std::vector<std::pair<std::string, std::string>> pictures(const scene::Problem& 
   if (options.all) {
     fs::create_directories(options.out_dir);
     for (const auto& operation : problem.operations) {
-      result.emplace_back(operation.name, (fs::path(options.out_dir) / (operation.name + ".png")).string());
+      result.emplace_back(operation.name,
+                          (fs::path(options.out_dir) / (operation.name + ".png")).string());
     }
     return result;
   }
@@ -118,10 +123,11 @@ class PageFolder {
 std::string require_browser() {
   const auto chromium = viewer::find_chromium();
   if (chromium) return *chromium;
-  throw Error("tenon render needs a headless Chromium and found none: install Debian's package "
-              "'chromium' (scripts/install-deps.sh does), or set TENON_CHROMIUM to the browser's "
-              "path. `tenon view` writes the same page without a browser.",
-              ErrorKind::kIo);
+  throw Error(
+      "tenon render needs a headless Chromium and found none: install Debian's package "
+      "'chromium' (scripts/install-deps.sh does), or set TENON_CHROMIUM to the browser's "
+      "path. `tenon view` writes the same page without a browser.",
+      ErrorKind::kIo);
 }
 
 int run_render(const RenderOptions& options) {
@@ -152,8 +158,9 @@ int run_render(const RenderOptions& options) {
 Command add_render_command(CLI::App& app) {
   auto options = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand(
-      "render", "Write a PNG picture of an operation of a plan (or of every operation), drawn by "
-                "the viewer page in headless Chromium (docs/viewer.md)");
+      "render",
+      "Write a PNG picture of an operation of a plan (or of every operation), drawn by "
+      "the viewer page in headless Chromium (docs/viewer.md)");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
   auto* op = sub->add_option("--op", options->operation, "the operation to draw, by name");
@@ -161,10 +168,12 @@ Command add_render_command(CLI::App& app) {
   op->excludes(all);
   auto* out = sub->add_option("--out", options->out, "the picture (PNG), with --op")->needs(op);
   auto* out_dir = sub->add_option("--out-dir", options->out_dir,
-                                  "folder for the pictures, OPERATION.png each, with --all")->needs(all);
+                                  "folder for the pictures, OPERATION.png each, with --all")
+                      ->needs(all);
   op->needs(out);
   all->needs(out_dir);
-  sub->add_option("--size", options->size, "picture size in pixels, WIDTHxHEIGHT (default 1280x800)");
+  sub->add_option("--size", options->size,
+                  "picture size in pixels, WIDTHxHEIGHT (default 1280x800)");
   sub->add_option("--camera", options->camera,
                   "view direction AZIMUTH,ELEVATION[,DISTANCE]: degrees from +x toward +y, degrees "
                   "above the floor, metres from the operation's centre (default -120,35, fitted)");

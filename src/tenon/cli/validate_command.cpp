@@ -22,8 +22,8 @@ int run_validate(const ValidateOptions& options) {
   const auto report = validate::validate_plan(problem, plan);
   if (report.valid()) {
     std::cout << "valid: " << plan.operations.size() << " operations, "
-              << report.configurations_checked << " configurations and "
-              << report.transfers_checked << " transfers checked; " << plan.regrasps
+              << report.configurations_checked << " configurations and " << report.transfers_checked
+              << " transfers checked; " << plan.regrasps
               << (plan.regrasps == 1 ? " regrasp\n" : " regrasps\n");
     return 0;
   }
@@ -43,8 +43,9 @@ int run_validate(const ValidateOptions& options) {
 Command add_validate_command(CLI::App& app) {
   auto options = std::make_shared<ValidateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "validate", "Check a plan against its problem from first principles (exit 4 with every "
-                  "violation listed when it is not valid)");
+      "validate",
+      "Check a plan against its problem from first principles (exit 4 with every "
+      "violation listed when it is not valid)");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
   return {sub, [options] { return run_validate(*options); }};

@@ -49,11 +49,11 @@ int run_view(const ViewOptions& options) {
     domains = domain::build_domains(problem, {});
   }
   const viewer::SceneSources sources{plan ? &*plan : nullptr, domains ? &*domains : nullptr};
-  const viewer::SceneOptions scene_options{
-      .ghosts_per_variable = options.domains ? viewer::kGhostsPerVariable : 0};
+  const viewer::SceneOptions scene_options{.ghosts_per_variable =
+                                               options.domains ? viewer::kGhostsPerVariable : 0};
   viewer::write_page(options.out, viewer::scene_document(problem, sources, scene_options));
-  std::cout << "wrote " << options.out << " ("
-            << megabytes(std::filesystem::file_size(options.out)) << ")\n";
+  std::cout << "wrote " << options.out << " (" << megabytes(std::filesystem::file_size(options.out))
+            << ")\n";
   return 0;
 }
 
@@ -62,8 +62,9 @@ int run_view(const ViewOptions& options) {
 Command add_view_command(CLI::App& app) {
   auto options = std::make_shared<ViewOptions>();
   CLI::App* sub = app.add_subcommand(
-      "view", "Write a self-contained HTML page that shows a problem, or a plan of it, in 3D "
-              "(docs/viewer.md); open it from disk in any browser");
+      "view",
+      "Write a self-contained HTML page that shows a problem, or a plan of it, in 3D "
+      "(docs/viewer.md); open it from disk in any browser");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file,
                   "plan file (JSON); without it the page shows the problem and its domain sizes");

@@ -6,12 +6,18 @@ namespace tenon {
 
 std::string_view to_string(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kInput: return "input";
-    case ErrorKind::kInfeasible: return "infeasible";
-    case ErrorKind::kInvalidPlan: return "invalid_plan";
-    case ErrorKind::kStopped: return "stopped";
-    case ErrorKind::kIo: return "io";
-    case ErrorKind::kInternal: return "internal";
+    case ErrorKind::kInput:
+      return "input";
+    case ErrorKind::kInfeasible:
+      return "infeasible";
+    case ErrorKind::kInvalidPlan:
+      return "invalid_plan";
+    case ErrorKind::kStopped:
+      return "stopped";
+    case ErrorKind::kIo:
+      return "io";
+    case ErrorKind::kInternal:
+      return "internal";
   }
   return "internal";
 }

@@ -14,9 +14,15 @@ double wrap_angle(double angle) {
   return wrapped;
 }
 
-Mat3 rot_x(double angle) { return Eigen::AngleAxisd(angle, Vec3::UnitX()).toRotationMatrix(); }
-Mat3 rot_y(double angle) { return Eigen::AngleAxisd(angle, Vec3::UnitY()).toRotationMatrix(); }
-Mat3 rot_z(double angle) { return Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix(); }
+Mat3 rot_x(double angle) {
+  return Eigen::AngleAxisd(angle, Vec3::UnitX()).toRotationMatrix();
+}
+Mat3 rot_y(double angle) {
+  return Eigen::AngleAxisd(angle, Vec3::UnitY()).toRotationMatrix();
+}
+Mat3 rot_z(double angle) {
+  return Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+}
 
 Mat3 rot_rpy(double roll, double pitch, double yaw) {
   return rot_z(yaw) * rot_y(pitch) * rot_x(roll);

@@ -10,7 +10,9 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+std::uint64_t rotl(std::uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 
 }  // namespace
 
@@ -31,9 +33,13 @@ std::uint64_t Rng::next() {
   return result;
 }
 
-double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Rng::uniform() {
+  return static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
 
-double Rng::uniform(double low, double high) { return low + (high - low) * uniform(); }
+double Rng::uniform(double low, double high) {
+  return low + (high - low) * uniform();
+}
 
 std::uint64_t Rng::below(std::uint64_t bound) {
   // Rejection sampling keeps the result unbiased for any bound.
@@ -43,6 +49,8 @@ std::uint64_t Rng::below(std::uint64_t bound) {
   return draw % bound;
 }
 
-Rng Rng::split() { return Rng(next() ^ 0x5851f42d4c957f2dULL); }
+Rng Rng::split() {
+  return Rng(next() ^ 0x5851f42d4c957f2dULL);
+}
 
 }  // namespace tenon

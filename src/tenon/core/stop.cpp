@@ -6,13 +6,20 @@ namespace tenon {
 
 std::string_view to_string(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "none";
-    case StopReason::kCompleted: return "completed";
-    case StopReason::kTimeLimit: return "time_limit";
-    case StopReason::kInterrupt: return "interrupt";
-    case StopReason::kRegraspCost: return "regrasp_cost";
-    case StopReason::kTarget: return "target";
-    case StopReason::kBudget: return "budget";
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kCompleted:
+      return "completed";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kInterrupt:
+      return "interrupt";
+    case StopReason::kRegraspCost:
+      return "regrasp_cost";
+    case StopReason::kTarget:
+      return "target";
+    case StopReason::kBudget:
+      return "budget";
   }
   return "unknown";
 }
@@ -74,7 +81,9 @@ class AnyStop final : public StopCondition {
 
 }  // namespace
 
-StopConditionPtr stop_never() { return std::make_shared<NeverStop>(); }
+StopConditionPtr stop_never() {
+  return std::make_shared<NeverStop>();
+}
 
 StopConditionPtr stop_after(double seconds) {
   const SteadyClock::time_point now = SteadyClock::now();

@@ -88,7 +88,8 @@ class Backtracker {
         poller_(spec.stop) {
     const std::size_t n_free = problem_.free.size();
     dense_.assign(model.num_variables(), kNotFree);
-    for (std::size_t k = 0; k < n_free; ++k) dense_[problem_.free[k].index()] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n_free; ++k)
+      dense_[problem_.free[k].index()] = static_cast<std::int32_t>(k);
     value_.assign(n_free, -1);
     free_degree_.assign(n_free, 0);
     order_offsets_.reserve(n_free);
@@ -114,7 +115,8 @@ class Backtracker {
       order_.insert(order_.end(), order.begin(), order.end());
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (dense_[arc.other.index()] != kNotFree) ++free_degree_[k];
-        if (spec.label_arc_consistency && arc.soft.valid() && dense_[arc.other.index()] != kNotFree) {
+        if (spec.label_arc_consistency && arc.soft.valid() &&
+            dense_[arc.other.index()] != kNotFree) {
           has_free_label_arcs_ = true;
         }
       }
@@ -125,16 +127,19 @@ class Backtracker {
     if (poller_.poll()) return finish(SearchStatus::kStopped, poller_.reason());
     if (problem_.free.empty()) {
       return finish(detail::fixed_part_consistent(problem_, stats_) ? SearchStatus::kSolved
-                                                                   : SearchStatus::kInfeasible);
+                                                                    : SearchStatus::kInfeasible);
     }
     if (spec_.node_budget && *spec_.node_budget == 0) {
       return finish(SearchStatus::kStopped, StopReason::kBudget);
     }
     if (!detail::fixed_part_consistent(problem_, stats_)) return finish(SearchStatus::kInfeasible);
     switch (filter_by_fixed()) {
-      case Propagation::kStopped: return finish(SearchStatus::kStopped, poller_.reason());
-      case Propagation::kWipeout: return finish(SearchStatus::kInfeasible);
-      case Propagation::kOk: break;
+      case Propagation::kStopped:
+        return finish(SearchStatus::kStopped, poller_.reason());
+      case Propagation::kWipeout:
+        return finish(SearchStatus::kInfeasible);
+      case Propagation::kOk:
+        break;
     }
     if (enforce_label_support(/*trailing=*/false) == Propagation::kWipeout) {
       return finish(SearchStatus::kInfeasible);
@@ -285,7 +290,8 @@ class Backtracker {
           const auto jk = static_cast<std::size_t>(j);
           labels.clear();
           for (std::size_t i = 0; i < domains_.live_count(jk); ++i) {
-            labels.push_back(model_.label(arc.other, ValueId(static_cast<std::size_t>(domains_.live_value(jk, i)))));
+            labels.push_back(model_.label(
+                arc.other, ValueId(static_cast<std::size_t>(domains_.live_value(jk, i)))));
           }
           std::sort(labels.begin(), labels.end());
           bool trailed = false;
@@ -361,7 +367,8 @@ class Backtracker {
 
 // The free variables split into groups that no hard or imposed constraint joins, each in
 // increasing id order, groups ordered by their smallest id.
-std::vector<std::vector<VariableId>> independent_groups(const Model& model, const SearchSpec& spec) {
+std::vector<std::vector<VariableId>> independent_groups(const Model& model,
+                                                        const SearchSpec& spec) {
   const std::size_t n = model.num_variables();
   detail::UnionFind sets(n);
   std::vector<char> is_free(n, 0);
@@ -453,7 +460,8 @@ bool refuted_by_propagation(const Model& model, const SearchSpec& spec, bool lab
   propagated.label_arc_consistency = true;
   propagated.value_order = ValueOrder::kDomain;
   Rng unused(0);
-  return Backtracker(model, propagated, unused, /*prefer_given=*/false).refuted_at_root(labels_only);
+  return Backtracker(model, propagated, unused, /*prefer_given=*/false)
+      .refuted_at_root(labels_only);
 }
 
 SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng) {

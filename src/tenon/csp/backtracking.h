@@ -21,10 +21,10 @@ SearchOutcome backtracking(const Model& model, const SearchSpec& spec, Rng& rng)
 // that a solution close to the given one is found first. If the given values already satisfy
 // everything, they come back after one node per free variable.
 // Whether propagation before any search proves spec infeasible: unless labels_only, the fixed
-// variables' own constraints; the labels the imposed constraints demand of their free ends, label arc consistency
-// among the free variables and, unless labels_only, forward checking from the fixed values. With
-// labels_only no oracle is called, so it is a cheap sound filter for incomplete solvers. True is a
-// proof; false proves nothing.
+// variables' own constraints; the labels the imposed constraints demand of their free ends, label
+// arc consistency among the free variables and, unless labels_only, forward checking from the fixed
+// values. With labels_only no oracle is called, so it is a cheap sound filter for incomplete
+// solvers. True is a proof; false proves nothing.
 bool refuted_by_propagation(const Model& model, const SearchSpec& spec, bool labels_only);
 
 SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng);

@@ -59,9 +59,12 @@ class Decomposer {
     start.domain = initial_domains_;
     const Outcome outcome = search(std::move(start));
     switch (outcome) {
-      case Outcome::kSolved: return finish(SearchStatus::kSolved);
-      case Outcome::kStopped: return finish(SearchStatus::kStopped, stop_reason_);
-      case Outcome::kFailed: break;
+      case Outcome::kSolved:
+        return finish(SearchStatus::kSolved);
+      case Outcome::kStopped:
+        return finish(SearchStatus::kStopped, stop_reason_);
+      case Outcome::kFailed:
+        break;
     }
     if (out_of_block_budget_) return finish(SearchStatus::kStopped, StopReason::kBudget);
     return finish(SearchStatus::kInfeasible);
@@ -79,20 +82,22 @@ class Decomposer {
   };
 
   struct State {
-    std::vector<char> active;          // per block
-    std::vector<Labels> domain;        // per class: the labels still possible
+    std::vector<char> active;    // per block
+    std::vector<Labels> domain;  // per class: the labels still possible
     std::vector<Elimination> eliminated;
   };
 
   // The free variables grouped by the arcs between free variables that `joins` accepts: groups in
   // increasing order of their smallest id, each in increasing id order, and each variable's group.
   template <typename Joins>
-  std::pair<std::vector<std::vector<VariableId>>, std::vector<std::size_t>> group_free(Joins joins) const {
+  std::pair<std::vector<std::vector<VariableId>>, std::vector<std::size_t>> group_free(
+      Joins joins) const {
     const std::size_t n = model_.num_variables();
     detail::UnionFind groups_of(n);
     for (VariableId x : problem_.free) {
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
-        if (joins(arc) && problem_.is_free[arc.other.index()] != 0) groups_of.join(x.index(), arc.other.index());
+        if (joins(arc) && problem_.is_free[arc.other.index()] != 0)
+          groups_of.join(x.index(), arc.other.index());
       }
     }
     std::vector<std::vector<VariableId>> groups;
@@ -113,7 +118,8 @@ class Decomposer {
   }
 
   void find_blocks() {
-    std::tie(blocks_, block_of_) = group_free([](const detail::Arc& arc) { return arc.hard.valid(); });
+    std::tie(blocks_, block_of_) =
+        group_free([](const detail::Arc& arc) { return arc.hard.valid(); });
     isolated_.assign(blocks_.size(), 1);
     for (VariableId x : problem_.free) {
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
@@ -125,7 +131,8 @@ class Decomposer {
   // Classes of free variables that the imposed constraints make share one label, each with the
   // labels all its members have and a fixed neighbour's label, if any, demands.
   void find_classes() {
-    std::tie(members_, class_of_) = group_free([](const detail::Arc& arc) { return arc.soft.valid(); });
+    std::tie(members_, class_of_) =
+        group_free([](const detail::Arc& arc) { return arc.soft.valid(); });
     initial_domains_.resize(members_.size());
     pinned_.assign(members_.size(), 0);
     for (std::size_t c = 0; c < members_.size(); ++c) {
@@ -197,10 +204,11 @@ class Decomposer {
     }
   }
 
-  [[nodiscard]] bool better_next(std::size_t b, std::size_t c, std::size_t best_b, std::size_t best_c,
-                                 const State& state) const {
+  [[nodiscard]] bool better_next(std::size_t b, std::size_t c, std::size_t best_b,
+                                 std::size_t best_c, const State& state) const {
     if ((c == kNone) != (best_c == kNone)) return c == kNone;
-    if (blocks_[b].size() != blocks_[best_b].size()) return blocks_[b].size() < blocks_[best_b].size();
+    if (blocks_[b].size() != blocks_[best_b].size())
+      return blocks_[b].size() < blocks_[best_b].size();
     if (c != kNone && state.domain[c].size() != state.domain[best_c].size()) {
       return state.domain[c].size() < state.domain[best_c].size();
     }
@@ -297,14 +305,19 @@ class Decomposer {
     return restriction;
   }
 
-  [[nodiscard]] bool restricts(std::size_t c) const { return members_[c].size() > 1 || pinned_[c] != 0; }
+  [[nodiscard]] bool restricts(std::size_t c) const {
+    return members_[c].size() > 1 || pinned_[c] != 0;
+  }
 
-  [[nodiscard]] DecomposedCache::Key cache_key_of(std::size_t b, const std::vector<Labels>& restriction) const {
+  [[nodiscard]] DecomposedCache::Key cache_key_of(std::size_t b,
+                                                  const std::vector<Labels>& restriction) const {
     DecomposedCache::Key key{blocks_[b], restriction, {}};
     for (SoftConstraintId c : problem_.imposed) {
       const SoftConstraint& constraint = model_.soft_constraint(c);
-      if (problem_.is_free[constraint.first.index()] != 0 && block_of_[constraint.first.index()] == b &&
-          problem_.is_free[constraint.second.index()] != 0 && block_of_[constraint.second.index()] == b) {
+      if (problem_.is_free[constraint.first.index()] != 0 &&
+          block_of_[constraint.first.index()] == b &&
+          problem_.is_free[constraint.second.index()] != 0 &&
+          block_of_[constraint.second.index()] == b) {
         key.imposed.push_back(c);
       }
     }
@@ -316,8 +329,12 @@ class Decomposer {
     BlockAnswer answer;
     answer.values = kept.values;
     switch (kept.status) {
-      case SearchStatus::kSolved: answer.result = BlockResult::kSolved; break;
-      case SearchStatus::kInfeasible: answer.result = BlockResult::kInfeasible; break;
+      case SearchStatus::kSolved:
+        answer.result = BlockResult::kSolved;
+        break;
+      case SearchStatus::kInfeasible:
+        answer.result = BlockResult::kInfeasible;
+        break;
       case SearchStatus::kStopped:
         answer.result = BlockResult::kOutOfBlockBudget;
         out_of_block_budget_ = true;
@@ -361,7 +378,8 @@ class Decomposer {
         return answer;
       }
       if (outcome.stop_reason != StopReason::kBudget) return give_up(outcome.stop_reason);
-      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget) return give_up(StopReason::kBudget);
+      if (spec_.node_budget && stats_.nodes >= *spec_.node_budget)
+        return give_up(StopReason::kBudget);
       if (options_.block_node_budget && block_used >= *options_.block_node_budget) {
         answer.result = BlockResult::kOutOfBlockBudget;
         out_of_block_budget_ = true;
@@ -369,7 +387,8 @@ class Decomposer {
       }
       // The caller's stop condition may read kBudget too: restart only while it has not fired.
       if (poller_.poll()) return give_up(poller_.reason());
-      if (restart == 0) return answer;  // unreachable: an unlimited search does not run out of nodes
+      if (restart == 0)
+        return answer;  // unreachable: an unlimited search does not run out of nodes
     }
   }
 
@@ -390,7 +409,8 @@ class Decomposer {
     part.label_arc_consistency = spec_.label_arc_consistency;
     for (std::size_t i = 0; i < blocks_[b].size(); ++i) {
       const std::size_t c = class_of_[blocks_[b][i].index()];
-      if (c == via || restricts(c)) part.label_restrictions.push_back({blocks_[b][i], restriction[i]});
+      if (c == via || restricts(c))
+        part.label_restrictions.push_back({blocks_[b][i], restriction[i]});
     }
     return part;
   }
@@ -401,10 +421,12 @@ class Decomposer {
                                                                  std::uint64_t block_used) const {
     const std::uint64_t unlimited = std::numeric_limits<std::uint64_t>::max();
     const std::uint64_t overall_left =
-        spec_.node_budget ? *spec_.node_budget - std::min(*spec_.node_budget, stats_.nodes) : unlimited;
+        spec_.node_budget ? *spec_.node_budget - std::min(*spec_.node_budget, stats_.nodes)
+                          : unlimited;
     const std::uint64_t block_left =
-        options_.block_node_budget ? *options_.block_node_budget - std::min(*options_.block_node_budget, block_used)
-                                   : unlimited;
+        options_.block_node_budget
+            ? *options_.block_node_budget - std::min(*options_.block_node_budget, block_used)
+            : unlimited;
     std::uint64_t budget = std::min(overall_left, block_left);
     if (restart != 0) budget = std::min(budget, restart);
     return budget == unlimited ? std::nullopt : std::optional<std::uint64_t>(budget);
@@ -447,9 +469,9 @@ class Decomposer {
   detail::StopPoller poller_;
   Assignment base_given_;  // the given values of the fixed variables only
   std::vector<std::vector<VariableId>> blocks_;
-  std::vector<std::size_t> block_of_;  // per model variable
-  std::vector<char> isolated_;         // per block: no fixed variable touches it
-  std::vector<std::size_t> class_of_;  // per model variable
+  std::vector<std::size_t> block_of_;             // per model variable
+  std::vector<char> isolated_;                    // per block: no fixed variable touches it
+  std::vector<std::size_t> class_of_;             // per model variable
   std::vector<std::vector<VariableId>> members_;  // per class: its free variables
   std::vector<Labels> initial_domains_;
   std::vector<char> pinned_;  // per class: a fixed variable demands its label
@@ -462,19 +484,22 @@ class Decomposer {
 
 }  // namespace
 
-const DecomposedCache::Answer* DecomposedCache::find(const Key& key,
-                                                     std::optional<std::uint64_t> block_budget) const {
+const DecomposedCache::Answer* DecomposedCache::find(
+    const Key& key, std::optional<std::uint64_t> block_budget) const {
   const auto it = answers_.find(key);
   if (it == answers_.end()) return nullptr;
   // An answer cut short says nothing about a larger budget.
-  if (it->second.status == SearchStatus::kStopped && (!block_budget || *block_budget > it->second.nodes)) {
+  if (it->second.status == SearchStatus::kStopped &&
+      (!block_budget || *block_budget > it->second.nodes)) {
     return nullptr;
   }
   ++hits_;
   return &it->second;
 }
 
-void DecomposedCache::store(Key key, Answer answer) { answers_[std::move(key)] = std::move(answer); }
+void DecomposedCache::store(Key key, Answer answer) {
+  answers_[std::move(key)] = std::move(answer);
+}
 
 SearchOutcome decomposed_search(const Model& model, const SearchSpec& spec, Rng& rng,
                                 const DecomposedOptions& options) {

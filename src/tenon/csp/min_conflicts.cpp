@@ -43,7 +43,8 @@ class MinConflicts {
         current_(problem_.given) {
     const std::size_t n_free = problem_.free.size();
     dense_.assign(model.num_variables(), kNotFree);
-    for (std::size_t k = 0; k < n_free; ++k) dense_[problem_.free[k].index()] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < n_free; ++k)
+      dense_[problem_.free[k].index()] = static_cast<std::int32_t>(k);
     incidences_.resize(n_free);
     for (std::size_t k = 0; k < n_free; ++k) {
       const VariableId x = problem_.free[k];
@@ -121,7 +122,8 @@ class MinConflicts {
     for (std::size_t i = 0; i < links_.size(); ++i) {
       const Link& link = links_[i];
       bool ok = false;
-      if (!evaluate(link.first, current_.value(link.first), link.second, link.hard, link.soft, ok)) {
+      if (!evaluate(link.first, current_.value(link.first), link.second, link.hard, link.soft,
+                    ok)) {
         return false;
       }
       if (!ok) set_violated(i, true);
@@ -251,7 +253,8 @@ class MinConflicts {
       const Incidence& incidence = incidences[i];
       if (!current_.assigned(incidence.other)) continue;
       bool ok = true;
-      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) return Scan::kStopped;
+      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok))
+        return Scan::kStopped;
       scratch_status_[i] = ok ? 1 : 0;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
@@ -266,7 +269,8 @@ class MinConflicts {
     for (const Incidence& incidence : incidences_[k]) {
       if (incidence.soft.valid() || !current_.assigned(incidence.other)) continue;
       bool ok = true;
-      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok)) return Scan::kStopped;
+      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok))
+        return Scan::kStopped;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
     return Scan::kCounted;

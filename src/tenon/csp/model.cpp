@@ -73,7 +73,9 @@ SoftConstraintId Model::add_soft_constraint(VariableId x, VariableId y) {
   return id;
 }
 
-std::size_t Model::domain_size(VariableId x) const { return domain_sizes_.at(x.index()); }
+std::size_t Model::domain_size(VariableId x) const {
+  return domain_sizes_.at(x.index());
+}
 
 std::int64_t Model::label(VariableId x, ValueId v) const {
   return labels_.at(x.index()).at(v.index());
@@ -88,9 +90,13 @@ std::span<const ValueId> Model::values_with_label(VariableId x, std::int64_t lab
   return std::span<const ValueId>(index.values).subspan(first, count);
 }
 
-const HardConstraint& Model::hard_constraint(HardConstraintId c) const { return hard_.at(c.index()); }
+const HardConstraint& Model::hard_constraint(HardConstraintId c) const {
+  return hard_.at(c.index());
+}
 
-const SoftConstraint& Model::soft_constraint(SoftConstraintId c) const { return soft_.at(c.index()); }
+const SoftConstraint& Model::soft_constraint(SoftConstraintId c) const {
+  return soft_.at(c.index());
+}
 
 std::span<const Neighbour> Model::neighbours(VariableId x) const {
   return neighbours_.at(x.index());

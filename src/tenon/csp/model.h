@@ -70,7 +70,8 @@ class Model {
   // on the same pair (combine them in one oracle instead).
   HardConstraintId add_hard_constraint(VariableId x, VariableId y,
                                        std::shared_ptr<ConflictOracle> oracle);
-  // Throws Error for a self-loop or an unknown variable. Several soft constraints may join one pair.
+  // Throws Error for a self-loop or an unknown variable. Several soft constraints may join one
+  // pair.
   SoftConstraintId add_soft_constraint(VariableId x, VariableId y);
 
   [[nodiscard]] std::size_t num_variables() const { return domain_sizes_.size(); }

@@ -56,7 +56,7 @@ struct SearchSpec {
 };
 
 enum class SearchStatus {
-  kSolved,      // the assignment satisfies every hard and imposed constraint among present variables
+  kSolved,  // the assignment satisfies every hard and imposed constraint among present variables
   kInfeasible,  // proven: no assignment of the free variables does
   kStopped,     // gave up; stop_reason says why (kBudget when the node budget ran out)
 };

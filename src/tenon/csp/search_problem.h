@@ -23,8 +23,8 @@ struct Arc {
 struct SearchProblem {
   const Model* model = nullptr;
   std::vector<VariableId> free;
-  std::vector<char> is_free;  // per model variable
-  Assignment given;           // resized to the model; fixed variables hold their values
+  std::vector<char> is_free;           // per model variable
+  Assignment given;                    // resized to the model; fixed variables hold their values
   std::vector<std::vector<Arc>> arcs;  // per model variable; empty for non-free ones
   std::vector<SoftConstraintId> imposed;
   // Per model variable: whether a label restriction applies, and the values it allows.
@@ -68,7 +68,9 @@ bool fixed_part_consistent(const SearchProblem& problem, SearchStats& stats);
 // Disjoint sets over 0, ..., n-1 (path halving, no ranks: the solvers' sets are small).
 class UnionFind {
  public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t{0}); }
+  explicit UnionFind(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), std::size_t{0});
+  }
   std::size_t root(std::size_t x) {
     while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
     return x;
@@ -82,7 +84,8 @@ class UnionFind {
 // The labels of x's values, each once, in increasing order.
 std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x);
 // The labels in both sorted lists, sorted.
-std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b);
+std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a,
+                                        const std::vector<std::int64_t>& b);
 
 SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
                            const SearchStats& stats);

@@ -27,7 +27,8 @@ OperationSurroundings surroundings_of(const scene::Problem& problem, OperationId
   OperationSurroundings result;
   result.parts = scene::operation_parts(problem, operation);
   for (const auto& placed : result.parts) {
-    result.part_aabbs.push_back(problem.part(placed.part).body.local_aabb().transformed(placed.X_WP));
+    result.part_aabbs.push_back(
+        problem.part(placed.part).body.local_aabb().transformed(placed.X_WP));
   }
   return result;
 }
@@ -71,7 +72,7 @@ class VariableBuilder {
     const scene::Discretization& discretization =
         options_.discretization ? *options_.discretization : problem_.discretization;
     const robot::BasePlacementResolution resolution{discretization.base_distance_step,
-                                                     discretization.base_yaw_step};
+                                                    discretization.base_yaw_step};
 
     DomainStats& stats = variable.stats;
     stats.obstacles.assign(problem_.obstacles.size(), {});
@@ -92,8 +93,8 @@ class VariableBuilder {
         break;
       }
       const Pose X_RG = X_RW * X_WI * grasp.X_AG;
-      const auto bases = thin_out(model_.base_placements(X_RG, resolution),
-                                  options_.max_base_poses_per_grasp);
+      const auto bases =
+          thin_out(model_.base_placements(X_RG, resolution), options_.max_base_poses_per_grasp);
       if (bases.empty()) {
         ++stats.unreachable_grasps;
         continue;
@@ -105,12 +106,23 @@ class VariableBuilder {
           world_.world_bodies(q, posed);
           const Rejection rejection = check(variable.input, posed);
           switch (rejection.verdict) {
-            case Verdict::kAccepted: break;
-            case Verdict::kSelfCollision: ++stats.self_collision; continue;
-            case Verdict::kFloor: ++stats.floor; continue;
-            case Verdict::kObstacle: ++stats.obstacles[rejection.index].second; continue;
-            case Verdict::kPart: ++stats.parts[rejection.index].second; continue;
-            case Verdict::kHeldAssembly: ++stats.held_assembly; continue;
+            case Verdict::kAccepted:
+              break;
+            case Verdict::kSelfCollision:
+              ++stats.self_collision;
+              continue;
+            case Verdict::kFloor:
+              ++stats.floor;
+              continue;
+            case Verdict::kObstacle:
+              ++stats.obstacles[rejection.index].second;
+              continue;
+            case Verdict::kPart:
+              ++stats.parts[rejection.index].second;
+              continue;
+            case Verdict::kHeldAssembly:
+              ++stats.held_assembly;
+              continue;
           }
           variable.values.push_back({q, grasp.part, grasp.grasp});
           variable.X_WB.insert(variable.X_WB.end(), posed.X_WB.begin(), posed.X_WB.end());
@@ -268,9 +280,11 @@ Domains build_domains(const scene::Problem& problem, const DomainOptions& option
       }
     }
   };
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, domains.variables.size())));
+  int threads = options.threads > 0
+                    ? options.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads =
+      std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, domains.variables.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

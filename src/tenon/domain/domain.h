@@ -63,12 +63,12 @@ struct Variable {
 struct DomainOptions {
   // Sampling resolution; the problem's own when not set.
   std::optional<scene::Discretization> discretization;
-  int threads = 0;                       // 0: one per hardware core
+  int threads = 0;  // 0: one per hardware core
   // Base poses tried per grasp at most, taken evenly from the sampled family in its order. A
   // top-down grasp's family has three parameters and tens of thousands of members at the default
   // steps; this keeps every grasp's share of the domain comparable. 0: no limit.
   std::size_t max_base_poses_per_grasp = 400;
-  StopConditionPtr stop;                 // may be null
+  StopConditionPtr stop;  // may be null
   // Told after each variable is built (variables built so far, all variables); called from the
   // building threads, one call at a time. May be empty.
   std::function<void(std::size_t, std::size_t)> progress;

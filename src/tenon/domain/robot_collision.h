@@ -37,8 +37,8 @@ class RobotCollisionQuery {
  private:
   // 2 bits per (u, v): 0 unknown, 1 free, 2 collide.
   struct PairTable {
-    std::vector<std::uint8_t> packed;                    // dense when small enough
-    std::unordered_map<std::uint64_t, bool> sparse;      // otherwise
+    std::vector<std::uint8_t> packed;                // dense when small enough
+    std::unordered_map<std::uint64_t, bool> sparse;  // otherwise
     std::size_t columns = 0;
     bool dense = false;
   };

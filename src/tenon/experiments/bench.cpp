@@ -96,7 +96,7 @@ void validate_into(RunRecord& record, const scene::Problem& problem, const plann
   run.time_limit = record.time_limit;
   run.planner_options = record.planner_options;
   const auto document = planners::make_plan_document(csp, result, record.planner, record.seed,
-                                               planners::option_texts(run));
+                                                     planners::option_texts(run));
   const auto report = validate::validate_plan(problem, document);
   record.plan_valid = report.valid();
   std::ostringstream findings;
@@ -140,9 +140,9 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
   planners::GraspCsp csp(problem, domains);  // fresh per run: no memo carried between runs
   RunStatus status(progress, label);
   auto planner_progress = std::make_shared<planners::PlannerProgress>();
-  const planners::PlannerResult result =
-      planner->solve(csp, record.planner_options, run_stop(time_limit, config.budget, planner_progress),
-                     &status, planner_progress);
+  const planners::PlannerResult result = planner->solve(
+      csp, record.planner_options, run_stop(time_limit, config.budget, planner_progress), &status,
+      planner_progress);
   record_result(record, result);
   record.collision_queries = csp.collision_query().statistics().queries;
   record.narrow_phase_queries = csp.collision_query().statistics().narrow_phase_queries;
@@ -167,13 +167,15 @@ RunRecord infeasible_record(const scene::Problem& problem, const std::string& fi
   return record;
 }
 
-void report_finished(const BenchProgress& progress, const std::string& label, const RunRecord& record) {
+void report_finished(const BenchProgress& progress, const std::string& label,
+                     const RunRecord& record) {
   if (!progress.status) return;
   std::ostringstream line;
   line << label << ": " << record.transfers_solved << " of " << record.potential_transfers
        << " transfers, stopped by " << record.stopped_by << " after " << std::fixed
        << std::setprecision(1) << record.planner_seconds << " s"
-       << (record.plan_found ? (record.plan_valid ? ", plan valid" : ", PLAN INVALID") : ", no plan");
+       << (record.plan_found ? (record.plan_valid ? ", plan valid" : ", PLAN INVALID")
+                             : ", no plan");
   progress.status(line.str());
 }
 
@@ -187,10 +189,14 @@ std::string option_text(const planners::Parameter& parameter, const RunRecord& r
 nlohmann::json option_json(const planners::Parameter& parameter, const RunRecord& record) {
   const std::string text = option_text(parameter, record);
   switch (parameter.type) {
-    case planners::ParameterType::kBool: return text == "on";
-    case planners::ParameterType::kInteger: return std::stoull(text);
-    case planners::ParameterType::kReal: return std::stod(text);
-    case planners::ParameterType::kChoice: return text;
+    case planners::ParameterType::kBool:
+      return text == "on";
+    case planners::ParameterType::kInteger:
+      return std::stoull(text);
+    case planners::ParameterType::kReal:
+      return std::stod(text);
+    case planners::ParameterType::kChoice:
+      return text;
   }
   return text;
 }
@@ -201,7 +207,7 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
   std::vector<RunRecord> runs;
   auto seeds_of = [&config](const std::string& planner) {
     return !planners::is_anytime_planner(planner) && config.naive_seeds >= 0 ? config.naive_seeds
-                                                                              : config.seeds;
+                                                                             : config.seeds;
   };
   std::size_t total = 0;
   for (const auto& planner : config.planners) {
@@ -223,8 +229,8 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
       for (int i = 0; i < seeds_of(planner); ++i) {
         const std::uint64_t seed = config.first_seed + static_cast<std::uint64_t>(i);
         std::ostringstream label;
-        label << "[" << done + 1 << "/" << total << "] " << problem.name << " " << planner << " seed "
-              << seed;
+        label << "[" << done + 1 << "/" << total << "] " << problem.name << " " << planner
+              << " seed " << seed;
         // Nothing to plan when a domain is empty: the instance is infeasible at this resolution.
         RunRecord record =
             domains.empty_variables().empty()
@@ -241,15 +247,28 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
 }
 
 std::vector<std::string> csv_columns() {
-  std::vector<std::string> columns{
-      "instance",          "planner",           "seed",
-      "time_limit_s",      "domain_build_s",    "domain_values",
-      "all_regrasps_s",    "improvements",      "final_regrasps",
-      "transfers_solved",  "potential_transfers", "mean_s_per_transfer",
-      "stopped_by",        "optimal",           "planner_s",
-      "solver_calls",      "collision_queries", "narrow_phase_queries",
-      "peak_rss_mib_so_far", "plan_found",      "plan_valid",
-      "violations"};
+  std::vector<std::string> columns{"instance",
+                                   "planner",
+                                   "seed",
+                                   "time_limit_s",
+                                   "domain_build_s",
+                                   "domain_values",
+                                   "all_regrasps_s",
+                                   "improvements",
+                                   "final_regrasps",
+                                   "transfers_solved",
+                                   "potential_transfers",
+                                   "mean_s_per_transfer",
+                                   "stopped_by",
+                                   "optimal",
+                                   "planner_s",
+                                   "solver_calls",
+                                   "collision_queries",
+                                   "narrow_phase_queries",
+                                   "peak_rss_mib_so_far",
+                                   "plan_found",
+                                   "plan_valid",
+                                   "violations"};
   for (const planners::Parameter* parameter : planners::planner_parameters()) {
     columns.push_back(parameter->name);
   }
@@ -266,10 +285,10 @@ void write_csv(std::ostream& out, const std::vector<RunRecord>& runs) {
     row << csv_field(r.instance) << ',' << r.planner << ',' << r.seed << ',' << r.time_limit << ','
         << r.domain_seconds << ',' << r.domain_values << ',' << r.all_regrasps_seconds << ','
         << csv_field(improvements_text(r.improvements)) << ',' << r.final_regrasps << ','
-        << r.transfers_solved << ',' << r.potential_transfers << ',' << r.seconds_per_transfer << ','
-        << r.stopped_by << ',' << (r.optimal ? "true" : "false") << ',' << r.planner_seconds << ','
-        << r.solver_calls << ',' << r.collision_queries << ',' << r.narrow_phase_queries << ','
-        << r.peak_rss_mib << ',' << (r.plan_found ? "true" : "false") << ','
+        << r.transfers_solved << ',' << r.potential_transfers << ',' << r.seconds_per_transfer
+        << ',' << r.stopped_by << ',' << (r.optimal ? "true" : "false") << ',' << r.planner_seconds
+        << ',' << r.solver_calls << ',' << r.collision_queries << ',' << r.narrow_phase_queries
+        << ',' << r.peak_rss_mib << ',' << (r.plan_found ? "true" : "false") << ','
         << (r.plan_valid ? "true" : "false") << ',' << csv_field(r.violations);
     for (const planners::Parameter* parameter : planners::planner_parameters()) {
       row << ',' << csv_field(option_text(*parameter, r));
@@ -283,7 +302,9 @@ namespace {
 nlohmann::json run_json(const RunRecord& r) {
   nlohmann::json improvements = nlohmann::json::array();
   for (const auto& p : r.improvements) {
-    improvements.push_back({{"seconds", p.seconds}, {"regrasps", p.regrasps}, {"transfers_imposed", p.transfers_imposed}});
+    improvements.push_back({{"seconds", p.seconds},
+                            {"regrasps", p.regrasps},
+                            {"transfers_imposed", p.transfers_imposed}});
   }
   nlohmann::json row{{"instance", r.instance},
                      {"problem_file", r.problem_file},
@@ -374,7 +395,8 @@ void print_table_one(std::ostream& out, const std::vector<TableRow>& rows) {
       << "\n";
   for (const auto& row : rows) {
     std::ostringstream solved, per_transfer, naive, first;
-    solved << std::fixed << std::setprecision(1) << row.transfers_solved << " of " << row.potential_transfers;
+    solved << std::fixed << std::setprecision(1) << row.transfers_solved << " of "
+           << row.potential_transfers;
     if (row.anytime_runs == 0) solved.str("");
     if (row.seconds_per_transfer >= 0) {
       per_transfer << std::fixed << std::setprecision(2) << row.seconds_per_transfer;

@@ -40,9 +40,9 @@ struct RunRecord {
   std::uint64_t seed = 0;
   double time_limit = 0.0;
   planners::PlannerOptions planner_options;  // of the run, seed included; one column each
-  double domain_seconds = 0.0;           // building the instance's domains, once per instance
+  double domain_seconds = 0.0;               // building the instance's domains, once per instance
   std::size_t domain_values = 0;
-  double all_regrasps_seconds = -1.0;    // the first plan; < 0 when none was found
+  double all_regrasps_seconds = -1.0;          // the first plan; < 0 when none was found
   std::vector<plan::TracePoint> improvements;  // every new best plan, the first included
   int final_regrasps = -1;
   int transfers_solved = 0;

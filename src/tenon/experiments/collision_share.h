@@ -18,7 +18,9 @@ struct OperationTightness {
   std::uint64_t pairs_sampled = 0;
   std::uint64_t pairs_colliding = 0;
   [[nodiscard]] double share() const {
-    return pairs_sampled == 0 ? 0.0 : static_cast<double>(pairs_colliding) / static_cast<double>(pairs_sampled);
+    return pairs_sampled == 0
+               ? 0.0
+               : static_cast<double>(pairs_colliding) / static_cast<double>(pairs_sampled);
   }
 };
 

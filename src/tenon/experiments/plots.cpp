@@ -23,8 +23,10 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 std::string quoted(const std::string& text) {
   std::string result = "'";
   for (char c : text) {
-    if (c == '\'') result += "'\\''";
-    else result += c;
+    if (c == '\'')
+      result += "'\\''";
+    else
+      result += c;
   }
   return result + "'";
 }
@@ -52,7 +54,8 @@ std::vector<const RunRecord*> anytime_runs(const std::vector<RunRecord>& runs,
                                            const std::string& instance) {
   std::vector<const RunRecord*> selected;
   for (const auto& run : runs) {
-    if (run.instance == instance && planners::is_anytime_planner(run.planner) && !run.improvements.empty()) {
+    if (run.instance == instance && planners::is_anytime_planner(run.planner) &&
+        !run.improvements.empty()) {
       selected.push_back(&run);
     }
   }
@@ -66,7 +69,8 @@ const char* kSeriesColours[] = {"#d62728", "#2ca02c", "#1f77b4", "#ff7f0e", "#94
 std::vector<RegraspSeries> regrasp_series(const std::vector<RunRecord>& runs,
                                           const std::string& instance) {
   std::map<int, std::vector<const RunRecord*>> by_final;
-  for (const RunRecord* run : anytime_runs(runs, instance)) by_final[run->final_regrasps].push_back(run);
+  for (const RunRecord* run : anytime_runs(runs, instance))
+    by_final[run->final_regrasps].push_back(run);
   std::vector<RegraspSeries> series;
   for (const auto& [final_regrasps, members] : by_final) {
     RegraspSeries entry{final_regrasps, static_cast<int>(members.size()), {}};
@@ -132,9 +136,10 @@ bool plot_regrasps(const std::vector<RunRecord>& runs, const std::string& instan
   for (std::size_t i = 0; i < series.size(); ++i) {
     if (i > 0) script << ", \\\n     ";
     script << quoted((dir / (stem + ".dat")).string()) << " index " << i
-           << " using 1:2:3 with xerrorbars pt 7 ps 1.3 lw 1.5 lc rgb '"
-           << kSeriesColours[i % 5] << "' title '" << series[i].runs << (series[i].runs == 1 ? " run" : " runs") << " ending with "
-           << series[i].final_regrasps << (series[i].final_regrasps == 1 ? " regrasp'" : " regrasps'");
+           << " using 1:2:3 with xerrorbars pt 7 ps 1.3 lw 1.5 lc rgb '" << kSeriesColours[i % 5]
+           << "' title '" << series[i].runs << (series[i].runs == 1 ? " run" : " runs")
+           << " ending with " << series[i].final_regrasps
+           << (series[i].final_regrasps == 1 ? " regrasp'" : " regrasps'");
   }
   if (series.empty()) script << "NaN notitle";
   script << "\n";

@@ -65,11 +65,16 @@ bool supported_pair(fcl::NODE_TYPE a, fcl::NODE_TYPE b) {
 
 std::string type_name(fcl::NODE_TYPE t) {
   switch (t) {
-    case fcl::GEOM_BOX: return "box";
-    case fcl::GEOM_CYLINDER: return "cylinder";
-    case fcl::GEOM_HALFSPACE: return "half-space";
-    case fcl::BV_OBBRSS: return "mesh";
-    default: return "FCL node type " + std::to_string(static_cast<int>(t));
+    case fcl::GEOM_BOX:
+      return "box";
+    case fcl::GEOM_CYLINDER:
+      return "cylinder";
+    case fcl::GEOM_HALFSPACE:
+      return "half-space";
+    case fcl::BV_OBBRSS:
+      return "mesh";
+    default:
+      return "FCL node type " + std::to_string(static_cast<int>(t));
   }
 }
 
@@ -216,7 +221,8 @@ double penetration_depth(const CollisionBody& a, const Pose& X_WA, const Collisi
                          const Pose& X_WB) {
   double depth = 0.0;
   for (std::size_t j = 0; j < b.shapes().size(); ++j) {
-    depth = std::max(depth, penetration_depth(a, X_WA, b.shapes()[j], X_WB * b.primitives()[j].X_FS));
+    depth =
+        std::max(depth, penetration_depth(a, X_WA, b.shapes()[j], X_WB * b.primitives()[j].X_FS));
   }
   return depth;
 }
@@ -225,7 +231,8 @@ double penetration_depth(const CollisionBody& a, const Pose& X_WA, const Collisi
                          const Pose& X_WB) {
   double depth = 0.0;
   for (std::size_t i = 0; i < a.shapes().size(); ++i) {
-    depth = std::max(depth, penetration_depth(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b, X_WB));
+    depth =
+        std::max(depth, penetration_depth(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b, X_WB));
   }
   return depth;
 }

@@ -1,15 +1,15 @@
 #include "tenon/geometry/mesh.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <array>
 #include <cmath>
-#include <map>
-#include <vector>
 #include <filesystem>
+#include <map>
 #include <system_error>
+#include <vector>
 
 #include "tenon/core/error.h"
 #include "tenon/geometry/solid_mesh.h"
@@ -97,8 +97,8 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, double sc
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
-    fail(path, std::string("the file cannot be read as a mesh (") + importer.GetErrorString() +
-                   ")");
+    fail(path,
+         std::string("the file cannot be read as a mesh (") + importer.GetErrorString() + ")");
   }
 
   WeldedMesh welded(scale);

@@ -171,7 +171,6 @@ std::string solid_mesh_problem(const TriangleMesh& mesh) {
 
 namespace {
 
-
 // The mesh, once it is known to bound a solid: everything below relies on that.
 std::shared_ptr<const TriangleMesh> checked_solid(std::shared_ptr<const TriangleMesh> mesh) {
   if (!mesh) throw Error("a mesh primitive holds no mesh", ErrorKind::kInput);

@@ -48,7 +48,7 @@ class MeshInterior {
   int cells_z_ = 1;
   double cells_per_m_y_ = 0.0;
   double cells_per_m_z_ = 0.0;
-  std::vector<int> cell_start_;      // triangles of cell c: cell_triangles_[start[c], start[c+1])
+  std::vector<int> cell_start_;  // triangles of cell c: cell_triangles_[start[c], start[c+1])
   std::vector<int> cell_triangles_;
 };
 

@@ -40,15 +40,16 @@ double rounded(double value, int decimals) {
 bool is_plain_char(char c, bool first) {
   const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
   const bool digit = c >= '0' && c <= '9';
-  return first ? letter || c == '.' || c == '/' : letter || digit || c == '.' || c == '-' || c == '/';
+  return first ? letter || c == '.' || c == '/'
+               : letter || digit || c == '.' || c == '-' || c == '/';
 }
 
 // Words a YAML reader could take for something other than text.
 bool is_special_word(const std::string& text) {
-  static const char* const kWords[] = {"y", "Y", "yes", "Yes", "YES", "n", "N", "no", "No", "NO",
-                                       "true", "True", "TRUE", "false", "False", "FALSE", "on",
-                                       "On", "ON", "off", "Off", "OFF", "null", "Null", "NULL",
-                                       ".inf", ".Inf", ".INF", ".nan", ".NaN", ".NAN", "."};
+  static const char* const kWords[] = {
+      "y",    "Y",    "yes",   "Yes",   "YES",   "n",    "N",    "no",   "No",   "NO",  "true",
+      "True", "TRUE", "false", "False", "FALSE", "on",   "On",   "ON",   "off",  "Off", "OFF",
+      "null", "Null", "NULL",  ".inf",  ".Inf",  ".INF", ".nan", ".NaN", ".NAN", "."};
   for (const char* word : kWords) {
     if (text == word) return true;
   }
@@ -109,7 +110,8 @@ std::array<Angles, 2> rpy_branches(const Mat3& R) {
   const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
   const double pitch = std::atan2(-R(2, 0), cos_pitch) + 0.0;
   const bool upright = cos_pitch == 0.0;
-  const double roll = (upright ? std::atan2(-R(1, 2), R(1, 1)) : std::atan2(R(2, 1), R(2, 2))) + 0.0;
+  const double roll =
+      (upright ? std::atan2(-R(1, 2), R(1, 1)) : std::atan2(R(2, 1), R(2, 2))) + 0.0;
   const double yaw = upright ? 0.0 : std::atan2(R(1, 0), R(0, 0)) + 0.0;
   // One subtraction each (no wrapping afterwards), so the second branch loses no more precision.
   const auto half_turn = [](double angle) { return angle > 0.0 ? angle - kPi : angle + kPi; };
@@ -123,9 +125,11 @@ std::optional<Angles> exact_degrees(const Angles& rpy, const Mat3& R) {
   constexpr std::array<double, 3> kTurns{0.0, 360.0, -360.0};
   for (int decimals = 0; decimals <= 12; ++decimals) {
     for (int combo = 0; combo < 27; ++combo) {
-      const std::array<double, 3> turns{kTurns[combo % 3], kTurns[combo / 3 % 3], kTurns[combo / 9]};
+      const std::array<double, 3> turns{kTurns[combo % 3], kTurns[combo / 3 % 3],
+                                        kTurns[combo / 9]};
       Angles candidate;
-      for (int i = 0; i < 3; ++i) candidate[i] = rounded(rpy[i] * (180.0 / kPi) + turns[i], decimals);
+      for (int i = 0; i < 3; ++i)
+        candidate[i] = rounded(rpy[i] * (180.0 / kPi) + turns[i], decimals);
       if (from_rpy_deg(candidate) == R) return candidate;
     }
   }
@@ -134,7 +138,8 @@ std::optional<Angles> exact_degrees(const Angles& rpy, const Mat3& R) {
 
 // The value `steps` units in the last place away.
 double ulps_away(double value, int steps) {
-  for (int s = 0; s < std::abs(steps); ++s) value = std::nextafter(value, steps > 0 ? 1e300 : -1e300);
+  for (int s = 0; s < std::abs(steps); ++s)
+    value = std::nextafter(value, steps > 0 ? 1e300 : -1e300);
   return value;
 }
 
@@ -276,7 +281,8 @@ std::string yaw_step_field(double radians) {
 
 void write_header(const std::string& header, std::ostringstream& out) {
   std::istringstream lines(header);
-  for (std::string line; std::getline(lines, line);) out << (line.empty() ? "#" : "# " + line) << "\n";
+  for (std::string line; std::getline(lines, line);)
+    out << (line.empty() ? "#" : "# " + line) << "\n";
 }
 
 void write_settings(const scene::Problem& problem, std::ostringstream& out) {
@@ -341,7 +347,8 @@ void write_operation(const scene::Problem& problem, const scene::Operation& op,
   }
   out << "  - name: " << text(op.name) << "\n";
   out << "    output: " << text(problem.assembly(op.output).name) << "\n";
-  if (const std::string pose = pose_text(op.X_WO); !pose.empty()) out << "    pose: " << pose << "\n";
+  if (const std::string pose = pose_text(op.X_WO); !pose.empty())
+    out << "    pose: " << pose << "\n";
   out << "    inputs:\n";
   for (const scene::OperationInput& input : op.inputs) {
     out << "      - {assembly: " << text(problem.assembly(input.assembly).name)

@@ -32,7 +32,9 @@ constexpr double kUnitQuaternionTolerance = 1e-6;
 constexpr std::size_t kMaxProblemBytes = 2u << 20;  // 2 MiB
 constexpr std::size_t kMaxListEntries = 100000;
 
-std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
+std::string in_quotes(const std::string& name) {
+  return "'" + name + "'";
+}
 
 std::string number_text(double value) {
   char text[32];
@@ -49,18 +51,24 @@ std::string join(const std::vector<std::string>& items) {
 // What a YAML node holds, for "expected ...; got ..." messages.
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Null: return "nothing";
-    default: return "an undefined value";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "an undefined value";
   }
 }
 
 // Where the input is, and how to complain about it.
 class Source {
  public:
-  Source(std::string file, fs::path base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+  Source(std::string file, fs::path base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] SourceLocation where(const YAML::Node& node) const {
@@ -89,7 +97,8 @@ class MapView {
  public:
   MapView(const Source& source, const YAML::Node& node, std::string what,
           std::initializer_list<const char*> allowed)
-      : MapView(source, node, std::move(what), std::vector<std::string>(allowed.begin(), allowed.end())) {}
+      : MapView(source, node, std::move(what),
+                std::vector<std::string>(allowed.begin(), allowed.end())) {}
 
   MapView(const Source& source, const YAML::Node& node, std::string what,
           const std::vector<std::string>& allowed_names)
@@ -136,7 +145,9 @@ class MapView {
 };
 
 // Quoted YAML scalars are text, even when they spell a number.
-bool is_plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+bool is_plain_scalar(const YAML::Node& node) {
+  return node.IsScalar() && node.Tag() != "!";
+}
 
 double read_number(const Source& source, const YAML::Node& node, const std::string& what) {
   double value = 0.0;
@@ -180,9 +191,11 @@ bool is_utf8(const std::string& text) {
   std::size_t i = 0;
   while (i < text.size()) {
     const auto byte = static_cast<unsigned char>(text[i]);
-    const int length = byte < 0x80 ? 1 : byte >= 0xC2 && byte < 0xE0 ? 2
-                                     : byte >= 0xE0 && byte < 0xF0 ? 3
-                                     : byte >= 0xF0 && byte < 0xF5 ? 4 : 0;
+    const int length = byte < 0x80                   ? 1
+                       : byte >= 0xC2 && byte < 0xE0 ? 2
+                       : byte >= 0xE0 && byte < 0xF0 ? 3
+                       : byte >= 0xF0 && byte < 0xF5 ? 4
+                                                     : 0;
     if (length == 0 || i + static_cast<std::size_t>(length) > text.size()) return false;
     unsigned code = length == 1 ? byte : byte & (0x7Fu >> length);
     for (int k = 1; k < length; ++k) {
@@ -240,11 +253,12 @@ const YAML::Node& require_nonempty_list(const Source& source, const YAML::Node& 
 Mat3 read_quaternion(const Source& source, const YAML::Node& node, const std::string& what) {
   const std::string field = "quaternion of " + what;
   if (!node.IsSequence() || node.size() != 4) {
-    source.fail(node, "expected a list of 4 numbers [w, x, y, z] for " + field + ", got " +
-                          describe(node));
+    source.fail(
+        node, "expected a list of 4 numbers [w, x, y, z] for " + field + ", got " + describe(node));
   }
-  const Quat q(read_number(source, node[0], field + "[0]"), read_number(source, node[1], field + "[1]"),
-               read_number(source, node[2], field + "[2]"), read_number(source, node[3], field + "[3]"));
+  const Quat q(
+      read_number(source, node[0], field + "[0]"), read_number(source, node[1], field + "[1]"),
+      read_number(source, node[2], field + "[2]"), read_number(source, node[3], field + "[3]"));
   if (std::abs(q.norm() - 1.0) > kUnitQuaternionTolerance) {
     source.fail(node, field + " has norm " + number_text(q.norm()) +
                           "; expected a unit quaternion [w, x, y, z] (norm 1 within 1e-6)");
@@ -261,8 +275,9 @@ Pose read_pose(const Source& source, const YAML::Node& node, const std::string& 
   int rotations = 0;
   for (const char* key : {"rpy", "rpy_deg", "quaternion"}) rotations += map.has(key) ? 1 : 0;
   if (rotations > 1) {
-    source.fail(node, what + " gives more than one rotation; use only one of rpy (rad), rpy_deg "
-                             "(degrees) or quaternion [w, x, y, z]");
+    source.fail(node, what +
+                          " gives more than one rotation; use only one of rpy (rad), rpy_deg "
+                          "(degrees) or quaternion [w, x, y, z]");
   }
   Mat3 rotation = Mat3::Identity();
   if (auto value = map.get("rpy")) {
@@ -378,9 +393,12 @@ ReadShapes read_shapes(const Source& source, const YAML::Node& node, const std::
 robot::OptionValue read_robot_option(const Source& source, const YAML::Node& node,
                                      const robot::RobotOptionSpec& spec) {
   switch (spec.kind) {
-    case robot::OptionKind::kNumber: return read_number(source, node, spec.label());
-    case robot::OptionKind::kFlag: return read_bool(source, node, spec.label());
-    case robot::OptionKind::kText: return read_text(source, node, spec.label());
+    case robot::OptionKind::kNumber:
+      return read_number(source, node, spec.label());
+    case robot::OptionKind::kFlag:
+      return read_bool(source, node, spec.label());
+    case robot::OptionKind::kText:
+      return read_text(source, node, spec.label());
   }
   source.fail(node, "option " + in_quotes(spec.name) + " has a kind this reader does not know");
 }
@@ -438,8 +456,8 @@ class ProblemLoader {
     bool content_seen = false;
     while (std::getline(lines, line)) {
       ++number;
-      const bool marker = line.rfind("---", 0) == 0 &&
-                          (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+      const bool marker = line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' ||
+                                                        line[3] == '\t' || line[3] == '\r');
       if (marker && (++markers == 2 || content_seen)) return number;
       const auto first = line.find_first_not_of(" \t\r");
       if (!marker && first != std::string::npos && line[first] != '#') content_seen = true;
@@ -448,9 +466,9 @@ class ProblemLoader {
   }
 
   scene::Problem load_root(const YAML::Node& root) const {
-    const MapView top(source_, root, "the problem file",
-                      {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles",
-                       "operations"});
+    const MapView top(
+        source_, root, "the problem file",
+        {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles", "operations"});
     check_format_version(top.require("tenon"));
     scene::ProblemBuilder builder(problem_name(top));
     builder.set_source_file(source_.file());
@@ -470,7 +488,8 @@ class ProblemLoader {
   void check_format_version(const YAML::Node& version) const {
     if (read_positive_integer(source_, version, "format version 'tenon'") != kFormatVersion) {
       source_.fail(version, "unsupported format version " + version.Scalar() +
-                                "; this build reads 'tenon: " + std::to_string(kFormatVersion) + "'");
+                                "; this build reads 'tenon: " + std::to_string(kFormatVersion) +
+                                "'");
     }
   }
 
@@ -530,8 +549,9 @@ class ProblemLoader {
       fields.base_distance_step = source_.where(*value);
     }
     if (map.has("base_yaw_step") && map.has("base_yaw_step_deg")) {
-      source_.fail(node, "discretization gives both base_yaw_step (rad) and base_yaw_step_deg; "
-                         "use only one");
+      source_.fail(node,
+                   "discretization gives both base_yaw_step (rad) and base_yaw_step_deg; "
+                   "use only one");
     }
     if (auto value = map.get("base_yaw_step")) {
       discretization.base_yaw_step = read_positive(source_, *value, "base_yaw_step (rad)");
@@ -580,8 +600,10 @@ class ProblemLoader {
   void read_grasps(const YAML::Node& node, const std::string& what, scene::PartSpec& part) const {
     if (node.IsScalar()) {
       if (node.Scalar() != "generated") {
-        source_.fail(node, "grasps of " + what + " must be 'generated' or a list of explicit "
-                           "grasps [{pose: ...}], got " + describe(node));
+        source_.fail(node, "grasps of " + what +
+                               " must be 'generated' or a list of explicit "
+                               "grasps [{pose: ...}], got " +
+                               describe(node));
       }
       return;
     }
@@ -633,9 +655,10 @@ class ProblemLoader {
     const Pose X_WO = read_optional_pose(source_, map, "pose of " + what);
     if (auto pick = map.get("pick")) {
       if (map.has("inputs") || map.has("output")) {
-        source_.fail(entry, what + " has 'pick' together with 'inputs'/'output'; a pick "
-                               "operation names one part, an assembly operation lists its "
-                               "inputs and its output");
+        source_.fail(entry, what +
+                                " has 'pick' together with 'inputs'/'output'; a pick "
+                                "operation names one part, an assembly operation lists its "
+                                "inputs and its output");
       }
       builder.add_pick({.name = name,
                         .part = read_text(source_, *pick, "part picked by " + what),
@@ -646,8 +669,9 @@ class ProblemLoader {
       return;
     }
     if (!map.has("inputs")) {
-      source_.fail(entry, what + " has neither 'pick' (a part grasped where it lies) nor "
-                             "'inputs' (assemblies joined into 'output')");
+      source_.fail(entry, what +
+                              " has neither 'pick' (a part grasped where it lies) nor "
+                              "'inputs' (assemblies joined into 'output')");
     }
     scene::AssemblyOperationSpec op;
     op.name = name;

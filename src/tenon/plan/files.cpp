@@ -102,8 +102,10 @@ void check_output_file(const std::string& path, const std::vector<std::string>& 
   }
   if (is_special_file(target)) return;
   const fs::path folder = folder_of(rename_target(target));
-  if (!fs::is_directory(folder, error)) refuse_output(path, "the folder '" + folder.string() + "' does not exist");
-  if (!can_create_in(folder)) refuse_output(path, "the folder '" + folder.string() + "' is not writable");
+  if (!fs::is_directory(folder, error))
+    refuse_output(path, "the folder '" + folder.string() + "' does not exist");
+  if (!can_create_in(folder))
+    refuse_output(path, "the folder '" + folder.string() + "' is not writable");
 }
 
 void check_output_folder(const std::string& path) {

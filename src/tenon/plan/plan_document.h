@@ -16,11 +16,11 @@ namespace tenon::plan {
 // by names only, so that the validator can check it against the problem file alone, and it holds
 // no solver state.
 struct PlannedInput {
-  std::string assembly;            // the input assembly held
-  robot::RobotConfiguration q;     // base pose, arm joints, gripper opening
-  std::string part;                // the part the gripper holds
-  GraspId grasp_index;             // into that part's grasps
-  Pose X_PG = Pose::Identity();    // the grasp: gripper frame in the part frame
+  std::string assembly;          // the input assembly held
+  robot::RobotConfiguration q;   // base pose, arm joints, gripper opening
+  std::string part;              // the part the gripper holds
+  GraspId grasp_index;           // into that part's grasps
+  Pose X_PG = Pose::Identity();  // the grasp: gripper frame in the part frame
 };
 
 struct PlannedOperation {
@@ -33,7 +33,7 @@ struct PlannedOperation {
 struct PlannedPair {
   std::string producer;
   std::string consumer;
-  std::string assembly;   // what moves from producer to consumer
+  std::string assembly;  // what moves from producer to consumer
   bool transfer = false;
   std::string via_input;  // producer input whose grasp is kept (transfer only)
 };

@@ -54,7 +54,8 @@ class Reader {
     return *it;
   }
   double number(const json& value, const std::string& path) const {
-    if (!value.is_number()) fail(file_, path, "expected a number, found " + std::string(value.type_name()));
+    if (!value.is_number())
+      fail(file_, path, "expected a number, found " + std::string(value.type_name()));
     const double x = value.get<double>();
     if (!std::isfinite(x)) fail(file_, path, "expected a finite number");
     return x;
@@ -63,12 +64,14 @@ class Reader {
   int integer(const json& value, const std::string& path, int lowest = 0,
               int highest = std::numeric_limits<int>::max()) const {
     if (!value.is_number_integer()) fail(file_, path, "expected an integer");
-    const bool in_range = value.is_number_unsigned()
-                              ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(highest)
-                              : value.get<std::int64_t>() >= lowest && value.get<std::int64_t>() <= highest;
+    const bool in_range =
+        value.is_number_unsigned()
+            ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(highest)
+            : value.get<std::int64_t>() >= lowest && value.get<std::int64_t>() <= highest;
     if (!in_range) {
-      fail(file_, path, "expected an integer from " + std::to_string(lowest) + " to " +
-                            std::to_string(highest) + ", found " + value.dump());
+      fail(file_, path,
+           "expected an integer from " + std::to_string(lowest) + " to " + std::to_string(highest) +
+               ", found " + value.dump());
     }
     return static_cast<int>(value.get<std::int64_t>());
   }
@@ -102,12 +105,15 @@ class Reader {
     if (xyz.size() != 3) fail(file_, path + ".xyz", "expected 3 numbers");
     if (q.size() != 4) fail(file_, path + ".quaternion", "expected 4 numbers [w, x, y, z]");
     const auto element = [&](const json& list, const std::string& name, int i) {
-      return number(list[static_cast<std::size_t>(i)], path + "." + name + "[" + std::to_string(i) + "]");
+      return number(list[static_cast<std::size_t>(i)],
+                    path + "." + name + "[" + std::to_string(i) + "]");
     };
-    Quat rotation(element(q, "quaternion", 0), element(q, "quaternion", 1), element(q, "quaternion", 2),
-                  element(q, "quaternion", 3));
-    if (std::abs(rotation.norm() - 1.0) > 1e-6) fail(file_, path + ".quaternion", "not a unit quaternion");
-    return make_pose(Vec3(element(xyz, "xyz", 0), element(xyz, "xyz", 1), element(xyz, "xyz", 2)), rotation);
+    Quat rotation(element(q, "quaternion", 0), element(q, "quaternion", 1),
+                  element(q, "quaternion", 2), element(q, "quaternion", 3));
+    if (std::abs(rotation.norm() - 1.0) > 1e-6)
+      fail(file_, path + ".quaternion", "not a unit quaternion");
+    return make_pose(Vec3(element(xyz, "xyz", 0), element(xyz, "xyz", 1), element(xyz, "xyz", 2)),
+                     rotation);
   }
   robot::RobotConfiguration configuration(const json& value, const std::string& path) const {
     robot::RobotConfiguration q;
@@ -141,9 +147,10 @@ ordered operations_json(const std::vector<PlannedOperation>& planned) {
     for (const auto& input : operation.inputs) {
       inputs.push_back({{"assembly", input.assembly},
                         {"configuration", configuration_json(input.q)},
-                        {"grasp", {{"part", input.part},
-                                   {"index", input.grasp_index.value()},
-                                   {"X_PG", pose_json(input.X_PG)}}}});
+                        {"grasp",
+                         {{"part", input.part},
+                          {"index", input.grasp_index.value()},
+                          {"X_PG", pose_json(input.X_PG)}}}});
     }
     operations.push_back({{"name", operation.name}, {"inputs", inputs}});
   }
@@ -182,7 +189,7 @@ void read_header(const Reader& r, const json& document, PlanDocument& plan) {
   plan.format_version = r.integer(r.member(document, "version", "$"), "$.version");
   if (plan.format_version != 1) {
     r.reject("$.version", "unsupported plan format version " + std::to_string(plan.format_version) +
-                            " (this tenon reads version 1)");
+                              " (this tenon reads version 1)");
   }
   const json& problem = r.member(document, "problem", "$");
   r.only_fields(problem, "$.problem", {"file", "name", "sha256"});
@@ -194,7 +201,8 @@ void read_header(const Reader& r, const json& document, PlanDocument& plan) {
   plan.planner = r.text(r.member(planner, "name", "$.planner"), "$.planner.name");
   const json& seed = r.member(planner, "seed", "$.planner");
   // The parser keeps every integer >= 0 as unsigned: a signed one is negative.
-  if (!seed.is_number_unsigned()) r.reject("$.planner.seed", "expected an integer from 0 to 2^64 - 1");
+  if (!seed.is_number_unsigned())
+    r.reject("$.planner.seed", "expected an integer from 0 to 2^64 - 1");
   plan.seed = seed.get<std::uint64_t>();
   if (const auto options = planner.find("options"); options != planner.end()) {  // optional
     if (!options->is_object()) r.reject("$.planner.options", "expected an object");
@@ -224,7 +232,8 @@ class FirstSeen {
  public:
   void check(const Reader& r, const std::string& name, const std::string& path, const char* what) {
     const auto [it, inserted] = seen_.emplace(name, path);
-    if (!inserted) r.reject(path, std::string(what) + " '" + name + "' appears twice, first at " + it->second);
+    if (!inserted)
+      r.reject(path, std::string(what) + " '" + name + "' appears twice, first at " + it->second);
   }
 
  private:
@@ -299,11 +308,12 @@ TracePoint read_trace_point(const Reader& r, const json& value, const std::strin
 void read_outcome(const Reader& r, const json& document, PlanDocument& plan) {
   plan.regrasps = r.integer(r.member(document, "regrasps", "$"), "$.regrasps");
   plan.transfers = r.integer(r.member(document, "transfers", "$"), "$.transfers");
-  plan.potential_transfers = r.integer(r.member(document, "potential_transfers", "$"), "$.potential_transfers");
+  plan.potential_transfers =
+      r.integer(r.member(document, "potential_transfers", "$"), "$.potential_transfers");
   plan.optimal = r.boolean(r.member(document, "optimal", "$"), "$.optimal");
   plan.stopped_by = r.text(r.member(document, "stopped_by", "$"), "$.stopped_by");
-  static const std::set<std::string> kStopReasons{"completed", "time_limit", "interrupt",
-                                                  "regrasp_cost", "target", "budget"};
+  static const std::set<std::string> kStopReasons{"completed",    "time_limit", "interrupt",
+                                                  "regrasp_cost", "target",     "budget"};
   if (!kStopReasons.contains(plan.stopped_by)) {
     r.reject("$.stopped_by", "unknown reason \"" + plan.stopped_by + "\"");
   }
@@ -325,8 +335,12 @@ class PathTrackingParser : public nlohmann::detail::json_sax_dom_parser<json> {
 
   bool null() { return begin_value() && Base::null(); }
   bool boolean(bool value) { return begin_value() && Base::boolean(value); }
-  bool number_integer(json::number_integer_t value) { return begin_value() && Base::number_integer(value); }
-  bool number_unsigned(json::number_unsigned_t value) { return begin_value() && Base::number_unsigned(value); }
+  bool number_integer(json::number_integer_t value) {
+    return begin_value() && Base::number_integer(value);
+  }
+  bool number_unsigned(json::number_unsigned_t value) {
+    return begin_value() && Base::number_unsigned(value);
+  }
   bool number_float(json::number_float_t value, const std::string& text) {
     return begin_value() && Base::number_float(value, text);
   }
@@ -340,7 +354,8 @@ class PathTrackingParser : public nlohmann::detail::json_sax_dom_parser<json> {
   bool key(std::string& name) {
     Frame& frame = frames_.back();
     frame.key = name;
-    if (!frame.keys.insert(name).second) return refuse(path(), "the field appears twice in one object");
+    if (!frame.keys.insert(name).second)
+      return refuse(path(), "the field appears twice in one object");
     return Base::key(name);
   }
   bool end_object() {
@@ -359,7 +374,8 @@ class PathTrackingParser : public nlohmann::detail::json_sax_dom_parser<json> {
   template <class Exception>
   bool parse_error(std::size_t /*position*/, const std::string& token, const Exception& error) {
     // 406: a number out of range, found before its value begins.
-    if (error.id == 406) return refuse(path(true), "number " + token + " is out of range of a double");
+    if (error.id == 406)
+      return refuse(path(true), "number " + token + " is out of range of a double");
     return refuse("", std::string("not valid JSON: ") + error.what());
   }
 
@@ -429,7 +445,8 @@ std::string to_json(const PlanDocument& plan) {
   const ordered document = {
       {"format", "tenon-plan"},
       {"version", plan.format_version},
-      {"problem", {{"file", plan.problem_file}, {"name", plan.problem_name}, {"sha256", plan.problem_sha256}}},
+      {"problem",
+       {{"file", plan.problem_file}, {"name", plan.problem_name}, {"sha256", plan.problem_sha256}}},
       {"planner", {{"name", plan.planner}, {"seed", plan.seed}, {"options", options}}},
       {"operations", operations_json(plan.operations)},
       {"sequential_pairs", pairs_json(plan.pairs)},
@@ -452,9 +469,10 @@ PlanDocument parse_plan(const std::string& text, const std::string& name) {
   read_pairs(r, document, plan);
   read_outcome(r, document, plan);
   // Last, so that a misspelt required key is reported as the key missing.
-  r.only_fields(document, "$", {"format", "version", "problem", "planner", "operations",
-                                "sequential_pairs", "regrasps", "transfers", "potential_transfers",
-                                "optimal", "stopped_by", "seconds", "trace"});
+  r.only_fields(
+      document, "$",
+      {"format", "version", "problem", "planner", "operations", "sequential_pairs", "regrasps",
+       "transfers", "potential_transfers", "optimal", "stopped_by", "seconds", "trace"});
   return plan;
 }
 

@@ -150,7 +150,8 @@ class AnytimePlanner final : public Planner {
   }
 
   // Neighbourhoods from small to the whole graph: the constrained variables; their operations;
-  // those and the operations adjacent to them; everything. Levels equal to the previous are left out.
+  // those and the operations adjacent to them; everything. Levels equal to the previous are left
+  // out.
   static std::vector<std::vector<VariableId>> neighbourhoods(const Run& run,
                                                              const std::vector<Choice>& choices) {
     const auto& csp = run.csp;
@@ -245,7 +246,7 @@ class AnytimePlanner final : public Planner {
 
   // Tries one combination in every neighbourhood; true when it improved the plan.
   bool try_combination(Run& run, const std::vector<Choice>& choices, std::size_t level,
-                              bool& stopped) {
+                       bool& stopped) {
     const auto levels = neighbourhoods(run, choices);
     if (level >= levels.size()) return false;
     auto solution = solve_local(run, choices, levels[level], stopped);
@@ -466,8 +467,9 @@ class AnytimePlanner final : public Planner {
 const PlannerInfo& anytime_planner_info() {
   static const PlannerInfo info{
       .name = kAnytimePlanner,
-      .help = "Algorithm 1 of the paper: the all-regrasps plan, then more and more transfers "
-              "imposed by local search in growing neighbourhoods",
+      .help =
+          "Algorithm 1 of the paper: the all-regrasps plan, then more and more transfers "
+          "imposed by local search in growing neighbourhoods",
       .anytime = true,
       // Proposition 4.2: with a complete local search, a finished run has tried every
       // combination of one more transfer with the whole CSP free.
@@ -476,8 +478,8 @@ const PlannerInfo& anytime_planner_info() {
             return options.local_search != LocalSearch::kMinConflicts;
           },
       .parameters = {"local_search", "min_conflicts_steps", "min_conflicts_walk",
-                     "label_arc_consistency", "value_order", "min_conflicts_start",
-                     "restart_nodes", "max_reroutes", "min_conflicts_passes"},
+                     "label_arc_consistency", "value_order", "min_conflicts_start", "restart_nodes",
+                     "max_reroutes", "min_conflicts_passes"},
       .make = [] { return std::make_unique<AnytimePlanner>(); },
   };
   return info;

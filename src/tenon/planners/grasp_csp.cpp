@@ -53,7 +53,8 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
       TransferCandidate candidate;
       candidate.producer_input = InputIndex(a);
       candidate.producer_variable = producer_variables[a];
-      candidate.constraint = model_.add_soft_constraint(producer_variables[a], slot.consumer_variable);
+      candidate.constraint =
+          model_.add_soft_constraint(producer_variables[a], slot.consumer_variable);
       slot.candidates.push_back(candidate);
     }
     slots_.push_back(std::move(slot));

@@ -15,8 +15,8 @@ namespace tenon::planners {
 // One candidate transfer constraint t(o x_a, o' x_aout): keep the grasp on input a of o.
 struct TransferCandidate {
   csp::SoftConstraintId constraint;
-  InputIndex producer_input;    // a, an input of o
-  VariableId producer_variable; // o x_a
+  InputIndex producer_input;     // a, an input of o
+  VariableId producer_variable;  // o x_a
 };
 
 // A pair of sequential operations (o produces what o' consumes) and its candidate transfers, of

@@ -61,8 +61,9 @@ class NaivePlanner final : public Planner {
 const PlannerInfo& naive_planner_info() {
   static const PlannerInfo info{
       .name = kNaivePlanner,
-      .help = "the baseline of Section IV: the coupled CSP solved whole, dropping transfers one "
-              "at a time; its first plan is optimal",
+      .help =
+          "the baseline of Section IV: the coupled CSP solved whole, dropping transfers one "
+          "at a time; its first plan is optimal",
       .anytime = false,
       .proves_optimality = [](const PlannerOptions&) { return true; },
       .parameters = {"label_arc_consistency"},

@@ -10,7 +10,9 @@
 namespace tenon::planners {
 namespace {
 
-std::string on_off(bool value) { return value ? "on" : "off"; }
+std::string on_off(bool value) {
+  return value ? "on" : "off";
+}
 
 std::optional<std::uint64_t> parse_whole(const std::string& text) {
   std::uint64_t value = 0;
@@ -58,7 +60,8 @@ std::string range_violation(const Parameter& parameter, double value, const std:
 std::string value_check(const Parameter& parameter, const std::string& text) {
   switch (parameter.type) {
     case ParameterType::kBool:
-      return text == "on" || text == "off" ? std::string() : "must be on or off, not '" + text + "'";
+      return text == "on" || text == "off" ? std::string()
+                                           : "must be on or off, not '" + text + "'";
     case ParameterType::kInteger: {
       const auto value = parse_whole(text);
       if (!value) return "'" + text + "' is not a whole number of zero or more";
@@ -210,7 +213,9 @@ Parameter planner_parameter() {
   parameter.run_level = true;
   const auto& registry = planner_registry();
   for (std::size_t i = 0; i < registry.size(); ++i) {
-    parameter.help += (i == 0 ? "" : i + 1 == registry.size() ? " or " : ", ") +
+    parameter.help += (i == 0                     ? ""
+                       : i + 1 == registry.size() ? " or "
+                                                  : ", ") +
                       std::string(registry[i].get().name) + " (" + registry[i].get().help + ")";
     parameter.choices.emplace_back(registry[i].get().name);
   }
@@ -226,13 +231,16 @@ Parameter run_real(std::string name, std::string help, double RunOptions::*membe
   parameter.help = std::move(help);
   parameter.run_level = true;
   parameter.get = [member](const RunOptions& run) { return real_text(run.*member); };
-  parameter.set = [member](RunOptions& run, const std::string& text) { run.*member = *parse_real(text); };
+  parameter.set = [member](RunOptions& run, const std::string& text) {
+    run.*member = *parse_real(text);
+  };
   return parameter;
 }
 
 // A stop rule that is off unless given a value.
 template <typename Value>
-Parameter run_optional(std::string name, std::string help, std::optional<Value> RunOptions::*member) {
+Parameter run_optional(std::string name, std::string help,
+                       std::optional<Value> RunOptions::*member) {
   Parameter parameter;
   parameter.name = std::move(name);
   parameter.type = std::is_same_v<Value, double> ? ParameterType::kReal : ParameterType::kInteger;
@@ -296,10 +304,14 @@ std::string markdown_cell(std::string text) {
 
 std::string_view to_string(ParameterType type) {
   switch (type) {
-    case ParameterType::kBool: return "flag (on/off)";
-    case ParameterType::kInteger: return "integer";
-    case ParameterType::kReal: return "real";
-    case ParameterType::kChoice: return "choice";
+    case ParameterType::kBool:
+      return "flag (on/off)";
+    case ParameterType::kInteger:
+      return "integer";
+    case ParameterType::kReal:
+      return "real";
+    case ParameterType::kChoice:
+      return "choice";
   }
   return "unknown";
 }
@@ -399,7 +411,8 @@ std::string real_text(double value) {
   return error == std::errc() ? std::string(buffer, end) : fixed;
 }
 
-StopConditionPtr run_stop(const RunOptions& options, std::shared_ptr<const PlannerProgress> progress,
+StopConditionPtr run_stop(const RunOptions& options,
+                          std::shared_ptr<const PlannerProgress> progress,
                           std::vector<StopConditionPtr> extra) {
   std::vector<StopConditionPtr> stops = std::move(extra);
   stops.push_back(stop_after(options.time_limit));
@@ -414,7 +427,8 @@ std::string options_table_markdown() {
         << "|---|---|---|---|---|---|---|\n";
   for (const Parameter& parameter : parameters()) {
     std::string readers;
-    for (const auto& name : planners_reading(parameter)) readers += (readers.empty() ? "" : ", ") + name;
+    for (const auto& name : planners_reading(parameter))
+      readers += (readers.empty() ? "" : ", ") + name;
     table << "| `" << parameter.flag() << "` | `" << parameter.name << "` | "
           << to_string(parameter.type) << " | `" << parameter.default_shown() << "` | "
           << markdown_cell(parameter.range_text()) << (parameter.can_be_off ? " or off" : "")

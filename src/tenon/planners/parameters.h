@@ -21,7 +21,8 @@ struct RunOptions {
 };
 
 // The stop condition of a run: its time limit, target and regrasp-cost rule, any of `extra`.
-StopConditionPtr run_stop(const RunOptions& options, std::shared_ptr<const PlannerProgress> progress,
+StopConditionPtr run_stop(const RunOptions& options,
+                          std::shared_ptr<const PlannerProgress> progress,
                           std::vector<StopConditionPtr> extra = {});
 
 enum class ParameterType { kBool, kInteger, kReal, kChoice };
@@ -37,7 +38,7 @@ std::string_view to_string(ParameterType type);
 struct Parameter {
   std::string name;  // as recorded: snake_case
   ParameterType type = ParameterType::kBool;
-  std::string help;  // one line
+  std::string help;                  // one line
   std::vector<std::string> choices;  // kChoice
   // kInteger, kReal: the allowed range.
   std::optional<double> minimum;

@@ -8,9 +8,12 @@ namespace tenon::planners {
 
 std::string_view to_string(LocalSearch local_search) {
   switch (local_search) {
-    case LocalSearch::kMinConflicts: return "min-conflicts";
-    case LocalSearch::kComplete: return "complete";
-    case LocalSearch::kDecomposed: return "decomposed";
+    case LocalSearch::kMinConflicts:
+      return "min-conflicts";
+    case LocalSearch::kComplete:
+      return "complete";
+    case LocalSearch::kDecomposed:
+      return "decomposed";
   }
   return "unknown";
 }
@@ -18,7 +21,7 @@ std::string_view to_string(LocalSearch local_search) {
 StopConditionPtr stop_on_target(std::shared_ptr<const PlannerProgress> progress, int regrasps) {
   return stop_when([progress = std::move(progress), regrasps] {
     return progress->has_plan() && progress->best_regrasps() <= regrasps ? StopReason::kTarget
-                                                                        : StopReason::kNone;
+                                                                         : StopReason::kNone;
   });
 }
 
@@ -32,10 +35,13 @@ StopConditionPtr stop_on_regrasp_cost(std::shared_ptr<const PlannerProgress> pro
   });
 }
 
-StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress, PlannerBudget budget) {
+StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress,
+                                PlannerBudget budget) {
   return stop_when([progress = std::move(progress), budget] {
-    const bool calls_spent = budget.solver_calls && progress->solver_calls() >= *budget.solver_calls;
-    const bool nodes_spent = budget.search_nodes && progress->search_nodes() >= *budget.search_nodes;
+    const bool calls_spent =
+        budget.solver_calls && progress->solver_calls() >= *budget.solver_calls;
+    const bool nodes_spent =
+        budget.search_nodes && progress->search_nodes() >= *budget.search_nodes;
     return calls_spent || nodes_spent ? StopReason::kBudget : StopReason::kNone;
   });
 }

@@ -34,7 +34,7 @@ struct PlannerResult {
   TransferVia transfer_via;  // per slot: the candidate that holds, or none (a regrasp)
   bool optimal = false;
   StopReason stopped_by = StopReason::kNone;  // kCompleted when the planner ran to its end
-  std::vector<plan::TracePoint> trace;  // every improvement of the best plan
+  std::vector<plan::TracePoint> trace;        // every improvement of the best plan
   double seconds = 0.0;
   std::string infeasible_reason;  // names the operation, when kInfeasible
   std::uint64_t solver_calls = 0;
@@ -101,7 +101,8 @@ StopConditionPtr stop_on_target(std::shared_ptr<const PlannerProgress> progress,
 StopConditionPtr stop_on_regrasp_cost(std::shared_ptr<const PlannerProgress> progress,
                                       double seconds_per_regrasp);
 // Stops with StopReason::kBudget once the run has used up the budget.
-StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress, PlannerBudget budget);
+StopConditionPtr stop_on_budget(std::shared_ptr<const PlannerProgress> progress,
+                                PlannerBudget budget);
 
 // A grasp planner. solve() is the non-virtual front door: it refuses domains whose building was
 // stopped (Domains::complete == false: a plan on them could miss values, so it proves nothing)

@@ -17,7 +17,9 @@ const std::vector<std::reference_wrapper<const PlannerInfo>>& planner_registry()
   return registry;
 }
 
-const PlannerInfo& default_planner() { return planner_registry().front(); }
+const PlannerInfo& default_planner() {
+  return planner_registry().front();
+}
 
 const PlannerInfo* find_planner(std::string_view name) {
   for (const PlannerInfo& info : planner_registry()) {
@@ -33,11 +35,12 @@ const PlannerInfo& planner_info(std::string_view name) {
   for (std::size_t i = 0; i < names.size(); ++i) {
     choices += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
   }
-  throw Error("unknown planner '" + std::string(name) + "': choose " + choices,
-              ErrorKind::kInput);
+  throw Error("unknown planner '" + std::string(name) + "': choose " + choices, ErrorKind::kInput);
 }
 
-std::unique_ptr<Planner> make_planner(std::string_view name) { return planner_info(name).make(); }
+std::unique_ptr<Planner> make_planner(std::string_view name) {
+  return planner_info(name).make();
+}
 
 std::vector<std::string> planner_names() {
   std::vector<std::string> names;

@@ -82,14 +82,19 @@ std::vector<std::pair<std::string, OptionValue>> resolve(const RobotModelType& t
 
 std::string describe(OptionKind kind) {
   switch (kind) {
-    case OptionKind::kNumber: return "a number";
-    case OptionKind::kFlag: return "true or false";
-    case OptionKind::kText: return "a text";
+    case OptionKind::kNumber:
+      return "a number";
+    case OptionKind::kFlag:
+      return "true or false";
+    case OptionKind::kText:
+      return "a text";
   }
   return "a value";
 }
 
-std::string RobotOptionSpec::label() const { return unit.empty() ? name : name + " (" + unit + ")"; }
+std::string RobotOptionSpec::label() const {
+  return unit.empty() ? name : name + " (" + unit + ")";
+}
 
 RobotModelOptions::RobotModelOptions(std::initializer_list<RobotOption> options) {
   for (const RobotOption& option : options) set(option.name, option.value, option.where);
@@ -187,8 +192,8 @@ const RobotModelType& RobotRegistry::require(const std::string& name,
                                              const SourceLocation& where) const {
   const RobotModelType* type = find(name);
   if (type == nullptr) {
-    throw InputError(where, "unknown robot model " + in_quotes(name) + "; known models: " +
-                                join(names()));
+    throw InputError(where,
+                     "unknown robot model " + in_quotes(name) + "; known models: " + join(names()));
   }
   return *type;
 }
@@ -207,34 +212,34 @@ RobotModelPtr RobotRegistry::make(const std::string& name, const RobotModelOptio
 
 RobotModelType youbot_model_type() {
   const YouBotOptions defaults;
-  return {
-      .name = "youbot",
-      .description = "KUKA youBot: omnidirectional base, 5-joint arm, two-finger gripper "
-                     "(docs/youbot.md)",
-      .options = {{.name = "max_gripper_opening",
-                   .kind = OptionKind::kNumber,
-                   .unit = "m",
-                   .bound = OptionBound::kPositive,
-                   .default_value = defaults.max_gripper_opening,
-                   .help = "Widest distance between the finger inner faces."},
-                  {.name = "hardware_joint_limits",
-                   .kind = OptionKind::kFlag,
-                   .unit = "",
-                   .bound = OptionBound::kAny,
-                   .default_value = defaults.hardware_joint_limits,
-                   .help = "Use the youBot driver's encoder ranges instead of the URDF joint "
-                           "ranges."},
-                  {.name = "collision_padding",
-                   .kind = OptionKind::kNumber,
-                   .unit = "m",
-                   .bound = OptionBound::kNonNegative,
-                   .default_value = defaults.collision_padding,
-                   .help = "Added to every collision box and cylinder of the robot."}},
-      .make = [](const RobotOptionValues& values) {
-        return make_youbot({.max_gripper_opening = values.number("max_gripper_opening"),
-                            .hardware_joint_limits = values.flag("hardware_joint_limits"),
-                            .collision_padding = values.number("collision_padding")});
-      }};
+  return {.name = "youbot",
+          .description =
+              "KUKA youBot: omnidirectional base, 5-joint arm, two-finger gripper "
+              "(docs/youbot.md)",
+          .options = {{.name = "max_gripper_opening",
+                       .kind = OptionKind::kNumber,
+                       .unit = "m",
+                       .bound = OptionBound::kPositive,
+                       .default_value = defaults.max_gripper_opening,
+                       .help = "Widest distance between the finger inner faces."},
+                      {.name = "hardware_joint_limits",
+                       .kind = OptionKind::kFlag,
+                       .unit = "",
+                       .bound = OptionBound::kAny,
+                       .default_value = defaults.hardware_joint_limits,
+                       .help = "Use the youBot driver's encoder ranges instead of the URDF joint "
+                               "ranges."},
+                      {.name = "collision_padding",
+                       .kind = OptionKind::kNumber,
+                       .unit = "m",
+                       .bound = OptionBound::kNonNegative,
+                       .default_value = defaults.collision_padding,
+                       .help = "Added to every collision box and cylinder of the robot."}},
+          .make = [](const RobotOptionValues& values) {
+            return make_youbot({.max_gripper_opening = values.number("max_gripper_opening"),
+                                .hardware_joint_limits = values.flag("hardware_joint_limits"),
+                                .collision_padding = values.number("collision_padding")});
+          }};
 }
 
 const RobotRegistry& default_robot_registry() {

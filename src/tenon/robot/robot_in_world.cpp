@@ -4,8 +4,7 @@ namespace tenon::robot {
 namespace {
 
 bool only_lifts(const Pose& X) {
-  return X.linear() == Mat3::Identity() && X.translation().x() == 0.0 &&
-         X.translation().y() == 0.0;
+  return X.linear() == Mat3::Identity() && X.translation().x() == 0.0 && X.translation().y() == 0.0;
 }
 
 }  // namespace

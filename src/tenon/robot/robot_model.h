@@ -102,8 +102,8 @@ class RobotModel {
   [[nodiscard]] virtual Pose gripper_pose(const RobotConfiguration& q) const = 0;
 
   // Every arm solution inside the joint limits that puts G exactly at X_WG from the given base.
-  [[nodiscard]] virtual std::vector<IkSolution> inverse_kinematics(const Pose& X_WG,
-                                                                   const PlanarPose& base) const = 0;
+  [[nodiscard]] virtual std::vector<IkSolution> inverse_kinematics(
+      const Pose& X_WG, const PlanarPose& base) const = 0;
 
   // Base poses sampled from the family of base poses from which X_WG is kinematically reachable
   // (every returned pose has at least one IK solution, up to numerical tolerance).

@@ -112,8 +112,8 @@ class YouBot final : public RobotModel {
   Pose gripper_pose(const RobotConfiguration& q) const override;
   std::vector<IkSolution> inverse_kinematics(const Pose& X_WG,
                                              const PlanarPose& base) const override;
-  std::vector<PlanarPose> base_placements(
-      const Pose& X_WG, const BasePlacementResolution& resolution) const override;
+  std::vector<PlanarPose> base_placements(const Pose& X_WG,
+                                          const BasePlacementResolution& resolution) const override;
   double base_placement_work_bound(const BasePlacementResolution& resolution) const override;
 
  private:
@@ -354,8 +354,8 @@ void YouBot::solve(const Vec3& p5, const Mat3& R, Emit&& emit) const {
     const int n5 = shifts_into(kJ5 - theta5, limits_[4], q5s);
     if (n5 == 0) continue;
 
-    const bool flipped = along < -kDirectionEpsilon ||
-                         (std::abs(along) <= kDirectionEpsilon && offset.dot(u) < 0);
+    const bool flipped =
+        along < -kDirectionEpsilon || (std::abs(along) <= kDirectionEpsilon && offset.dot(u) < 0);
     double rho = 0, zeta = 0;
     wrist_in_plane(offset.dot(u), offset.z(), phi, rho, zeta);
     const int num_planar = solve_planar(rho, zeta, phi, planar);
@@ -388,8 +388,7 @@ void YouBot::solve(const Vec3& p5, const Mat3& R, Emit&& emit) const {
   }
 }
 
-std::vector<IkSolution> YouBot::inverse_kinematics(const Pose& X_WG,
-                                                   const PlanarPose& base) const {
+std::vector<IkSolution> YouBot::inverse_kinematics(const Pose& X_WG, const PlanarPose& base) const {
   const Pose X_LG = base_link_pose(base).inverse(Eigen::Isometry) * X_WG;
   const Mat3 R = X_LG.linear();
   const Vec3 p5 = X_LG.translation() - R * kTcp;
@@ -454,8 +453,8 @@ class YouBot::PlacementSampler {
         height_(p5_.z() - kBaseHeight - kJ1Axis.z()),
         // Joint 1 holds theta1 = azimuth - yaw inside [kJ1 - upper, kJ1 - lower].
         yaw_width_(robot.limits_[0].upper - robot.limits_[0].lower - 2 * kPlacementMargin),
-        num_yaws_(checked_sample_count(std::floor(yaw_width_ / resolution.yaw_step) + 1,
-                                       yaw_width_, resolution.yaw_step, kMaxSamplesPerAxis,
+        num_yaws_(checked_sample_count(std::floor(yaw_width_ / resolution.yaw_step) + 1, yaw_width_,
+                                       resolution.yaw_step, kMaxSamplesPerAxis,
                                        "base yaw_step (rad), yaws in the joint-1 window")) {}
 
   std::vector<PlanarPose> sample();
@@ -473,7 +472,8 @@ class YouBot::PlacementSampler {
     return planar_fits(families[0], sigma) || planar_fits(families[1], sigma);
   }
   [[nodiscard]] double feasible_edge(const Families& families, double outside, double inside) const;
-  [[nodiscard]] Intervals feasible_intervals(const Families& families, double low, double high) const;
+  [[nodiscard]] Intervals feasible_intervals(const Families& families, double low,
+                                             double high) const;
   void sample_intervals(double line_azimuth, const Families& families, const Intervals& intervals);
   void sample_yaws(const Vec3& axis, const Families& families, const std::array<bool, 2>& usable);
 
@@ -502,10 +502,10 @@ std::vector<PlanarPose> YouBot::PlacementSampler::sample() {
     const double phi = approach.z() > 0 ? 0.0 : kPi;
     const double sign = std::cos(phi);
     const double start = std::atan2(sign * R_(1, 0), sign * R_(0, 0));
-    const int num_azimuths = std::max(
-        1, checked_sample_count(std::ceil(kTwoPi / resolution_.yaw_step - 1e-9), kTwoPi,
-                                resolution_.yaw_step, kMaxSamplesPerAxis,
-                                "base yaw_step (rad), azimuths of a vertical approach"));
+    const int num_azimuths =
+        std::max(1, checked_sample_count(std::ceil(kTwoPi / resolution_.yaw_step - 1e-9), kTwoPi,
+                                         resolution_.yaw_step, kMaxSamplesPerAxis,
+                                         "base yaw_step (rad), azimuths of a vertical approach"));
     for (int k = 0; k < num_azimuths; ++k) {
       const double azimuth = wrap_angle(start + k * kTwoPi / num_azimuths);
       sample_line(azimuth, {make_family(azimuth, phi, 1.0), make_family(azimuth + kPi, phi, -1.0)},
@@ -606,7 +606,8 @@ YouBot::PlacementSampler::Intervals YouBot::PlacementSampler::feasible_intervals
     const double sigma = i + 1 == num_scan ? high : low + i * step;
     const bool now = feasible(families, sigma);
     if (now && !previous) start = i == 0 ? sigma : feasible_edge(families, sigma - step, sigma);
-    if (!now && previous) intervals.emplace_back(start, feasible_edge(families, sigma, sigma - step));
+    if (!now && previous)
+      intervals.emplace_back(start, feasible_edge(families, sigma, sigma - step));
     previous = now;
   }
   if (previous) intervals.emplace_back(start, high);
@@ -628,7 +629,8 @@ void YouBot::PlacementSampler::sample_intervals(double line_azimuth, const Famil
     for (int k = 0; k < num_sigmas; ++k) {
       const double sigma = sigma_offset + k * resolution_.distance_step;
       const Vec3 axis = p5_ - sigma * line;  // the joint-1 axis
-      sample_yaws(axis, families, {planar_fits(families[0], sigma), planar_fits(families[1], sigma)});
+      sample_yaws(axis, families,
+                  {planar_fits(families[0], sigma), planar_fits(families[1], sigma)});
     }
   }
 }

@@ -17,7 +17,7 @@ using geometry::Primitive;
 // Off-centre closing beyond this leaves one finger short of the part.
 constexpr double kCentringTolerance = 0.002;  // m
 // Bisection on the closing width stops when the bracket is this narrow.
-constexpr double kWidthResolution = 1e-6;     // m
+constexpr double kWidthResolution = 1e-6;  // m
 // Sampled palm positions keep this much beyond the clearance, so the clearance test never hinges
 // on an exact touch, which the collision library may call either way.
 constexpr double kPalmSamplingMargin = 1e-4;  // m
@@ -58,9 +58,9 @@ double palm_front_z(const robot::GripperGeometry& gripper) {
 // face, so results are symmetric and deterministic.
 std::vector<double> positions_along_face(double length, double half_pad, double step) {
   const double free_length = length - 2.0 * std::min(half_pad, 0.5 * length);
-  const int samples = checked_sample_count(std::floor(free_length / step + 1e-9) + 1.0,
-                                           free_length, step, kMaxSamplesPerAxis,
-                                           "grasp_step (m), positions along a face");
+  const int samples =
+      checked_sample_count(std::floor(free_length / step + 1e-9) + 1.0, free_length, step,
+                           kMaxSamplesPerAxis, "grasp_step (m), positions along a face");
   const int intervals = samples - 1;
   std::vector<double> positions;
   positions.reserve(static_cast<std::size_t>(samples));
@@ -103,7 +103,8 @@ std::pair<double, double> flat_face_entry_range(const Context& c, double depth) 
 }
 
 // The same for a round face of radius r, as z (in G) of the line where the fingers touch it: that
-// line lies on the pads, the pads reach past it by min(min_finger_overlap, r), the palm stays clear.
+// line lies on the pads, the pads reach past it by min(min_finger_overlap, r), the palm stays
+// clear.
 std::pair<double, double> round_face_contact_range(const Context& c, double radius) {
   const double shallowest = c.pad.tip_z - std::min(c.options.min_finger_overlap, radius);
   double deepest = c.pad.base_z;
@@ -139,8 +140,7 @@ void box_grasps(const Context& c, const Box& box, const Pose& X_PS, int primitiv
       const int k = 3 - i - j;  // along the face, across the approach
       const auto [deepest, shallowest] = flat_face_entry_range(c, size[j]);
       const std::vector<double> entries = depth_samples(deepest, shallowest, c.options.step);
-      const std::vector<double> along =
-          positions_along_face(size[k], c.pad.half_x, c.options.step);
+      const std::vector<double> along = positions_along_face(size[k], c.pad.half_x, c.options.step);
       for (const double approach_sign : {1.0, -1.0}) {
         for (const double closing_sign : {1.0, -1.0}) {  // G and G * Rz(pi)
           const Vec3 y_closing = closing_sign * Vec3::Unit(i);
@@ -163,9 +163,9 @@ void box_grasps(const Context& c, const Box& box, const Pose& X_PS, int primitiv
 
 int angle_count(double radius, double step) {
   const double circumference = 2.0 * kPi * radius;
-  const int by_arc = checked_sample_count(std::ceil(circumference / step), circumference, step,
-                                          kMaxSamplesPerAxis,
-                                          "grasp_step (m), approach angles around a cylinder");
+  const int by_arc =
+      checked_sample_count(std::ceil(circumference / step), circumference, step, kMaxSamplesPerAxis,
+                           "grasp_step (m), approach angles around a cylinder");
   return std::max(8, 4 * ((by_arc + 3) / 4));  // a multiple of 4 keeps the axes themselves
 }
 
@@ -178,8 +178,8 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
 
   // Across the diameter: the fingers close on the curved side, approach toward the axis.
   if (2.0 * r <= c.gripper.max_opening) {
-    const CollisionBody gripper_body = clearance_gripper_body(c.gripper, 2.0 * r,
-                                                              c.options.clearance);
+    const CollisionBody gripper_body =
+        clearance_gripper_body(c.gripper, 2.0 * r, c.options.clearance);
     const std::vector<double> along =
         positions_along_face(cylinder.length, c.pad.half_x, c.options.step);
     for (int a = 0; a < angles; ++a) {
@@ -204,8 +204,8 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
 
   // Across the length: the fingers close on the two end discs, approach perpendicular to the axis.
   if (cylinder.length <= c.gripper.max_opening) {
-    const CollisionBody gripper_body = clearance_gripper_body(c.gripper, cylinder.length,
-                                                              c.options.clearance);
+    const CollisionBody gripper_body =
+        clearance_gripper_body(c.gripper, cylinder.length, c.options.clearance);
     for (int a = 0; a < angles; ++a) {
       const double theta = 2.0 * kPi * a / angles;
       const Vec3 radial(std::cos(theta), std::sin(theta), 0.0);
@@ -217,8 +217,7 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
           // The pads straddle the discs' centre line; the line through both disc centres lies at
           // contact_z in G.
           const Vec3 p_SG = -contact_z * z_approach - c.pad.center_x * R_SG.col(0);
-          keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), cylinder.length,
-                        primitive);
+          keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), cylinder.length, primitive);
         }
       }
     }
@@ -290,8 +289,10 @@ GraspMeasurement measure_grasp(const Pose& X_PG, const geometry::CollisionBody& 
 
   GraspMeasurement result;
   if (!slab_touches_part(-half_open, half_open)) {
-    result.problem = "nothing lies between the fingers: the part does not reach the finger pads "
-                     "(opened to " + metres(gripper.max_opening) + ")";
+    result.problem =
+        "nothing lies between the fingers: the part does not reach the finger pads "
+        "(opened to " +
+        metres(gripper.max_opening) + ")";
     return result;
   }
   const CollisionBody open_fingers("fingers", gripper.fingers(gripper.max_opening));
@@ -318,11 +319,12 @@ GraspMeasurement measure_grasp(const Pose& X_PG, const geometry::CollisionBody& 
 
   const double offset = 0.5 * (y_max + y_min);
   if (std::abs(offset) > kCentringTolerance) {
-    result.problem = "the part is not centred between the fingers: along the closing axis it spans "
-                     "y = " + metres(y_min) + " to " + metres(y_max) + " in the grasp frame, " +
-                     metres(std::abs(offset)) + " off centre (tolerance " +
-                     metres(kCentringTolerance) + "), so the " + (offset > 0 ? "-y" : "+y") +
-                     " finger would not touch it";
+    result.problem =
+        "the part is not centred between the fingers: along the closing axis it spans "
+        "y = " +
+        metres(y_min) + " to " + metres(y_max) + " in the grasp frame, " +
+        metres(std::abs(offset)) + " off centre (tolerance " + metres(kCentringTolerance) +
+        "), so the " + (offset > 0 ? "-y" : "+y") + " finger would not touch it";
     return result;
   }
 

@@ -10,9 +10,9 @@
 namespace tenon::scene {
 
 struct GraspGenerationOptions {
-  double step = 0.01;          // m between sampled grasp positions along a face
-  double clearance = 0.001;    // m: the gripper, opened this much wider on each side, must not
-                               // touch the part; the palm must keep this distance too
+  double step = 0.01;        // m between sampled grasp positions along a face
+  double clearance = 0.001;  // m: the gripper, opened this much wider on each side, must not
+                             // touch the part; the palm must keep this distance too
   double min_finger_overlap = 0.01;  // m of finger pad that must lie on the face along approach
 };
 

@@ -42,8 +42,8 @@ std::vector<AssemblyGrasp> assembly_grasps(const Problem& problem, AssemblyId as
   const auto gripper_body = [&](double width) -> const geometry::CollisionBody& {
     auto found = gripper_by_width.find(width);
     if (found == gripper_by_width.end()) {
-      found = gripper_by_width.emplace(width, clearance_gripper_body(gripper, width, clearance))
-                  .first;
+      found =
+          gripper_by_width.emplace(width, clearance_gripper_body(gripper, width, clearance)).first;
     }
     return found->second;
   };
@@ -78,9 +78,8 @@ std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId oper
     const OperationInput& in = operation.inputs[input];
     const Pose X_WI = operation.X_WO * in.X_OI;
     for (const PartPlacement& placement : problem.assembly(in.assembly).parts) {
-      placed.push_back({.part = placement.part,
-                        .X_WP = X_WI * placement.X_AP,
-                        .input = InputIndex(input)});
+      placed.push_back(
+          {.part = placement.part, .X_WP = X_WI * placement.X_AP, .input = InputIndex(input)});
     }
   }
   return placed;

@@ -20,8 +20,8 @@ namespace tenon::scene {
 // opening when closed on the part.
 struct Grasp {
   Pose X_PG = Pose::Identity();
-  double width = 0.0;   // distance between the finger inner faces when closed (m)
-  int primitive = -1;   // index of the part primitive the fingers close on
+  double width = 0.0;           // distance between the finger inner faces when closed (m)
+  int primitive = -1;           // index of the part primitive the fingers close on
   bool explicit_grasp = false;  // given in the problem file rather than generated
 };
 
@@ -56,7 +56,7 @@ struct Part {
   geometry::CollisionBody body;    // built from shape
   std::vector<Grasp> grasps;       // all explicit or all generated
   SourceLocation where;
-  MeshFiles mesh_files{};          // of shape's primitives
+  MeshFiles mesh_files{};  // of shape's primitives
 };
 
 // A part at its pose in an assembly frame A.
@@ -98,7 +98,7 @@ struct Obstacle {
   geometry::CollisionBody body;  // in the obstacle frame B
   Pose X_WB = Pose::Identity();
   SourceLocation where;
-  MeshFiles mesh_files{};        // of body's primitives
+  MeshFiles mesh_files{};  // of body's primitives
 };
 
 // o produces an assembly that o' consumes as its input consumer_input.
@@ -110,9 +110,9 @@ struct SequentialPair {
 
 // Sampling resolution of the grasping-configuration domains.
 struct Discretization {
-  double base_distance_step = 0.04;          // m, along the reach line
-  double base_yaw_step = 20.0 * kPi / 180;   // rad
-  double grasp_step = 0.02;                  // m, between generated grasp positions on a face
+  double base_distance_step = 0.04;         // m, along the reach line
+  double base_yaw_step = 20.0 * kPi / 180;  // rad
+  double grasp_step = 0.02;                 // m, between generated grasp positions on a face
   // The most candidate base poses the domains may ask for (see work_estimate.h); a problem that
   // asks for more is refused when it is built.
   double max_candidates = 1e11;
@@ -179,8 +179,7 @@ std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId oper
 template <>
 struct std::hash<tenon::scene::GraspIdentity> {
   std::size_t operator()(const tenon::scene::GraspIdentity& identity) const noexcept {
-    return std::hash<std::int64_t>{}(
-        (static_cast<std::int64_t>(identity.part.value()) << 32) |
-        static_cast<std::uint32_t>(identity.grasp.value()));
+    return std::hash<std::int64_t>{}((static_cast<std::int64_t>(identity.part.value()) << 32) |
+                                     static_cast<std::uint32_t>(identity.grasp.value()));
   }
 };

@@ -15,7 +15,9 @@ namespace {
 
 constexpr double kRigidTolerance = 1e-9;
 
-std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
+std::string in_quotes(const std::string& name) {
+  return "'" + name + "'";
+}
 
 std::string number_text(double value) {
   char text[32];
@@ -36,7 +38,9 @@ std::string join(const std::vector<std::string>& items) {
   return text.empty() ? "(none)" : text;
 }
 
-bool known(const SourceLocation& where) { return !where.file.empty() || where.line > 0; }
+bool known(const SourceLocation& where) {
+  return !where.file.empty() || where.line > 0;
+}
 
 // A field's location when it was given, else its entity's.
 const SourceLocation& at(const SourceLocation& field, const SourceLocation& entity) {
@@ -56,7 +60,8 @@ std::string at_text(const SourceLocation& where) {
 class NameTable {
  public:
   explicit NameTable(std::string kind) : kind_(std::move(kind)) {}
-  void add(const std::string& name, const SourceLocation& where, const std::string& defined_as = "") {
+  void add(const std::string& name, const SourceLocation& where,
+           const std::string& defined_as = "") {
     const auto [found, inserted] = first_.emplace(name, std::make_pair(where, defined_as));
     if (!inserted) {
       const auto& [earlier_where, earlier_as] = found->second;
@@ -90,7 +95,8 @@ void check_shape(const geometry::CompositeShape& shape, const MeshFiles& mesh_fi
   if (shape.primitives.empty()) fail(where, owner + " has no shapes");
   if (!mesh_files.empty() && mesh_files.size() != shape.primitives.size()) {
     fail(where, owner + " lists " + std::to_string(mesh_files.size()) + " mesh files for " +
-                    std::to_string(shape.primitives.size()) + " shapes; give one per shape or none");
+                    std::to_string(shape.primitives.size()) +
+                    " shapes; give one per shape or none");
   }
   for (std::size_t index = 0; index < shape.primitives.size(); ++index) {
     const geometry::Primitive& primitive = shape.primitives[index];
@@ -115,9 +121,9 @@ std::vector<std::string> names_of(const std::vector<PartSpec>& parts) {
 
 // One operation while the problem is modelled: what it is, and what it waits for.
 struct Pending {
-  const PickSpec* pick = nullptr;                 // set for a pick
-  const AssemblyOperationSpec* joins = nullptr;   // set for an assembly operation
-  std::vector<std::size_t> needs;                 // add-order indices producing its inputs
+  const PickSpec* pick = nullptr;                // set for a pick
+  const AssemblyOperationSpec* joins = nullptr;  // set for an assembly operation
+  std::vector<std::size_t> needs;                // add-order indices producing its inputs
 
   [[nodiscard]] const std::string& name() const { return pick ? pick->name : joins->name; }
   [[nodiscard]] const SourceLocation& where() const { return pick ? pick->where : joins->where; }
@@ -152,12 +158,13 @@ class ProblemModelling {
   void check_settings() const {
     const RobotTeam& team = spec_.team_;
     if (!team.model) {
-      fail(spec_.team_where_, "problem " + in_quotes(spec_.name_) + " has no robot model; set a "
-                              "team with a model before building");
+      fail(spec_.team_where_, "problem " + in_quotes(spec_.name_) +
+                                  " has no robot model; set a "
+                                  "team with a model before building");
     }
     if (team.count <= 0) {
-      fail(spec_.team_where_, "robot count must be a positive whole number, got " +
-                                  std::to_string(team.count));
+      fail(spec_.team_where_,
+           "robot count must be a positive whole number, got " + std::to_string(team.count));
     }
     if (!std::isfinite(spec_.floor_height_)) {
       fail(spec_.floor_where_, "floor height must be a finite number (m)");
@@ -165,7 +172,8 @@ class ProblemModelling {
     const Discretization& d = spec_.discretization_;
     const DiscretizationWhere& fields = spec_.discretization_fields_;
     const SourceLocation& where = spec_.discretization_where_;
-    check_positive(d.base_distance_step, "base_distance_step (m)", at(fields.base_distance_step, where));
+    check_positive(d.base_distance_step, "base_distance_step (m)",
+                   at(fields.base_distance_step, where));
     check_positive(d.base_yaw_step, "base_yaw_step (rad)", at(fields.base_yaw_step, where));
     check_positive(d.grasp_step, "grasp_step (m)", at(fields.grasp_step, where));
     check_positive(d.max_candidates, "max_candidates", at(fields.max_candidates, where));
@@ -182,11 +190,16 @@ class ProblemModelling {
 
     const DiscretizationWhere& fields = spec_.discretization_fields_;
     const Discretization defaults;
-    struct Field { const char* name; double value; SourceLocation where; Discretization alone; };
-    std::vector<Field> steps = {{"base_distance_step (m)", given.base_distance_step,
-                                 fields.base_distance_step, defaults},
-                                {"base_yaw_step (rad)", given.base_yaw_step, fields.base_yaw_step, defaults},
-                                {"grasp_step (m)", given.grasp_step, fields.grasp_step, defaults}};
+    struct Field {
+      const char* name;
+      double value;
+      SourceLocation where;
+      Discretization alone;
+    };
+    std::vector<Field> steps = {
+        {"base_distance_step (m)", given.base_distance_step, fields.base_distance_step, defaults},
+        {"base_yaw_step (rad)", given.base_yaw_step, fields.base_yaw_step, defaults},
+        {"grasp_step (m)", given.grasp_step, fields.grasp_step, defaults}};
     steps[0].alone.base_distance_step = given.base_distance_step;
     steps[1].alone.base_yaw_step = given.base_yaw_step;
     steps[2].alone.grasp_step = given.grasp_step;
@@ -199,8 +212,10 @@ class ProblemModelling {
     fail(at(worst->where, spec_.discretization_where_),
          "the discretization asks for about " + rough_text(estimate) +
              " candidate base poses (grasps times base poses per grasp, an upper estimate), more "
-             "than the cap of " + rough_text(given.max_candidates) + "; coarsen " + worst->name +
-             " (now " + rough_text(worst->value) + "), or raise discretization.max_candidates "
+             "than the cap of " +
+             rough_text(given.max_candidates) + "; coarsen " + worst->name + " (now " +
+             rough_text(worst->value) +
+             "), or raise discretization.max_candidates "
              "if you mean it");
   }
 
@@ -288,7 +303,8 @@ class ProblemModelling {
     produced_by_.emplace(op.output, index);
 
     const SourceLocation& inputs_where = at(op.inputs_where, op.where);
-    if (op.inputs.empty()) fail(inputs_where, "inputs of " + what + " must list at least one entry");
+    if (op.inputs.empty())
+      fail(inputs_where, "inputs of " + what + " must list at least one entry");
     const int robots = spec_.team_.count;
     if (static_cast<int>(op.inputs.size()) > robots) {
       fail(inputs_where, what + " has " + std::to_string(op.inputs.size()) +
@@ -393,7 +409,8 @@ class ProblemModelling {
       }
     }
     std::string cycle;
-    for (std::size_t step = static_cast<std::size_t>(position[current]); step < walk.size(); ++step) {
+    for (std::size_t step = static_cast<std::size_t>(position[current]); step < walk.size();
+         ++step) {
       cycle += in_quotes(operations_[walk[step]].name()) +
                (cycle.empty() ? " needs the output of " : ", which needs the output of ");
     }
@@ -423,20 +440,23 @@ class ProblemModelling {
       problem.parts.push_back(std::move(part));
     }
     for (const ObstacleSpec& spec : spec_.obstacles_) {
-      problem.obstacles.push_back({.name = spec.name,
-                                   .body = geometry::CollisionBody(spec.name, spec.shape.primitives),
-                                   .X_WB = spec.X_WB,
-                                   .where = spec.where,
-                                   .mesh_files = one_per_primitive(spec.mesh_files, spec.shape)});
+      problem.obstacles.push_back(
+          {.name = spec.name,
+           .body = geometry::CollisionBody(spec.name, spec.shape.primitives),
+           .X_WB = spec.X_WB,
+           .where = spec.where,
+           .mesh_files = one_per_primitive(spec.mesh_files, spec.shape)});
     }
   }
 
-  static MeshFiles one_per_primitive(const MeshFiles& given, const geometry::CompositeShape& shape) {
+  static MeshFiles one_per_primitive(const MeshFiles& given,
+                                     const geometry::CompositeShape& shape) {
     return given.empty() ? MeshFiles(shape.primitives.size()) : given;
   }
 
   // One assembly per part first (AssemblyId = PartId), then each operation's output in order.
-  void add_assemblies_and_operations(const std::vector<std::size_t>& order, Problem& problem) const {
+  void add_assemblies_and_operations(const std::vector<std::size_t>& order,
+                                     Problem& problem) const {
     std::map<std::string, AssemblyId> assembly_by_name;
     for (std::size_t p = 0; p < problem.parts.size(); ++p) {
       const Part& part = problem.parts[p];
@@ -502,9 +522,8 @@ class ProblemModelling {
       for (std::size_t k = 0; k < op.inputs.size(); ++k) {
         const OperationId producer = problem.assembly(op.inputs[k].assembly).producer;
         if (producer.valid()) {
-          problem.sequential_pairs.push_back({.producer = producer,
-                                              .consumer = OperationId(o),
-                                              .consumer_input = InputIndex(k)});
+          problem.sequential_pairs.push_back(
+              {.producer = producer, .consumer = OperationId(o), .consumer_input = InputIndex(k)});
         }
       }
     }
@@ -520,8 +539,9 @@ class ProblemModelling {
       if (spec.grasps.empty()) {
         part.grasps = generate_grasps(part.shape, part.body, gripper, options);
         if (part.grasps.empty()) {
-          fail(spec.where, "part " + in_quotes(part.name) + " has no grasps: no box or cylinder "
-                           "of it has two opposite faces at most " +
+          fail(spec.where, "part " + in_quotes(part.name) +
+                               " has no grasps: no box or cylinder "
+                               "of it has two opposite faces at most " +
                                number_text(gripper.max_opening) +
                                " m apart (the gripper's opening) with room for the fingers; list "
                                "explicit grasps under 'grasps:' or change the shapes");
@@ -529,7 +549,8 @@ class ProblemModelling {
         continue;
       }
       for (std::size_t g = 0; g < spec.grasps.size(); ++g) {
-        const GraspMeasurement measured = measure_grasp(spec.grasps[g], part.body, gripper, options);
+        const GraspMeasurement measured =
+            measure_grasp(spec.grasps[g], part.body, gripper, options);
         if (!measured.problem.empty()) {
           fail(grasp_where(spec, g), "grasp " + std::to_string(g + 1) + " of part " +
                                          in_quotes(part.name) +
@@ -556,7 +577,9 @@ class ProblemModelling {
 
 ProblemBuilder::ProblemBuilder(std::string name) : name_(std::move(name)) {}
 
-void ProblemBuilder::set_source_file(std::string file) { source_file_ = std::move(file); }
+void ProblemBuilder::set_source_file(std::string file) {
+  source_file_ = std::move(file);
+}
 
 void ProblemBuilder::set_team(RobotTeam team, SourceLocation where) {
   team_ = std::move(team);
@@ -568,25 +591,31 @@ void ProblemBuilder::set_floor_height(double height, SourceLocation where) {
   floor_where_ = std::move(where);
 }
 
-void ProblemBuilder::set_discretization(const Discretization& discretization,
-                                        SourceLocation where, DiscretizationWhere fields) {
+void ProblemBuilder::set_discretization(const Discretization& discretization, SourceLocation where,
+                                        DiscretizationWhere fields) {
   discretization_ = discretization;
   discretization_where_ = std::move(where);
   discretization_fields_ = std::move(fields);
 }
 
-void ProblemBuilder::add_part(PartSpec part) { parts_.push_back(std::move(part)); }
+void ProblemBuilder::add_part(PartSpec part) {
+  parts_.push_back(std::move(part));
+}
 
 void ProblemBuilder::add_obstacle(ObstacleSpec obstacle) {
   obstacles_.push_back(std::move(obstacle));
 }
 
-void ProblemBuilder::add_pick(PickSpec pick) { operations_.emplace_back(std::move(pick)); }
+void ProblemBuilder::add_pick(PickSpec pick) {
+  operations_.emplace_back(std::move(pick));
+}
 
 void ProblemBuilder::add_assembly_operation(AssemblyOperationSpec operation) {
   operations_.emplace_back(std::move(operation));
 }
 
-Problem ProblemBuilder::build() const { return ProblemModelling(*this).run(); }
+Problem ProblemBuilder::build() const {
+  return ProblemModelling(*this).run();
+}
 
 }  // namespace tenon::scene

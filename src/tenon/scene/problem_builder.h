@@ -20,8 +20,8 @@ namespace tenon::scene {
 struct PartSpec {
   std::string name{};
   geometry::CompositeShape shape{};  // in the part frame P
-  std::vector<Pose> grasps{};  // explicit grasps X_PG; empty: grasps are generated
-  MeshFiles mesh_files{};  // empty, or one per primitive of shape
+  std::vector<Pose> grasps{};        // explicit grasps X_PG; empty: grasps are generated
+  MeshFiles mesh_files{};            // empty, or one per primitive of shape
   SourceLocation where{};
   SourceLocation name_where{};
   std::vector<SourceLocation> grasp_where{};  // one per explicit grasp, or empty
@@ -48,7 +48,7 @@ struct PickSpec {
 
 // One input of an assembly operation.
 struct InputSpec {
-  std::string assembly{};  // a part, or the output of an assembly operation
+  std::string assembly{};        // a part, or the output of an assembly operation
   Pose X_OI = Pose::Identity();  // the input assembly's frame I in the output frame O
   SourceLocation assembly_where{};
 };

@@ -15,9 +15,9 @@ inline constexpr double kPenetrationTolerance = 1e-3;
 // cannot exist.
 struct ScenePenetration {
   std::string operation;
-  std::string body_a;  // "part 'leg1'"
-  std::string body_b;  // "obstacle 'stand'", "the floor" or "part 'seat'"
-  double depth = 0.0;  // m
+  std::string body_a;    // "part 'leg1'"
+  std::string body_b;    // "obstacle 'stand'", "the floor" or "part 'seat'"
+  double depth = 0.0;    // m
   SourceLocation where;  // the operation's
 
   [[nodiscard]] std::string message() const;

@@ -8,7 +8,9 @@ namespace tenon::scene {
 namespace {
 
 // Positions along a face of this length: one per step, and the one at the centre.
-double positions(double length, double step) { return length / step + 1; }
+double positions(double length, double step) {
+  return length / step + 1;
+}
 
 // Mirrors box_grasps() in grasps.cpp: per closing axis that fits, per approach axis, both
 // approach signs and finger orientations, two depths, positions along the third axis.
@@ -27,7 +29,8 @@ double box_bound(const geometry::Box& box, double max_opening, double step) {
 double cylinder_bound(const geometry::Cylinder& cylinder, double max_opening, double step) {
   const double angles = std::max(8.0, 2 * kPi * cylinder.radius / step + 4);
   double count = 0;
-  if (2 * cylinder.radius <= max_opening) count += angles * 2 * 2 * positions(cylinder.length, step);
+  if (2 * cylinder.radius <= max_opening)
+    count += angles * 2 * 2 * positions(cylinder.length, step);
   if (cylinder.length <= max_opening) count += angles * 2 * 2;
   return count;
 }
@@ -59,10 +62,9 @@ double candidate_bound(const Problem& problem, const std::vector<std::size_t>& e
       {discretization.base_distance_step, discretization.base_yaw_step});
   std::vector<double> grasps(problem.parts.size());
   for (std::size_t p = 0; p < problem.parts.size(); ++p) {
-    grasps[p] = explicit_grasps[p] > 0
-                    ? static_cast<double>(explicit_grasps[p])
-                    : grasp_count_bound(problem.parts[p].shape, model.gripper(),
-                                        discretization.grasp_step);
+    grasps[p] = explicit_grasps[p] > 0 ? static_cast<double>(explicit_grasps[p])
+                                       : grasp_count_bound(problem.parts[p].shape, model.gripper(),
+                                                           discretization.grasp_step);
   }
   double candidates = 0;
   for (const Operation& operation : problem.operations) {

@@ -52,9 +52,9 @@ class Validator {
       add("scene", found.operation, "", found.message());
     }
     if (plan_.operations.size() != problem_.operations.size()) {
-      add("structure", "", "", "the plan has " + std::to_string(plan_.operations.size()) +
-                                   " operations, the problem " +
-                                   std::to_string(problem_.operations.size()));
+      add("structure", "", "",
+          "the plan has " + std::to_string(plan_.operations.size()) + " operations, the problem " +
+              std::to_string(problem_.operations.size()));
     }
     for (std::size_t o = 0; o < problem_.operations.size() && o < plan_.operations.size(); ++o) {
       check_operation(OperationId(o), plan_.operations[o]);
@@ -72,8 +72,8 @@ class Validator {
 
   void check_problem_identity() {
     if (plan_.problem_name != problem_.name) {
-      add("structure", "", "", "the plan is for problem '" + plan_.problem_name +
-                                   "', not '" + problem_.name + "'");
+      add("structure", "", "",
+          "the plan is for problem '" + plan_.problem_name + "', not '" + problem_.name + "'");
     }
     if (!plan_.problem_sha256.empty() && !problem_.source_file.empty() &&
         std::filesystem::exists(problem_.source_file)) {
@@ -90,14 +90,14 @@ class Validator {
     const auto& operation = problem_.operation(id);
     const std::string& name = operation.name;
     if (planned.name != name) {
-      add("structure", planned.name, "", "operation " + std::to_string(id.value() + 1) +
-                                             " of the problem is '" + name + "'");
+      add("structure", planned.name, "",
+          "operation " + std::to_string(id.value() + 1) + " of the problem is '" + name + "'");
       return;
     }
     if (planned.inputs.size() != operation.inputs.size()) {
-      add("structure", name, "", "the plan holds " + std::to_string(planned.inputs.size()) +
-                                     " inputs, the operation has " +
-                                     std::to_string(operation.inputs.size()));
+      add("structure", name, "",
+          "the plan holds " + std::to_string(planned.inputs.size()) +
+              " inputs, the operation has " + std::to_string(operation.inputs.size()));
       return;
     }
     const auto parts = scene::operation_parts(problem_, id);
@@ -106,8 +106,9 @@ class Validator {
       const auto& assembly = problem_.assembly(operation.inputs[i].assembly);
       const auto& held = planned.inputs[i];
       if (held.assembly != assembly.name) {
-        add("structure", name, held.assembly, "input " + std::to_string(i + 1) + " is '" +
-                                                  assembly.name + "', not '" + held.assembly + "'");
+        add("structure", name, held.assembly,
+            "input " + std::to_string(i + 1) + " is '" + assembly.name + "', not '" +
+                held.assembly + "'");
         continue;
       }
       ++report_.configurations_checked;
@@ -123,7 +124,8 @@ class Validator {
   // Every body of every robot against every body of every other robot: the validator's own test,
   // kept apart from the planner's memoized query on purpose (N-version checking; see
   // domain/robot_collision.h).
-  void check_robot_pairs(const std::string& operation_name, const std::vector<PlacedRobot>& robots) {
+  void check_robot_pairs(const std::string& operation_name,
+                         const std::vector<PlacedRobot>& robots) {
     const auto bodies = model_.bodies();
     for (std::size_t a = 0; a < robots.size(); ++a) {
       for (std::size_t b = a + 1; b < robots.size(); ++b) {
@@ -275,7 +277,8 @@ class Validator {
     }
   }
 
-  const plan::PlannedInput* find_input(const std::string& operation, const std::string& assembly) const {
+  const plan::PlannedInput* find_input(const std::string& operation,
+                                       const std::string& assembly) const {
     for (const auto& planned : plan_.operations) {
       if (planned.name != operation) continue;
       for (const auto& input : planned.inputs) {
@@ -326,18 +329,20 @@ class Validator {
     }
     const int potential = static_cast<int>(problem_.sequential_pairs.size());
     if (plan_.potential_transfers != potential) {
-      add("count", "", "", "potential_transfers is " + std::to_string(plan_.potential_transfers) +
-                               ", the problem has " + std::to_string(potential));
+      add("count", "", "",
+          "potential_transfers is " + std::to_string(plan_.potential_transfers) +
+              ", the problem has " + std::to_string(potential));
     }
     if (plan_.transfers != claimed) {
-      add("count", "", "", "transfers is " + std::to_string(plan_.transfers) + ", the plan claims " +
-                               std::to_string(claimed));
+      add("count", "", "",
+          "transfers is " + std::to_string(plan_.transfers) + ", the plan claims " +
+              std::to_string(claimed));
     }
     if (plan_.regrasps != potential - claimed) {
-      add("count", "", "", "regrasps is " + std::to_string(plan_.regrasps) + ", but " +
-                               std::to_string(potential) + " potential transfers with " +
-                               std::to_string(claimed) + " transfers leave " +
-                               std::to_string(potential - claimed));
+      add("count", "", "",
+          "regrasps is " + std::to_string(plan_.regrasps) + ", but " + std::to_string(potential) +
+              " potential transfers with " + std::to_string(claimed) + " transfers leave " +
+              std::to_string(potential - claimed));
     }
   }
 
@@ -360,7 +365,8 @@ class Validator {
         add("transfer", pair.consumer, pair.assembly,
             "the plan lists the pair " + names + ", which the problem does not have");
       } else if (!listed.insert(it->first).second) {
-        add("transfer", pair.consumer, pair.assembly, "the plan lists the pair " + names + " twice");
+        add("transfer", pair.consumer, pair.assembly,
+            "the plan lists the pair " + names + " twice");
       } else if (pair.assembly != it->second) {
         add("transfer", pair.consumer, pair.assembly,
             "the pair " + names + " moves '" + it->second + "', not '" + pair.assembly + "'");

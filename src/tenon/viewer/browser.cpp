@@ -53,19 +53,13 @@ class ScratchFolder {
 
 std::vector<std::string> browser_arguments(const std::string& chromium, const Screenshot& shot,
                                            const fs::path& profile) {
-  return {chromium,
-          "--headless",
+  return {chromium, "--headless",
           // The sandbox cannot start as root or in most containers; the page is our own file and
           // makes no request.
           "--no-sandbox",
           // Software WebGL, so that the picture is the same with or without a GPU.
-          "--use-angle=swiftshader",
-          "--enable-unsafe-swiftshader",
-          "--hide-scrollbars",
-          "--mute-audio",
-          "--no-first-run",
-          "--disable-extensions",
-          "--force-device-scale-factor=1",
+          "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--hide-scrollbars",
+          "--mute-audio", "--no-first-run", "--disable-extensions", "--force-device-scale-factor=1",
           "--user-data-dir=" + profile.string(),
           "--window-size=" + std::to_string(shot.width) + "," + std::to_string(shot.height),
           "--screenshot=" + fs::absolute(shot.png).string(),
@@ -91,7 +85,8 @@ int run_browser(std::vector<std::string> arguments, const fs::path& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -119,7 +114,8 @@ std::optional<std::string> find_chromium() {
   }
   const char* path = std::getenv("PATH");
   if (!path) return std::nullopt;
-  for (const char* name : {"chromium", "chromium-browser", "google-chrome", "google-chrome-stable"}) {
+  for (const char* name :
+       {"chromium", "chromium-browser", "google-chrome", "google-chrome-stable"}) {
     std::istringstream folders(path);
     for (std::string folder; std::getline(folders, folder, ':');) {
       if (folder.empty()) continue;
@@ -159,10 +155,11 @@ void take_screenshot(const std::string& chromium, const Screenshot& shot) {
   const int code = run_browser(browser_arguments(chromium, shot, scratch.path() / "profile"), log);
   const bool written = fs::exists(shot.png) && fs::file_size(shot.png) > 0;
   if (code != 0 || !written) {
-    const std::string why = code == -1 ? "was stopped after " + std::to_string(kBrowserTimeLimit.count()) + " s"
-                                       : "exited with code " + std::to_string(code);
+    const std::string why =
+        code == -1 ? "was stopped after " + std::to_string(kBrowserTimeLimit.count()) + " s"
+                   : "exited with code " + std::to_string(code);
     throw IoError("the browser '" + chromium + "' " + why + " and wrote no picture '" + shot.png +
-                "'; its last output:" + last_lines(log, 8));
+                  "'; its last output:" + last_lines(log, 8));
   }
 }
 

@@ -16,7 +16,7 @@ struct Screenshot {
   std::string fragment;  // what the page shows, without '#' (docs/viewer.md, "URL fragment")
   int width = 1280;      // pixels
   int height = 800;
-  std::string png;       // where the picture goes
+  std::string png;  // where the picture goes
 };
 
 // Loads the page in headless Chromium and writes the picture. Throws Error, with the end of the

@@ -78,16 +78,21 @@ Json local_primitives(const std::vector<geometry::Primitive>& primitives, ShapeT
 // World poses of a body's primitives, in the body's primitive order.
 Json world_primitives(const geometry::CollisionBody& body, const Pose& X_WB) {
   Json result = Json::array();
-  for (const auto& primitive : body.primitives()) result.push_back(pose_array(X_WB * primitive.X_FS));
+  for (const auto& primitive : body.primitives())
+    result.push_back(pose_array(X_WB * primitive.X_FS));
   return result;
 }
 
 const char* role_name(robot::BodyRole role) {
   switch (role) {
-    case robot::BodyRole::kBase: return "base";
-    case robot::BodyRole::kArm: return "arm";
-    case robot::BodyRole::kPalm: return "palm";
-    case robot::BodyRole::kFinger: return "finger";
+    case robot::BodyRole::kBase:
+      return "base";
+    case robot::BodyRole::kArm:
+      return "arm";
+    case robot::BodyRole::kPalm:
+      return "palm";
+    case robot::BodyRole::kFinger:
+      return "finger";
   }
   return "arm";
 }
@@ -95,9 +100,10 @@ const char* role_name(robot::BodyRole role) {
 Json robot_model_json(const scene::Problem& problem, ShapeTable& shapes) {
   Json bodies = Json::array();
   for (const auto& body : problem.team.model->bodies()) {
-    bodies.push_back({{"name", body.name},
-                      {"role", role_name(body.role)},
-                      {"primitives", local_primitives(body.geometry.primitives(), shapes, "X_BS")}});
+    bodies.push_back(
+        {{"name", body.name},
+         {"role", role_name(body.role)},
+         {"primitives", local_primitives(body.geometry.primitives(), shapes, "X_BS")}});
   }
   return {{"name", problem.team.model_name}, {"count", problem.team.count}, {"bodies", bodies}};
 }
@@ -127,7 +133,9 @@ Json obstacles_json(const scene::Problem& problem, ShapeTable& shapes) {
   return obstacles;
 }
 
-Json optional_index(OperationId id) { return id.valid() ? Json(id.value()) : Json(nullptr); }
+Json optional_index(OperationId id) {
+  return id.valid() ? Json(id.value()) : Json(nullptr);
+}
 
 bool is_pick(const scene::Operation& operation) {
   return operation.inputs.size() == 1 && operation.inputs[0].assembly == operation.output;
@@ -165,10 +173,11 @@ Json assemblies_json(const scene::Problem& problem) {
 Json operation_parts_json(const scene::Problem& problem, OperationId id) {
   Json parts = Json::array();
   for (const auto& placed : scene::operation_parts(problem, id)) {
-    parts.push_back({{"part", placed.part.value()},
-                     {"input", placed.input.value()},
-                     {"X_WP", pose_array(placed.X_WP)},
-                     {"primitives", world_primitives(problem.part(placed.part).body, placed.X_WP)}});
+    parts.push_back(
+        {{"part", placed.part.value()},
+         {"input", placed.input.value()},
+         {"X_WP", pose_array(placed.X_WP)},
+         {"primitives", world_primitives(problem.part(placed.part).body, placed.X_WP)}});
   }
   return parts;
 }
@@ -206,7 +215,8 @@ Json ghosts_json(const scene::Problem& problem, const domain::Variable& variable
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t index = k * size / count;  // spread over the whole domain
     const auto& value = variable.values[index];
-    Json ghost = {{"value", index}, {"part", value.part.value()}, {"grasp_index", value.grasp.value()}};
+    Json ghost = {
+        {"value", index}, {"part", value.part.value()}, {"grasp_index", value.grasp.value()}};
     ghost.update(placed_robot_json(problem, value.q));
     ghosts.push_back(std::move(ghost));
   }
@@ -235,7 +245,8 @@ Json operation_json(const scene::Problem& problem, OperationId id, const SceneSo
       const VariableId x = sources.domains->variable_of(id, InputIndex(i));
       input["variable"] = variable_json(problem, sources.domains->variable(x), options);
     }
-    if (sources.plan) input["robot"] = robot_json(problem, sources.plan->operations[id.index()].inputs[i]);
+    if (sources.plan)
+      input["robot"] = robot_json(problem, sources.plan->operations[id.index()].inputs[i]);
     inputs.push_back(std::move(input));
   }
   return {{"name", operation.name},
@@ -246,8 +257,9 @@ Json operation_json(const scene::Problem& problem, OperationId id, const SceneSo
           {"inputs", inputs}};
 }
 
-const plan::PlannedPair* find_planned_pair(const scene::Problem& problem, const plan::PlanDocument& plan,
-                                     const scene::SequentialPair& pair) {
+const plan::PlannedPair* find_planned_pair(const scene::Problem& problem,
+                                           const plan::PlanDocument& plan,
+                                           const scene::SequentialPair& pair) {
   const std::string& producer = problem.operation(pair.producer).name;
   const std::string& consumer = problem.operation(pair.consumer).name;
   for (const auto& planned : plan.pairs) {
@@ -295,11 +307,15 @@ Json plan_json(const plan::PlanDocument& plan) {
                      {"regrasps", point.regrasps},
                      {"transfers_imposed", point.transfers_imposed}});
   }
-  return {{"planner", plan.planner},         {"seed", plan.seed},
-          {"regrasps", plan.regrasps},       {"transfers", plan.transfers},
+  return {{"planner", plan.planner},
+          {"seed", plan.seed},
+          {"regrasps", plan.regrasps},
+          {"transfers", plan.transfers},
           {"potential_transfers", plan.potential_transfers},
-          {"optimal", plan.optimal},         {"stopped_by", plan.stopped_by},
-          {"seconds", plan.seconds},         {"trace", trace}};
+          {"optimal", plan.optimal},
+          {"stopped_by", plan.stopped_by},
+          {"seconds", plan.seconds},
+          {"trace", trace}};
 }
 
 Json domains_json(const domain::Domains& domains, const SceneOptions& options) {
@@ -334,7 +350,8 @@ void check_input(const scene::Problem& problem, const scene::Operation& operatio
   const auto part = problem.find_part(planned.part);
   bool in_assembly = false;
   for (const auto& placement : assembly.parts) in_assembly |= part && placement.part == *part;
-  if (!in_assembly) refuse(where + ": part '" + planned.part + "' is not in '" + assembly.name + "'");
+  if (!in_assembly)
+    refuse(where + ": part '" + planned.part + "' is not in '" + assembly.name + "'");
   const auto grasps = problem.part(*part).grasps.size();
   if (!planned.grasp_index.valid() || planned.grasp_index.index() >= grasps) {
     refuse(where + ": part '" + planned.part + "' has no grasp " +
@@ -355,8 +372,8 @@ void check_operations(const scene::Problem& problem, const plan::PlanDocument& p
     const auto& operation = problem.operations[o];
     const auto& planned = plan.operations[o];
     if (planned.name != operation.name) {
-      refuse("operation " + std::to_string(o + 1) + " is '" + operation.name + "', the plan's is '" +
-             planned.name + "'");
+      refuse("operation " + std::to_string(o + 1) + " is '" + operation.name +
+             "', the plan's is '" + planned.name + "'");
     }
     if (planned.inputs.size() != operation.inputs.size()) {
       refuse("operation '" + operation.name + "' has " + std::to_string(operation.inputs.size()) +
@@ -371,7 +388,8 @@ void check_operations(const scene::Problem& problem, const plan::PlanDocument& p
 void check_pairs(const scene::Problem& problem, const plan::PlanDocument& plan) {
   for (const auto& pair : problem.sequential_pairs) {
     const auto& producer = problem.operation(pair.producer);
-    const std::string names = "'" + producer.name + "' -> '" + problem.operation(pair.consumer).name + "'";
+    const std::string names =
+        "'" + producer.name + "' -> '" + problem.operation(pair.consumer).name + "'";
     const plan::PlannedPair* planned = find_planned_pair(problem, plan, pair);
     if (!planned) refuse("the sequential pair " + names + " is missing");
     if (planned->transfer && !via_input_index(problem, producer, planned->via_input)) {
@@ -392,8 +410,9 @@ Json pose_array(const Pose& X) {
 Pose pose_from_array(const Json& array) {
   const Quat q(array.at(3).get<double>(), array.at(4).get<double>(), array.at(5).get<double>(),
                array.at(6).get<double>());
-  return make_pose(Vec3(array.at(0).get<double>(), array.at(1).get<double>(), array.at(2).get<double>()),
-                   q.normalized());
+  return make_pose(
+      Vec3(array.at(0).get<double>(), array.at(1).get<double>(), array.at(2).get<double>()),
+      q.normalized());
 }
 
 PlacedRobot place_robot(const robot::RobotModel& model, const robot::RobotConfiguration& q,

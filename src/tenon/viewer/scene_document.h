@@ -7,9 +7,9 @@
 
 #include "tenon/core/math.h"
 #include "tenon/domain/domain.h"
+#include "tenon/plan/plan_document.h"
 #include "tenon/robot/robot_model.h"
 #include "tenon/scene/problem.h"
-#include "tenon/plan/plan_document.h"
 
 namespace tenon::viewer {
 
@@ -19,7 +19,7 @@ namespace tenon::viewer {
 
 // What is drawn besides the problem; either may be null.
 struct SceneSources {
-  const plan::PlanDocument* plan = nullptr;        // the robots of every operation, transfers, trace
+  const plan::PlanDocument* plan = nullptr;  // the robots of every operation, transfers, trace
   const domain::Domains* domains = nullptr;  // each variable's domain size, and ghosts
 };
 
