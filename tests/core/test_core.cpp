@@ -10,6 +10,7 @@
 #include "tenon/core/math.h"
 #include "tenon/core/random.h"
 #include "tenon/core/stop.h"
+#include "tenon/core/text.h"
 
 namespace tenon {
 namespace {
@@ -141,3 +142,11 @@ TEST(Ids, PositionsOfDifferentThingsDoNotMix) {
 
 }  // namespace
 }  // namespace tenon
+
+TEST(MessageText, QuotesJoinsAndShowsNumbersAtFullPrecision) {
+  EXPECT_EQ(tenon::in_quotes("side_a"), "'side_a'");
+  EXPECT_EQ(tenon::join({"anytime", "naive"}), "anytime, naive");
+  EXPECT_EQ(tenon::join({}), "(none)");
+  EXPECT_EQ(tenon::number_text(0.1), "0.10000000000000001");
+  EXPECT_EQ(tenon::number_text(-2.0), "-2");
+}

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <utility>
 
+#include "tenon/core/text.h"
 #include "tenon/geometry/mesh.h"
 #include "tenon/io/problem_text.h"
 #include "tenon/scene/problem_builder.h"
@@ -31,22 +32,6 @@ constexpr double kUnitQuaternionTolerance = 1e-6;
 // examples are below 20 KiB and list fewer than 1000 entries.
 constexpr std::size_t kMaxProblemBytes = 2u << 20;  // 2 MiB
 constexpr std::size_t kMaxListEntries = 100000;
-
-std::string in_quotes(const std::string& name) {
-  return "'" + name + "'";
-}
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
-
-std::string join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text.empty() ? "(none)" : text;
-}
 
 // What a YAML node holds, for "expected ...; got ..." messages.
 std::string describe(const YAML::Node& node) {

@@ -3,29 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "tenon/core/text.h"
 #include "tenon/robot/youbot.h"
 
 namespace tenon::robot {
 namespace {
-
-std::string in_quotes(std::string_view text) {
-  std::string quoted(1, '\'');
-  quoted.append(text);
-  quoted += '\'';
-  return quoted;
-}
-
-std::string join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text.empty() ? "(none)" : text;
-}
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
 
 OptionKind kind_of(const OptionValue& value) {
   if (std::holds_alternative<double>(value)) return OptionKind::kNumber;

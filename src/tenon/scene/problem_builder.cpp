@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "tenon/core/text.h"
 #include "tenon/scene/grasps.h"
 #include "tenon/scene/scene_check.h"
 #include "tenon/scene/work_estimate.h"
@@ -15,27 +16,11 @@ namespace {
 
 constexpr double kRigidTolerance = 1e-9;
 
-std::string in_quotes(const std::string& name) {
-  return "'" + name + "'";
-}
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
-
 // A count too large to spell exactly, to three figures.
 std::string rough_text(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", value);
   return text;
-}
-
-std::string join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text.empty() ? "(none)" : text;
 }
 
 bool known(const SourceLocation& where) {
