@@ -37,7 +37,9 @@ done
 
 # Per input: 25 s at most (a problem with the finest default discretization loads in well under
 # a second here), 2 GB, 64 kB (the largest example is 17 kB).
-export ASAN_OPTIONS="abort_on_error=0:detect_leaks=1"
+# Allocation stacks of 8 frames: every distinct stack is kept for the whole run, and with the
+# default 30 the memory they take alone grows past the limit in a long run.
+export ASAN_OPTIONS="detect_leaks=1:malloc_context_size=8"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 failed=()
 for target in problem plan; do

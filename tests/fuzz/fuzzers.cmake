@@ -21,4 +21,5 @@ function(tenon_fuzzer name)
 endfunction()
 
 tenon_fuzzer(problem SOURCES ${CMAKE_CURRENT_LIST_DIR}/fuzz_problem.cpp DEPENDS tenon::io)
-tenon_fuzzer(plan SOURCES ${CMAKE_CURRENT_LIST_DIR}/fuzz_plan.cpp DEPENDS tenon::plan)
+tenon_fuzzer(plan SOURCES ${CMAKE_CURRENT_LIST_DIR}/fuzz_plan.cpp
+  DEPENDS tenon::plan nlohmann_json::nlohmann_json)
