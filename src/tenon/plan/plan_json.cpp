@@ -61,6 +61,12 @@ class Reader {
     return x;
   }
   // A whole number in [lowest, highest], checked before any conversion so that nothing wraps.
+  double non_negative(const json& value, const std::string& path) const {
+    const double x = number(value, path);
+    if (x < 0.0) fail(file_, path, "expected a number >= 0, found " + value.dump());
+    return x;
+  }
+
   int integer(const json& value, const std::string& path, int lowest = 0,
               int highest = std::numeric_limits<int>::max()) const {
     if (!value.is_number_integer()) fail(file_, path, "expected an integer");
@@ -183,8 +189,12 @@ ordered trace_json(const std::vector<TracePoint>& points) {
 // The sections of a plan file, read in the file's order so that the first entry at fault is the
 // one reported.
 void read_header(const Reader& r, const json& document, PlanDocument& plan) {
-  if (!document.is_object() || document.value("format", "") != "tenon-plan") {
-    r.reject("$", "not a tenon plan file (expected \"format\": \"tenon-plan\")");
+  if (!document.is_object()) {
+    r.reject("$", "not a tenon plan file (expected an object with \"format\": \"tenon-plan\")");
+  }
+  const std::string format = r.text(r.member(document, "format", "$"), "$.format");
+  if (format != "tenon-plan") {
+    r.reject("$.format", "not a tenon plan file (expected \"format\": \"tenon-plan\")");
   }
   plan.format_version = r.integer(r.member(document, "version", "$"), "$.version");
   if (plan.format_version != 1) {
@@ -297,12 +307,21 @@ void read_pairs(const Reader& r, const json& document, PlanDocument& plan) {
 TracePoint read_trace_point(const Reader& r, const json& value, const std::string& path) {
   TracePoint point;
   r.only_fields(value, path, {"t", "regrasps", "transfers_imposed"});
-  point.seconds = r.number(r.member(value, "t", path), path + ".t");
+  point.seconds = r.non_negative(r.member(value, "t", path), path + ".t");
   point.regrasps = r.integer(r.member(value, "regrasps", path), path + ".regrasps");
   if (value.contains("transfers_imposed")) {
     point.transfers_imposed = r.integer(value["transfers_imposed"], path + ".transfers_imposed");
   }
   return point;
+}
+
+// The trace lists improvements of the best plan in the order they were found.
+void check_trace_order(const Reader& r, const TracePoint& earlier, const TracePoint& later,
+                       const std::string& path) {
+  if (later.seconds < earlier.seconds)
+    r.reject(path + ".t", "an improvement is dated before the one listed above it");
+  if (later.regrasps >= earlier.regrasps)
+    r.reject(path + ".regrasps", "an improvement has no fewer regrasps than the one above it");
 }
 
 void read_outcome(const Reader& r, const json& document, PlanDocument& plan) {
@@ -317,10 +336,18 @@ void read_outcome(const Reader& r, const json& document, PlanDocument& plan) {
   if (!kStopReasons.contains(plan.stopped_by)) {
     r.reject("$.stopped_by", "unknown reason \"" + plan.stopped_by + "\"");
   }
-  if (document.contains("seconds")) plan.seconds = r.number(document["seconds"], "$.seconds");
+  if (document.contains("seconds")) plan.seconds = r.non_negative(document["seconds"], "$.seconds");
   const json& trace = r.array(r.member(document, "trace", "$"), "$.trace");
   for (std::size_t i = 0; i < trace.size(); ++i) {
-    plan.trace.push_back(read_trace_point(r, trace[i], "$.trace[" + std::to_string(i) + "]"));
+    const std::string path = "$.trace[" + std::to_string(i) + "]";
+    plan.trace.push_back(read_trace_point(r, trace[i], path));
+    if (i > 0) check_trace_order(r, plan.trace[i - 1], plan.trace[i], path);
+  }
+  if (!plan.trace.empty() && plan.trace.back().regrasps != plan.regrasps) {
+    r.reject("$.regrasps", std::to_string(plan.regrasps) + " regrasps, but the last improvement " +
+                               "of the trace ($.trace[" + std::to_string(plan.trace.size() - 1) +
+                               "]) has " + std::to_string(plan.trace.back().regrasps) +
+                               ": the trace ends with the plan it led to");
   }
 }
 
