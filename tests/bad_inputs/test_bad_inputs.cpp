@@ -1,5 +1,6 @@
-// The bad-input suite: every row of tests/data/bad/cases.tsv is a problem file that `tenon domains`
-// must refuse with the row's exit code, naming the row's line and message fragment.
+// The bad-input suite: every row of tests/data/bad/cases.tsv is a problem file that a tenon
+// command (`tenon domains` unless the row says another) must refuse with the row's exit code,
+// naming the row's line and message fragments, and printing nothing on standard output.
 
 #include <gtest/gtest.h>
 
@@ -20,8 +21,20 @@ struct BadInput {
   std::string file;
   int exit_code = 0;
   std::string line;  // "-" when not checked
-  std::string fragment;
+  std::vector<std::string> fragments;
+  std::vector<std::string> command;  // {file} stands for the file; default: domains {file}
 };
+
+std::vector<std::string> split(const std::string& text, const std::string& separator) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  for (auto at = text.find(separator); at != std::string::npos; at = text.find(separator, from)) {
+    parts.push_back(text.substr(from, at - from));
+    from = at + separator.size();
+  }
+  parts.push_back(text.substr(from));
+  return parts;
+}
 
 std::vector<BadInput> read_cases() {
   std::ifstream in(kBadFolder + "cases.tsv");
@@ -35,7 +48,11 @@ std::vector<BadInput> read_cases() {
     std::getline(fields, input.file, '\t');
     std::getline(fields, exit_code, '\t');
     std::getline(fields, input.line, '\t');
-    std::getline(fields, input.fragment);
+    std::string fragments, command;
+    std::getline(fields, fragments, '\t');
+    std::getline(fields, command);
+    input.fragments = split(fragments, " | ");
+    input.command = split(command.empty() ? "domains {file}" : command, " ");
     input.exit_code = std::stoi(exit_code);
     cases.push_back(std::move(input));
   }
@@ -50,19 +67,30 @@ std::string test_name(const std::string& file) {
 }
 
 TEST(BadInputs, TheTableListsCases) {
-  EXPECT_GE(read_cases().size(), 16u);
+  EXPECT_GE(read_cases().size(), 60u);
 }
 
 class BadInputFile : public ::testing::TestWithParam<BadInput> {};
 
-TEST_P(BadInputFile, DomainsRefusesItAsTheTableSays) {
+TEST_P(BadInputFile, TheCommandRefusesItAsTheTableSays) {
   const BadInput& input = GetParam();
   const std::string path = kBadFolder + input.file;
-  const auto run = run_tenon({"domains", path});
+  std::vector<std::string> args;
+  for (const std::string& word : input.command) {
+    if (word == "{file}") {
+      args.push_back(path);
+    } else if (word.rfind("{folder}", 0) == 0) {
+      args.push_back(kBadFolder + word.substr(8));
+    } else {
+      args.push_back(word);
+    }
+  }
+  const auto run = run_tenon(args);
   EXPECT_EQ(run.exit_code, input.exit_code) << run.err;
-  EXPECT_NE(run.err.find(input.fragment), std::string::npos)
-      << "expected '" << input.fragment << "' in:\n"
-      << run.err;
+  for (const std::string& fragment : input.fragments) {
+    EXPECT_NE(run.err.find(fragment), std::string::npos) << "expected '" << fragment << "' in:\n"
+                                                         << run.err;
+  }
   if (input.line != "-") {
     EXPECT_NE(run.err.find(path + ":" + input.line + ":"), std::string::npos)
         << "expected " << path << ":" << input.line << ": in:\n"
@@ -72,6 +100,8 @@ TEST_P(BadInputFile, DomainsRefusesItAsTheTableSays) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInputFile, ::testing::ValuesIn(read_cases()),
-                         [](const auto& info) { return test_name(info.param.file); });
+                         [](const auto& info) {
+                           return test_name(info.param.command[0] + "_" + info.param.file);
+                         });
 
 }  // namespace

@@ -89,7 +89,8 @@ std::string reader_path(const json::json_pointer& at) {
 }
 
 // Every value of the document below the root, in document order.
-void collect(const json& value, const json::json_pointer& at, std::vector<json::json_pointer>& all) {
+void collect(const json& value, const json::json_pointer& at,
+             std::vector<json::json_pointer>& all) {
   if (!at.empty()) all.push_back(at);
   if (value.is_object()) {
     for (const auto& [key, member] : value.items()) collect(member, at / key, all);
@@ -102,10 +103,10 @@ void collect(const json& value, const json::json_pointer& at, std::vector<json::
 // type: mixing them is a range question).
 std::vector<json> other_types(const json& value) {
   std::vector<json> others;
-  for (const json& candidate : {json(nullptr), json(true), json(7), json("text"), json::array(),
-                                json::object()}) {
-    const bool same = candidate.type() == value.type() ||
-                      (candidate.is_number() && value.is_number());
+  for (const json& candidate :
+       {json(nullptr), json(true), json(7), json("text"), json::array(), json::object()}) {
+    const bool same =
+        candidate.type() == value.type() || (candidate.is_number() && value.is_number());
     if (!same) others.push_back(candidate);
   }
   return others;
@@ -187,8 +188,8 @@ TEST_F(PlanCorruptions, TheTableHasARowForEveryFieldOfThePlanAndNoOther) {
     EXPECT_TRUE(rules_.contains(name)) << "no row in plan_fields.tsv for " << name;
   }
   for (const auto& [name, rule] : rules_) {
-    EXPECT_TRUE(in_plan.contains(name)) << "plan_fields.tsv has a row for " << name
-                                        << ", which a fresh plan does not hold";
+    EXPECT_TRUE(in_plan.contains(name))
+        << "plan_fields.tsv has a row for " << name << ", which a fresh plan does not hold";
   }
 }
 

@@ -173,8 +173,11 @@ class ProblemModelling {
     const double estimate = candidate_bound(problem, explicit_grasps, given);
     if (estimate <= given.max_candidates) return;
 
-    const DiscretizationWhere& fields = spec_.discretization_fields_;
     const Discretization defaults;
+    if (candidate_bound(problem, explicit_grasps, defaults) > defaults.max_candidates) {
+      fail_at_the_part_with_most_grasps(problem, explicit_grasps, estimate);
+    }
+    const DiscretizationWhere& fields = spec_.discretization_fields_;
     struct Field {
       const char* name;
       double value;
@@ -202,6 +205,32 @@ class ProblemModelling {
              rough_text(worst->value) +
              "), or raise discretization.max_candidates "
              "if you mean it");
+  }
+
+  // Even the default steps ask for more than the default cap: the parts are too large for a step
+  // to be the cause (a size in millimetres read as metres, say), so the error points at the
+  // largest of them.
+  [[noreturn]] void fail_at_the_part_with_most_grasps(
+      const Problem& problem, const std::vector<std::size_t>& explicit_grasps,
+      double estimate) const {
+    const Discretization& given = spec_.discretization_;
+    std::size_t largest = 0;
+    double most = -1;
+    for (std::size_t p = 0; p < spec_.parts_.size(); ++p) {
+      const double grasps =
+          explicit_grasps[p] > 0
+              ? static_cast<double>(explicit_grasps[p])
+              : grasp_count_bound(spec_.parts_[p].shape, problem.team.model->gripper(),
+                                  given.grasp_step);
+      if (grasps > most) most = grasps, largest = p;
+    }
+    const PartSpec& part = spec_.parts_[largest];
+    fail(part.where, "part " + in_quotes(part.name) + " alone would get about " + rough_text(most) +
+                         " grasps, and the problem about " + rough_text(estimate) +
+                         " candidate base poses, more than the cap of " +
+                         rough_text(given.max_candidates) +
+                         " even at the default steps: check the part's size and units (metres), "
+                         "or raise discretization.max_candidates if you mean it");
   }
 
   void check_parts() {
