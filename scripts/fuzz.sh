@@ -20,7 +20,7 @@ if [ ! -f build-fuzz/CMakeCache.txt ]; then
   cmake -S . -B build-fuzz "${generator[@]}" "${launcher[@]}" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DCMAKE_CXX_COMPILER=clang++ -DTENON_BUILD_FUZZERS=ON \
-    -DTENON_BUILD_TESTS=OFF -DTENON_BUILD_BENCHMARKS=OFF
+    -DTENON_BUILD_TESTS=OFF -DTENON_BUILD_BENCHMARKS=OFF -DTENON_BUILD_PYTHON=OFF
 fi
 cmake --build build-fuzz --parallel "$(nproc)" --target fuzz_problem fuzz_plan
 

@@ -18,7 +18,7 @@ if [ ! -f build-asan/CMakeCache.txt ]; then
   cmake -S . -B build-asan "${generator[@]}" "${launcher[@]}" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-    -DTENON_BUILD_BENCHMARKS=OFF
+    -DTENON_BUILD_BENCHMARKS=OFF -DTENON_BUILD_PYTHON=OFF
 fi
 cmake --build build-asan --parallel "$(nproc)"
 

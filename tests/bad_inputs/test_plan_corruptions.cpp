@@ -239,6 +239,19 @@ TEST_F(PlanCorruptions, AnUnknownFieldIsRefusedInEveryObject) {
   }
 }
 
+// A reader by name would take one of two entries and silently ignore the other.
+TEST_F(PlanCorruptions, AnEntryListedTwiceIsRefused) {
+  for (const std::string list : {"/operations", "/operations/0/inputs", "/sequential_pairs"}) {
+    const json::json_pointer at(list);
+    json corrupted = *plan_;
+    corrupted[at].push_back(plan_->at(at).front());
+    SCOPED_TRACE("a second copy of the first entry of " + reader_path(at));
+    const auto run = validate(corrupted);
+    EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+    EXPECT_NE(run.err.find("appears twice"), std::string::npos) << run.err;
+  }
+}
+
 TEST_F(PlanCorruptions, AWholeNumberOutOfRangeOrNotWholeIsRefusedAtItsPath) {
   for (const auto& at : first_and_last_of_each_field()) {
     const json& value = plan_->at(at);

@@ -247,6 +247,44 @@ TEST(Interrupt, SigtermBeforeAnyPlanExitsFiveAndWritesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
 }
 
+// Whether the process catches the signal: bit signal - 1 of SigCgt in /proc/PID/status.
+bool catches(pid_t pid, int signal) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigCgt:", 0) == 0) {
+      return (std::stoull(line.substr(7), nullptr, 16) >> (signal - 1)) & 1u;
+    }
+  }
+  return false;
+}
+
+// The handlers come first thing in main, before the arguments are read: a Ctrl-C the moment
+// they are in place ends the run with 5 and no plan, not with the signal (130 in a shell).
+TEST(Interrupt, CtrlCAsSoonAsTheCommandStartsExitsFive) {
+  TempFolder folder;
+  const std::string out = folder.file("plan.json");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  const pid_t pid = tenon::testing::spawn_tenon({"plan", kChair, "--out", out}, actions);
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  bool caught = false;
+  while (!(caught = catches(pid, SIGINT)) && waitpid(pid, &status, WNOHANG) == 0) usleep(50);
+  if (caught) {
+    kill(pid, SIGINT);
+    while (waitpid(pid, &status, 0) < 0) {
+    }
+  }
+  ASSERT_TRUE(caught) << "the plan command ended without ever catching SIGINT";
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 5);
+  EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
+}
+
 TEST(Plan, WritesAPlanThatValidates) {
   TempFolder folder;
   const std::string out = folder.file("plan.json");

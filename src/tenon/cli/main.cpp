@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string_view>
 #include <vector>
 
 #include "tenon/cli/commands.h"
@@ -11,6 +12,7 @@
 int main(int argc, char** argv) {
   using tenon::cli::ExitCode;
   using tenon::cli::status;
+  if (argc > 1 && std::string_view(argv[1]) == "plan") tenon::cli::stop_plan_on_signals();
   CLI::App app{
       "tenon: multi-robot grasp planning for sequential assembly.\n"
       "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan,\n"

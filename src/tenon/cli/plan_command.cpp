@@ -46,12 +46,15 @@ extern "C" void on_interrupt(int) {
   if (g_interrupt) g_interrupt->request();
 }
 
+}  // namespace
+
 // SIGINT (Ctrl-C) and SIGTERM (timeout, container stops, schedulers) stop the run and keep the
 // best plan, from the first moment of the command until the process ends: a signal at any point,
 // and any number of them, only raises the flag again, so that none can lose the plan while it is
 // written or turn the exit code into a signal's once it is in place.
-void stop_on_signals(std::shared_ptr<StopFlag> flag) {
-  g_interrupt = std::move(flag);
+void stop_plan_on_signals() {
+  if (g_interrupt) return;
+  g_interrupt = std::make_shared<StopFlag>();
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
@@ -59,6 +62,8 @@ void stop_on_signals(std::shared_ptr<StopFlag> flag) {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
+
+namespace {
 
 // The progress line on stderr: redrawn in place on a terminal, plain lines otherwise.
 class ProgressLine final : public planners::PlannerObserver {
@@ -199,7 +204,7 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
 }
 
 int run_plan(const PlanOptions& options) {
-  stop_on_signals(std::make_shared<StopFlag>());
+  stop_plan_on_signals();  // main has done so already; a plan command run in-process has not
   const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
   // Before any work: a plan that cannot be written is found out now, not after planning.
   if (!options.out.empty() && options.out != "-") {
