@@ -12,6 +12,7 @@ endif()
 option(TENON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TENON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TENON_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang++)" OFF)
+include(cmake/python.cmake)  # TENON_BUILD_PYTHON, on when pybind11 and Python are found
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
@@ -19,6 +20,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
+include(GNUInstallDirs)
 
 # Every module target compiles with the same warnings; a warning in our code is a defect.
 add_library(tenon_warnings INTERFACE)
@@ -37,7 +39,9 @@ function(tenon_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   add_library(tenon_${name} STATIC ${ARG_SOURCES})
   add_library(tenon::${name} ALIAS tenon_${name})
-  target_include_directories(tenon_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(tenon_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(tenon_${name} PROPERTIES EXPORT_NAME ${name})
   target_link_libraries(tenon_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS} tenon_warnings)
   tenon_declare_module(${name} DEPENDS ${ARG_DEPENDS} PRIVATE_DEPENDS ${ARG_PRIVATE_DEPENDS})
 endfunction()
@@ -73,6 +77,11 @@ foreach(module ${TENON_MODULES})
   endif()
 endforeach()
 tenon_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.txt ${TENON_MODULES})
+if(TENON_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
+include(cmake/install.cmake)  # cmake --install: headers, libraries, tenon, the package config
+include(cmake/package.cmake)  # cpack -G DEB
 
 if(TENON_BUILD_TESTS)
   enable_testing()
