@@ -96,7 +96,7 @@ void bind_parts(py::module_& m) {
         return "<tenon.PlannedInput '" + i.assembly + "' by part '" + i.part + "' grasp " +
                std::to_string(i.grasp_index.value()) + ">";
       });
-  py::class_<plan::PlannedOperation>(m, "PlannedOperation")
+  py::class_<plan::PlannedOperation>(m, "PlannedOperation", "One operation of a plan.")
       .def_readonly("name", &plan::PlannedOperation::name)
       .def_readonly("inputs", &plan::PlannedOperation::inputs)
       .def("__repr__", [](const plan::PlannedOperation& o) {
