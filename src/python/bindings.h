@@ -35,8 +35,7 @@ void bind_options(py::module_& m);
 
 // Builds the domains as Problem.build_domains does, watched for Ctrl-C (planning.cpp).
 BuiltDomains build_watched(const ProblemPtr& problem, const domain::DomainOptions& options,
-                           const scene::Discretization& discretization,
-                           const py::object& progress);
+                           const scene::Discretization& discretization, const py::object& progress);
 
 // Raises tenon.Infeasible for the first variable with an empty domain, with the CLI's message.
 void raise_if_empty(const scene::Problem& problem, const domain::Domains& domains);

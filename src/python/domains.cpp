@@ -107,8 +107,8 @@ BuiltDomains build(const ProblemPtr& problem, std::optional<double> base_distanc
 }
 
 std::string domains_repr(const BuiltDomains& built) {
-  return "<tenon.Domains of '" + built.problem->name + "': " +
-         std::to_string(built.domains->variables.size()) + " variables, " +
+  return "<tenon.Domains of '" + built.problem->name +
+         "': " + std::to_string(built.domains->variables.size()) + " variables, " +
          std::to_string(built.domains->total_values()) + " configurations>";
 }
 
@@ -126,8 +126,8 @@ void bind_variable(py::module_& m) {
       .def_property_readonly(
           "grasps", [](const V& v) { return v.variable->stats.grasps; },
           "grasps of the input assembly that its other parts do not block")
-      .def_property_readonly(
-          "candidates", [](const V& v) { return v.variable->stats.candidates(); })
+      .def_property_readonly("candidates",
+                             [](const V& v) { return v.variable->stats.candidates(); })
       .def_property_readonly(
           "rejected", [](const V& v) { return rejected(v.variable->stats); },
           "rejections by check: out_of_reach, self_collision, floor, obstacles (by name), parts "
@@ -142,8 +142,8 @@ void bind_variable(py::module_& m) {
           "joints", [](const V& v) { return joints(*v.variable); },
           "arm joint values of the values, n x k")
       .def("__repr__", [](const V& v) {
-        return "<tenon.Variable '" + v.variable->name + "': " +
-               std::to_string(v.variable->values.size()) + " values>";
+        return "<tenon.Variable '" + v.variable->name +
+               "': " + std::to_string(v.variable->values.size()) + " values>";
       });
 }
 
@@ -174,8 +174,8 @@ void bind_domains(py::module_& m, ProblemClass& problem) {
       [](const ProblemPtr& self, std::optional<double> base_distance_step,
          std::optional<double> base_yaw_step, std::optional<double> grasp_step,
          std::size_t max_base_poses_per_grasp, int threads, const py::object& progress) {
-        return build(self, base_distance_step, base_yaw_step, grasp_step,
-                     max_base_poses_per_grasp, threads, progress);
+        return build(self, base_distance_step, base_yaw_step, grasp_step, max_base_poses_per_grasp,
+                     threads, progress);
       },
       py::kw_only(), py::arg("base_distance_step") = py::none(),
       py::arg("base_yaw_step") = py::none(), py::arg("grasp_step") = py::none(),

@@ -43,9 +43,11 @@ void bind_parameter(py::module_& m) {
           "type", [](const Parameter& p) { return std::string(planners::to_string(p.type)); })
       .def_readonly("help", &Parameter::help)
       .def_readonly("choices", &Parameter::choices, "the allowed names of a choice")
-      .def_property_readonly("minimum", [](const Parameter& p) { return optional_number(p.minimum); })
+      .def_property_readonly("minimum",
+                             [](const Parameter& p) { return optional_number(p.minimum); })
       .def_readonly("minimum_excluded", &Parameter::minimum_excluded)
-      .def_property_readonly("maximum", [](const Parameter& p) { return optional_number(p.maximum); })
+      .def_property_readonly("maximum",
+                             [](const Parameter& p) { return optional_number(p.maximum); })
       .def_readonly("can_be_off", &Parameter::can_be_off, "None (off) is a value")
       .def_readonly("run_level", &Parameter::run_level, "read by the run, not by some planners")
       .def_property_readonly(
@@ -54,7 +56,8 @@ void bind_parameter(py::module_& m) {
       .def_property_readonly("flag", &Parameter::flag, "the CLI flag")
       .def_property_readonly("planners", &planners::planners_reading, "planners that read it")
       .def(
-          "value", [](const Parameter& p, const std::string& text) { return option_value(p, text); },
+          "value",
+          [](const Parameter& p, const std::string& text) { return option_value(p, text); },
           py::arg("text"), "A recorded text (Plan.options) as the value tenon.plan() takes.")
       .def("__repr__", [](const Parameter& p) {
         return "<tenon.Parameter " + p.name + " (" + std::string(planners::to_string(p.type)) +
@@ -90,8 +93,7 @@ void bind_options(py::module_& m) {
         for (const PlannerInfo& info : planners::planner_registry()) infos.push_back(&info);
         return infos;
       },
-      py::return_value_policy::reference,
-      "Every planner tenon.plan() accepts, the default first.");
+      py::return_value_policy::reference, "Every planner tenon.plan() accepts, the default first.");
   m.def(
       "parameters",
       [] {

@@ -83,12 +83,15 @@ void bind_parts(py::module_& m) {
           "gripper frame in the part frame, X_PG (4 x 4)")
       .def_property_readonly(
           "base",
-          [](const Input& i) { return std::vector<double>{i.q.base.x, i.q.base.y, i.q.base.yaw}; },
+          [](const Input& i) {
+            return std::vector<double>{i.q.base.x, i.q.base.y, i.q.base.yaw};
+          },
           "x, y (m) and yaw (rad) of the base")
       .def_property_readonly(
           "joints",
           [](const Input& i) {
-            return std::vector<double>(i.q.arm.values.begin(), i.q.arm.values.begin() + i.q.arm.size);
+            return std::vector<double>(i.q.arm.values.begin(),
+                                       i.q.arm.values.begin() + i.q.arm.size);
           },
           "arm joint values")
       .def_property_readonly("gripper_opening", [](const Input& i) { return i.q.gripper_opening; })

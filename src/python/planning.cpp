@@ -80,7 +80,8 @@ planners::RunOptions run_options(const py::object& planner, const py::kwargs& kw
     }
     texts[name] = option_text(*parameter, value);
   }
-  if (!planner.is_none()) texts["planner"] = option_text(*planners::find_parameter("planner"), planner);
+  if (!planner.is_none())
+    texts["planner"] = option_text(*planners::find_parameter("planner"), planner);
   planners::apply_option_texts(run, texts, "tenon.plan()");
   return run;
 }
@@ -158,9 +159,9 @@ void raise_unless_plan(const planners::PlannerResult& result, Watch& watch) {
   }
   if (result.best) return;
   if (watch.interrupted()) raise_keyboard_interrupt();
-  throw Error("stopped (" + std::string(to_string(result.stopped_by)) +
-                  ") before any plan was found",
-              ErrorKind::kStopped);
+  throw Error(
+      "stopped (" + std::string(to_string(result.stopped_by)) + ") before any plan was found",
+      ErrorKind::kStopped);
 }
 
 plan::PlanDocument plan_problem(const ProblemPtr& problem, const py::object& planner_name,
@@ -174,9 +175,9 @@ plan::PlanDocument plan_problem(const ProblemPtr& problem, const py::object& pla
   planners::GraspCsp csp(*problem, *built.domains);
   planners::PlannerResult result;
   watch.run([&] {
-    result = planner->solve(csp, run.planner_options,
-                            planners::run_stop(run, progress, {watch.condition()}), &observer,
-                            progress);
+    result =
+        planner->solve(csp, run.planner_options,
+                       planners::run_stop(run, progress, {watch.condition()}), &observer, progress);
   });
   watch.raise_pending();
   raise_unless_plan(result, watch);
@@ -199,8 +200,9 @@ std::string parameter_lines() {
 
 std::string plan_doc() {
   return "Plans the problem as `tenon plan` does and returns the best Plan.\n\n"
-         "planner: " + join(planners::planner_names()) +
-         " (default " + std::string(planners::default_planner().name) +
+         "planner: " +
+         join(planners::planner_names()) + " (default " +
+         std::string(planners::default_planner().name) +
          ").\n"
          "domains: Domains from problem.build_domains(); built here (threads=N, 0: every core) "
          "when not given.\n"

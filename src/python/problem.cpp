@@ -57,8 +57,12 @@ std::optional<std::string> operation_name(const scene::Problem& problem, Operati
 std::vector<OperationView> operations(const scene::Problem& problem) {
   std::vector<OperationView> views;
   for (const auto& operation : problem.operations) {
-    OperationView view{operation.name, {}, {}, problem.assembly(operation.output).name,
-                       operation.X_WO.matrix(), operation.where.str()};
+    OperationView view{operation.name,
+                       {},
+                       {},
+                       problem.assembly(operation.output).name,
+                       operation.X_WO.matrix(),
+                       operation.where.str()};
     for (const auto& input : operation.inputs) {
       view.inputs.push_back(problem.assembly(input.assembly).name);
       view.X_OI.push_back(input.X_OI.matrix());
@@ -83,7 +87,9 @@ std::vector<PartView> parts(const scene::Problem& problem) {
 std::vector<AssemblyView> assemblies(const scene::Problem& problem) {
   std::vector<AssemblyView> views;
   for (const auto& assembly : problem.assemblies) {
-    AssemblyView view{assembly.name, {}, operation_name(problem, assembly.producer),
+    AssemblyView view{assembly.name,
+                      {},
+                      operation_name(problem, assembly.producer),
                       operation_name(problem, assembly.consumer)};
     for (const auto& placement : assembly.parts) {
       view.parts.push_back(problem.part(placement.part).name);
@@ -191,10 +197,9 @@ ProblemClass bind_problem(py::module_& m) {
       .def_property_readonly("operations", &operations, "operations, inputs before their users")
       .def_property_readonly("parts", &parts)
       .def_property_readonly("assemblies", &assemblies)
-      .def_property_readonly("sequential_pairs", &sequential_pairs,
-                             "the potential transfers")
-      .def_property_readonly(
-          "robot_model", [](const scene::Problem& p) { return p.team.model_name; })
+      .def_property_readonly("sequential_pairs", &sequential_pairs, "the potential transfers")
+      .def_property_readonly("robot_model",
+                             [](const scene::Problem& p) { return p.team.model_name; })
       .def_property_readonly("robot_count", [](const scene::Problem& p) { return p.team.count; })
       .def_property_readonly(
           "obstacles",

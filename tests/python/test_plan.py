@@ -101,3 +101,11 @@ def test_a_stop_before_any_plan_raises_stopped(small_pair, small_pair_domains):
 def test_domains_of_another_problem_are_refused(small_pair_domains):
     with pytest.raises(tenon.InputError, match="another problem"):
         tenon.plan(tenon.generate("stairs", 1), domains=small_pair_domains)
+
+
+def test_an_exception_in_on_improvement_stops_and_propagates(small_pair, small_pair_domains):
+    def fail(point):
+        raise ValueError("from on_improvement")
+
+    with pytest.raises(ValueError, match="from on_improvement"):
+        tenon.plan(small_pair, domains=small_pair_domains, on_improvement=fail)
