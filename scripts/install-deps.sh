@@ -2,7 +2,9 @@
 # Installs every Debian package tenon needs to build, test and plot, and the browser tests' npm
 # packages from their lock file. Run as root on Debian 12. clang and libclang-rt-14-dev (libFuzzer
 # and clang's sanitizer runtimes) are for scripts/fuzz.sh; GCC's sanitizer runtimes, for
-# scripts/test-sanitized.sh, come with build-essential. Idempotent: packages already present are
+# scripts/test-sanitized.sh, come with build-essential. pybind11-dev and python3-dev build the Python
+# module, whose tests use python3-pytest and python3-numpy and whose example plots with
+# python3-matplotlib; dpkg-dev's dpkg-shlibdeps finds the Debian package's dependencies. Idempotent: packages already present are
 # left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +16,8 @@ packages=(
   gnuplot-nox
   libjs-three chromium
   clang libclang-rt-14-dev clang-format
+  pybind11-dev python3-dev python3-pytest python3-numpy python3-matplotlib
+  dpkg-dev
 )
 # The browser tests run on node and npm. A node that is already installed (another build of
 # nodejs that bundles npm, say) is kept: Debian's npm package would conflict with it.

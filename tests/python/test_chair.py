@@ -96,3 +96,16 @@ def test_ctrl_c_before_any_plan_raises_keyboard_interrupt(chair, chair_domains):
     interrupt_soon(0.5)
     with pytest.raises(KeyboardInterrupt):
         tenon.plan(chair, "naive", domains=chair_domains, time_limit=600)
+
+
+def test_the_example_script_plans_and_plots(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "traces.png"
+    script = CHAIR.parents[0] / "python" / "plan_chair.py"
+    done = subprocess.run([sys.executable, str(script), "--problem", str(CHAIR), "--seeds", "1",
+                           "--out", str(out)], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "seed 1: 1 regrasps" in done.stdout
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
