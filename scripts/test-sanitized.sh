@@ -15,10 +15,11 @@ if [ ! -f build-asan/CMakeCache.txt ]; then
   command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
   launcher=()
   command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # No Python module: an instrumented module cannot be loaded into an uninstrumented python3.
   cmake -S . -B build-asan "${generator[@]}" "${launcher[@]}" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
-    -DTENON_BUILD_BENCHMARKS=OFF
+    -DTENON_BUILD_BENCHMARKS=OFF -DTENON_BUILD_PYTHON=OFF
 fi
 cmake --build build-asan --parallel "$(nproc)"
 
