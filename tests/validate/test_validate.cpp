@@ -257,6 +257,7 @@ TEST_F(CorruptedChairPlan, ClaimedTransferThatChangesTheGrasp) {
   it->via_input = "side_a";
   ++plan_.transfers;
   --plan_.regrasps;
+  plan_.trace.clear();  // the reader refuses a trace that does not end at the plan's regrasps
   const auto report = expect_rejected("transfer");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
   EXPECT_TRUE(has(report, "transfer", "attach_back", "side_a"));
@@ -264,6 +265,7 @@ TEST_F(CorruptedChairPlan, ClaimedTransferThatChangesTheGrasp) {
 
 TEST_F(CorruptedChairPlan, WrongRegraspCount) {
   ++plan_.regrasps;
+  plan_.trace.clear();  // the reader refuses a trace that does not end at the plan's regrasps
   const auto report = expect_rejected("count");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
 }
