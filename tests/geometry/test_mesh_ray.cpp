@@ -81,8 +81,8 @@ TEST(MeshRayCaster, AgreesWithEveryTriangleTriedInTurn) {
   Rng rng(17);
   int hits = 0;
   for (int k = 0; k < 500; ++k) {
-    const Vec3 origin = Vec3(rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08),
-                             rng.uniform(-0.08, 0.08));
+    const Vec3 origin =
+        Vec3(rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08));
     const Vec3 direction =
         Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
     double nearest = std::numeric_limits<double>::infinity();

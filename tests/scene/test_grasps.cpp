@@ -140,13 +140,17 @@ TEST(GenerateGrasps, BoxTooWideForTheGripperHasNone) {
   EXPECT_TRUE(generate_grasps(cube.shape, cube.body, youbot_gripper(), {}).empty());
 }
 
-TEST(GenerateGrasps, MeshPrimitivesGetNoGeneratedGrasps) {
+TEST(GenerateGrasps, MeshWithoutOpposedFacesHasNone) {
   auto mesh = std::make_shared<geometry::TriangleMesh>();
   mesh->vertices = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, 0.01)};
   mesh->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   const TestPart part = make_part(
       {{std::shared_ptr<const geometry::TriangleMesh>(mesh), Pose::Identity(), "tetrahedron"}});
-  EXPECT_TRUE(generate_grasps(part.shape, part.body, youbot_gripper(), {}).empty());
+  MeshGraspStats stats;
+  EXPECT_TRUE(generate_grasps(part.shape, part.body, youbot_gripper(), {}, &stats).empty());
+  // A tetrahedron's faces meet at 70 degrees or more: no pair lies within a friction cone of 0.5.
+  EXPECT_GT(stats.contacts, 0u);
+  EXPECT_EQ(stats.not_opposed, stats.contacts);
 }
 
 TEST(GenerateGrasps, RotatedPrimitiveGraspsFollowItsFrame) {

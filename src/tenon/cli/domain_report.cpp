@@ -22,6 +22,14 @@ bool report_empty_domains(const scene::Problem& problem, const domain::Domains& 
   return !empty.empty();
 }
 
+void print_mesh_grasps(const scene::Problem& problem, std::ostream& out) {
+  for (const scene::Part& part : problem.parts) {
+    if (part.mesh_grasp_stats.contacts == 0) continue;
+    out << "part " << part.name << ": " << part.grasps.size() << " grasps generated; on its meshes "
+        << part.mesh_grasp_stats.summary() << "\n";
+  }
+}
+
 namespace {
 
 CLI::Validator number_check(bool allow_zero) {

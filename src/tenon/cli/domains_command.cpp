@@ -83,6 +83,29 @@ nlohmann::json stats_json(const domain::DomainStats& stats) {
             {"held_assembly", stats.held_assembly}}}};
 }
 
+// Per part whose grasps were generated on meshes, the counts behind MeshGraspStats::summary().
+nlohmann::json mesh_grasps_json(const scene::Problem& problem) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const scene::Part& part : problem.parts) {
+    const scene::MeshGraspStats& s = part.mesh_grasp_stats;
+    if (s.contacts == 0) continue;
+    parts.push_back({{"part", part.name},
+                     {"grasps", part.grasps.size()},
+                     {"contacts", s.contacts},
+                     {"poses", s.poses},
+                     {"kept", s.kept},
+                     {"dropped",
+                      {{"too_wide", s.too_wide},
+                       {"normals_not_opposed", s.not_opposed},
+                       {"pad_off_face", s.pad_off_face},
+                       {"too_shallow", s.too_shallow},
+                       {"duplicates", s.duplicates},
+                       {"fingers_collide", s.fingers_collide},
+                       {"palm_collides", s.palm_collides}}}});
+  }
+  return parts;
+}
+
 int run_domains(const DomainsOptions& options) {
   Stopwatch load_clock;
   const scene::Problem problem = io::load_problem(options.problem_file);
@@ -123,12 +146,16 @@ int run_domains(const DomainsOptions& options) {
                        {"shared_grasps", by_input}});
     }
     out["sequential_pairs"] = pairs;
+    if (nlohmann::json meshes = mesh_grasps_json(problem); !meshes.empty()) {
+      out["mesh_grasps"] = meshes;
+    }
     std::cout << out.dump(2) << "\n";
   } else {
     std::cout << "problem " << problem.name << ": " << problem.operations.size() << " operations, "
               << domains.variables.size() << " variables, " << domains.total_values()
               << " values (built in " << std::fixed << std::setprecision(2) << build_seconds
               << " s)\n";
+    print_mesh_grasps(problem, std::cout);
     for (std::size_t o = 0; o < problem.operations.size(); ++o) {
       std::cout << "operation " << problem.operations[o].name << "\n";
       for (const VariableId id : domains.of_operation[o]) {

@@ -50,8 +50,7 @@ bool ray_meets_box(const Aabb& box, const Vec3& origin, const Vec3& inverse, dou
 }
 
 int subdivisions(const Corners& v, double step) {
-  const double longest =
-      std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
+  const double longest = std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
   return checked_sample_count(std::ceil(longest / step), longest, step, kMaxSamplesPerAxis,
                               "grasp_step (m), points along a mesh triangle");
 }
@@ -108,11 +107,13 @@ int MeshRayCaster::build(int first, int count) {
   }
   int axis = 0;
   (box.max - box.min).maxCoeff(&axis);
-  const auto centre = [&](int t) { return triangle_boxes_[t].min[axis] + triangle_boxes_[t].max[axis]; };
+  const auto centre = [&](int t) {
+    return triangle_boxes_[t].min[axis] + triangle_boxes_[t].max[axis];
+  };
   const int half = count / 2;
-  std::nth_element(order_.begin() + first, order_.begin() + first + half,
-                   order_.begin() + first + count,
-                   [&](int l, int r) { return centre(l) < centre(r) || (centre(l) == centre(r) && l < r); });
+  std::nth_element(
+      order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+      [&](int l, int r) { return centre(l) < centre(r) || (centre(l) == centre(r) && l < r); });
   const int left = build(first, half);
   const int right = build(first + half, count - half);
   nodes_[index].first = left;
@@ -161,8 +162,7 @@ double surface_sample_count(const TriangleMesh& mesh, double step) {
   double count = 0.0;
   for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
     const Corners v = corners(mesh, t);
-    const double longest =
-        std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
+    const double longest = std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
     const double n = std::ceil(longest / step);
     count += n * n;
   }

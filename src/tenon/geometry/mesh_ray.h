@@ -28,8 +28,7 @@ class MeshRayCaster {
   // skipping the triangle `ignore` (the one a ray starts on), or nothing.
   [[nodiscard]] std::optional<RayHit> first_hit(const Vec3& origin_M, const Vec3& direction_M,
                                                 double min_distance = 0.0,
-                                                double max_distance = 1e300,
-                                                int ignore = -1) const;
+                                                double max_distance = 1e300, int ignore = -1) const;
 
   [[nodiscard]] const TriangleMesh& mesh() const { return *mesh_; }
   [[nodiscard]] const Vec3& outward_normal(int triangle) const { return normals_[triangle]; }

@@ -301,6 +301,9 @@ void write_settings(const scene::Problem& problem, std::ostringstream& out) {
     out << ", max_candidates: " << number(d.max_candidates);
   }
   out << "}\n";
+  if (problem.grasp_friction != scene::kDefaultGraspFriction) {
+    out << "grasp_generation: {friction: " << number(problem.grasp_friction) << "}\n";
+  }
 }
 
 void write_part(const scene::Part& part, std::ostringstream& out) {

@@ -451,9 +451,9 @@ class ProblemLoader {
   }
 
   scene::Problem load_root(const YAML::Node& root) const {
-    const MapView top(
-        source_, root, "the problem file",
-        {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles", "operations"});
+    const MapView top(source_, root, "the problem file",
+                      {"tenon", "name", "robots", "floor", "discretization", "grasp_generation",
+                       "parts", "obstacles", "operations"});
     check_format_version(top.require("tenon"));
     scene::ProblemBuilder builder(problem_name(top));
     builder.set_source_file(source_.file());
@@ -462,6 +462,7 @@ class ProblemLoader {
     if (auto discretization = top.get("discretization")) {
       read_discretization(*discretization, builder);
     }
+    if (auto grasping = top.get("grasp_generation")) read_grasp_generation(*grasping, builder);
     read_parts(top.require("parts"), builder);
     if (auto obstacles = top.get("obstacles"); obstacles && !obstacles->IsNull()) {
       read_obstacles(*obstacles, builder);
@@ -520,6 +521,15 @@ class ProblemLoader {
     if (auto height = map.get("height")) {
       builder.set_floor_height(read_number(source_, *height, "floor height"),
                                source_.where(*height));
+    }
+  }
+
+  // The builder checks the value, at the location given here.
+  void read_grasp_generation(const YAML::Node& node, scene::ProblemBuilder& builder) const {
+    const MapView map(source_, node, "grasp_generation", {"friction"});
+    if (auto value = map.get("friction")) {
+      builder.set_grasp_friction(read_number(source_, *value, "grasp_generation friction"),
+                                 source_.where(*value));
     }
   }
 

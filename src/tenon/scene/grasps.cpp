@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <optional>
 #include <type_traits>
+
+#include "tenon/geometry/mesh_ray.h"
 
 namespace tenon::scene {
 namespace {
@@ -224,6 +228,206 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
   }
 }
 
+// ---- Meshes: contacts sampled on the surface, the opposite point along the inward normal.
+
+// Rays start this far from a surface so they do not meet it again by rounding.
+constexpr double kRayOffset = 1e-6;  // m
+
+// Two generated poses are the same within the step when their origins lie less than a step apart
+// and no point of the fingers (up to `finger_reach` from the origin) moves a step between them.
+class PoseDeduplicator {
+ public:
+  PoseDeduplicator(double step, double finger_reach)
+      : step_(step), max_angle_(step / finger_reach) {}
+
+  // False when a kept pose is the same within the step; else keeps this one.
+  bool add(const Pose& X_PG) {
+    const Cell home = cell(X_PG.translation());
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto found = kept_.find({home[0] + dx, home[1] + dy, home[2] + dz});
+          if (found == kept_.end()) continue;
+          for (const Pose& other : found->second) {
+            if (translation_distance(other, X_PG) < step_ - 1e-9 &&
+                rotation_distance(other, X_PG) < max_angle_) {
+              return false;
+            }
+          }
+        }
+      }
+    }
+    kept_[home].push_back(X_PG);
+    return true;
+  }
+
+ private:
+  using Cell = std::array<long long, 3>;
+  [[nodiscard]] Cell cell(const Vec3& p) const {
+    return {std::llround(std::floor(p.x() / step_)), std::llround(std::floor(p.y() / step_)),
+            std::llround(std::floor(p.z() / step_))};
+  }
+  double step_;
+  double max_angle_;
+  std::map<Cell, std::vector<Pose>> kept_;
+};
+
+double finger_reach(const robot::GripperGeometry& gripper, const PadWindow& pad) {
+  return Vec3(std::abs(pad.center_x) + pad.half_x,
+              0.5 * gripper.max_opening + gripper.finger_size.y(),
+              std::max(std::abs(pad.base_z), std::abs(pad.tip_z)))
+      .norm();
+}
+
+struct MeshContext {
+  const Context& c;
+  const geometry::MeshRayCaster& caster;
+  const Pose& X_PS;
+  int primitive;
+  double cos_friction_cone;
+  const CollisionBody& palm;  // moved `clearance` toward the fingertips
+  PoseDeduplicator& duplicates;
+  MeshGraspStats& stats;
+};
+
+// A surface point, the unit closing direction into the part along its inward normal, and the
+// opposite surface point `width` away; all in the mesh frame S.
+struct Contact {
+  Vec3 p_S;
+  Vec3 closing_S;
+  double width = 0.0;
+  int triangle = -1;
+  [[nodiscard]] Vec3 middle() const { return p_S + 0.5 * width * closing_S; }
+};
+
+std::optional<Contact> opposite_contact(const MeshContext& m, const geometry::SurfaceSample& s) {
+  const Vec3 closing = -m.caster.outward_normal(s.triangle);
+  const auto hit = m.caster.first_hit(s.p_M, closing, kRayOffset, 1e300, s.triangle);
+  if (!hit || hit->distance > m.c.gripper.max_opening) {
+    ++m.stats.too_wide;  // no hit at all only on a surface that does not close by rounding
+    return std::nullopt;
+  }
+  if (closing.dot(hit->normal_M) < m.cos_friction_cone) {
+    ++m.stats.not_opposed;
+    return std::nullopt;
+  }
+  return Contact{
+      .p_S = s.p_M, .closing_S = closing, .width = hit->distance, .triangle = s.triangle};
+}
+
+// Approach 0 lies along the contact triangle's shortest edge, so that on faces drawn from
+// rectangles (a box's) the approaches run along the face's sides.
+Vec3 reference_approach(const geometry::TriangleMesh& mesh, int triangle, const Vec3& closing) {
+  const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(triangle)];
+  Vec3 shortest = Vec3::Zero();
+  for (int e = 0; e < 3; ++e) {
+    const Vec3 edge = mesh.vertices[t[(e + 1) % 3]] - mesh.vertices[t[e]];
+    if (e == 0 || edge.squaredNorm() < shortest.squaredNorm()) shortest = edge;
+  }
+  Vec3 across = shortest - shortest.dot(closing) * closing;
+  if (across.norm() < 1e-9 * (1.0 + shortest.norm())) {
+    int axis = 0;
+    closing.cwiseAbs().minCoeff(&axis);
+    across = Vec3::Unit(axis) - closing[axis] * closing;
+  }
+  return across.normalized();
+}
+
+// The pad must lie on the surface across its width (x), or the surface be narrower than the
+// pad on both sides: a pad hanging over one edge grips the edge alone.
+bool pad_on_surface(const MeshContext& m, const Contact& contact, const Vec3& x_S) {
+  int on_surface = 0;
+  for (const double side : {1.0, -1.0}) {
+    const Vec3 start = contact.p_S + side * m.c.pad.half_x * x_S - kRayOffset * contact.closing_S;
+    if (m.caster.first_hit(start, contact.closing_S, 0.0, 2.0 * kRayOffset)) ++on_surface;
+  }
+  return on_surface != 1;
+}
+
+// Keeps the pose when the opened fingers and the palm both keep clear of the part.
+void keep_mesh_grasp_if_clear(const MeshContext& m, const Pose& X_PG, double width) {
+  const CollisionBody fingers("fingers", m.c.gripper.fingers(width + 2.0 * m.c.options.clearance));
+  if (geometry::intersects(fingers, X_PG, m.c.part_body, Pose::Identity())) {
+    ++m.stats.fingers_collide;
+    return;
+  }
+  if (geometry::intersects(m.palm, X_PG, m.c.part_body, Pose::Identity())) {
+    ++m.stats.palm_collides;
+    return;
+  }
+  ++m.stats.kept;
+  m.c.out.push_back(
+      {.X_PG = X_PG, .width = width, .primitive = m.primitive, .explicit_grasp = false});
+}
+
+// The poses of one contact approached along z_S, both finger orientations, at the depths the
+// surface's extent along the approach allows (as for a box face, see flat_face_entry_range).
+void mesh_grasps_along(const MeshContext& m, const Contact& contact, const Vec3& z_S) {
+  const Vec3 middle = contact.middle();
+  const auto near = m.caster.first_hit(middle, -z_S);
+  const auto far = m.caster.first_hit(middle, z_S);
+  if (!near || !far) return;  // the middle of a chord lies inside; only rounding gets here
+  const auto [deepest, shallowest] = flat_face_entry_range(m.c, near->distance + far->distance);
+  const std::vector<double> entries = depth_samples(deepest, shallowest, m.c.options.step);
+  for (const double closing_sign : {1.0, -1.0}) {
+    const Mat3 R_SG = frame_from_axes(closing_sign * contact.closing_S, z_S);
+    m.stats.poses += std::max<std::size_t>(entries.size(), 1);
+    if (!pad_on_surface(m, contact, R_SG.col(0))) {
+      m.stats.pad_off_face += std::max<std::size_t>(entries.size(), 1);
+      continue;
+    }
+    if (entries.empty()) ++m.stats.too_shallow;
+    for (const double entry_z : entries) {
+      // The surface's near point along the approach lies at entry_z in G.
+      const Vec3 p_SG = middle - (near->distance + entry_z) * z_S - m.c.pad.center_x * R_SG.col(0);
+      const Pose X_PG = m.X_PS * make_pose(p_SG, R_SG);
+      if (!m.duplicates.add(X_PG)) {
+        ++m.stats.duplicates;
+        continue;
+      }
+      keep_mesh_grasp_if_clear(m, X_PG, contact.width);
+    }
+  }
+}
+
+void mesh_grasps(const MeshContext& m) {
+  const geometry::TriangleMesh& mesh = m.caster.mesh();
+  const int approaches = m.c.options.approach_directions;
+  for (const geometry::SurfaceSample& sample : geometry::sample_surface(mesh, m.c.options.step)) {
+    ++m.stats.contacts;
+    const std::optional<Contact> contact = opposite_contact(m, sample);
+    if (!contact) continue;
+    const Vec3 reference = reference_approach(mesh, contact->triangle, contact->closing_S);
+    const Vec3 side = contact->closing_S.cross(reference);
+    for (int a = 0; a < approaches; ++a) {
+      const double angle = 2.0 * kPi * a / approaches;
+      mesh_grasps_along(m, *contact, std::cos(angle) * reference + std::sin(angle) * side);
+    }
+  }
+}
+
+CollisionBody clearance_palm_body(const robot::GripperGeometry& gripper, double clearance) {
+  std::vector<Primitive> shifted = gripper.palm;
+  for (Primitive& primitive : shifted) {
+    primitive.X_FS = make_pose(Vec3(0.0, 0.0, clearance)) * primitive.X_FS;
+  }
+  return CollisionBody("palm", std::move(shifted));
+}
+
+void check_options(const GraspGenerationOptions& options) {
+  if (!(options.step > 0.0)) {
+    throw Error("generate_grasps: step must be positive, got " + metres(options.step));
+  }
+  if (!(options.friction > 0.0) || !std::isfinite(options.friction)) {
+    throw Error("generate_grasps: friction must be a positive number, got " +
+                std::to_string(options.friction));
+  }
+  if (options.approach_directions < 1) {
+    throw Error("generate_grasps: approach_directions must be at least 1, got " +
+                std::to_string(options.approach_directions));
+  }
+}
+
 }  // namespace
 
 CollisionBody clearance_gripper_body(const robot::GripperGeometry& gripper, double width,
@@ -240,10 +444,8 @@ CollisionBody clearance_gripper_body(const robot::GripperGeometry& gripper, doub
 std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
                                    const geometry::CollisionBody& part_body,
                                    const robot::GripperGeometry& gripper,
-                                   const GraspGenerationOptions& options) {
-  if (!(options.step > 0.0)) {
-    throw Error("generate_grasps: step must be positive, got " + metres(options.step));
-  }
+                                   const GraspGenerationOptions& options, MeshGraspStats* stats) {
+  check_options(options);
   std::vector<Grasp> grasps;
   Context context{.part_body = part_body,
                   .gripper = gripper,
@@ -251,6 +453,10 @@ std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
                   .pad = pad_window(gripper),
                   .palm_front = palm_front_z(gripper),
                   .out = grasps};
+  MeshGraspStats mesh_stats;
+  PoseDeduplicator duplicates(options.step, finger_reach(gripper, context.pad));
+  const CollisionBody palm = clearance_palm_body(gripper, options.clearance);
+  const double cos_friction_cone = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
   for (std::size_t index = 0; index < part.primitives.size(); ++index) {
     const Primitive& primitive = part.primitives[index];
     const int primitive_index = static_cast<int>(index);
@@ -261,11 +467,21 @@ std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
             box_grasps(context, shape, primitive.X_FS, primitive_index);
           } else if constexpr (std::is_same_v<T, Cylinder>) {
             cylinder_grasps(context, shape, primitive.X_FS, primitive_index);
+          } else {
+            const geometry::MeshRayCaster caster(shape);
+            mesh_grasps({.c = context,
+                         .caster = caster,
+                         .X_PS = primitive.X_FS,
+                         .primitive = primitive_index,
+                         .cos_friction_cone = cos_friction_cone,
+                         .palm = palm,
+                         .duplicates = duplicates,
+                         .stats = mesh_stats});
           }
-          // Meshes get no generated grasps: their faces are not known to be parallel.
         },
         primitive.shape);
   }
+  if (stats != nullptr) *stats = mesh_stats;
   return grasps;
 }
 

@@ -86,3 +86,38 @@ std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId oper
 }
 
 }  // namespace tenon::scene
+
+namespace tenon::scene {
+
+namespace {
+
+// "12 too wide, 3 palm collides": the nonzero counts with their reasons.
+std::string counted_reasons(std::initializer_list<std::pair<std::size_t, const char*>> reasons) {
+  std::string text;
+  for (const auto& [count, reason] : reasons) {
+    if (count == 0) continue;
+    text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string MeshGraspStats::summary() const {
+  std::string text = "kept " + std::to_string(kept) + " grasps of " + std::to_string(poses) +
+                     " poses from " + std::to_string(contacts) + " contacts";
+  const std::string contacts_dropped =
+      counted_reasons({{too_wide, "too wide for the gripper"},
+                       {not_opposed, "normals not opposed within the friction cone"}});
+  const std::string poses_dropped =
+      counted_reasons({{pad_off_face, "finger pad off the surface's edge"},
+                       {too_shallow, "surface too short along the approach"},
+                       {duplicates, "duplicates within the grasp step"},
+                       {fingers_collide, "fingers collide"},
+                       {palm_collides, "palm collides"}});
+  if (!contacts_dropped.empty()) text += "; contacts dropped: " + contacts_dropped;
+  if (!poses_dropped.empty()) text += "; poses dropped: " + poses_dropped;
+  return text;
+}
+
+}  // namespace tenon::scene

@@ -50,6 +50,25 @@ struct MeshFile {
 // built Problem, one entry per primitive.
 using MeshFiles = std::vector<std::optional<MeshFile>>;
 
+// What grasp generation on a part's meshes did with its candidates (all zero for a part without
+// meshes or with explicit grasps). A contact is a surface sample and the opposite point along the
+// inward normal; each kept contact gives poses (approach directions, finger orientations, depths).
+struct MeshGraspStats {
+  std::size_t contacts = 0;         // surface samples tried
+  std::size_t too_wide = 0;         // opposite surface farther than the gripper opens
+  std::size_t not_opposed = 0;      // opposite normal outside the friction cone
+  std::size_t poses = 0;            // poses formed from the remaining contacts
+  std::size_t pad_off_face = 0;     // a finger pad would hang over an edge of the surface
+  std::size_t too_shallow = 0;      // the surface is too short along the approach for the pads
+  std::size_t duplicates = 0;       // the same pose as a kept one within the grasp step
+  std::size_t fingers_collide = 0;  // the opened fingers would touch the part
+  std::size_t palm_collides = 0;    // the palm would come closer than the clearance
+  std::size_t kept = 0;
+
+  // "kept 40 of 1200 poses from 300 contacts; dropped: 12 too wide, ..." (only nonzero reasons).
+  [[nodiscard]] std::string summary() const;
+};
+
 struct Part {
   std::string name;
   geometry::CompositeShape shape;  // in the part frame P
@@ -57,6 +76,7 @@ struct Part {
   std::vector<Grasp> grasps;       // all explicit or all generated
   SourceLocation where;
   MeshFiles mesh_files{};  // of shape's primitives
+  MeshGraspStats mesh_grasp_stats{};
 };
 
 // A part at its pose in an assembly frame A.
@@ -109,6 +129,10 @@ struct SequentialPair {
 };
 
 // Sampling resolution of the grasping-configuration domains.
+// Coulomb friction coefficient between the fingers and a part, for generated grasps on meshes:
+// the line between the two contacts must lie within atan(friction) of each contact's normal.
+inline constexpr double kDefaultGraspFriction = 0.5;
+
 struct Discretization {
   double base_distance_step = 0.04;         // m, along the reach line
   double base_yaw_step = 20.0 * kPi / 180;  // rad
@@ -140,7 +164,8 @@ struct Problem {
   std::vector<Assembly> assemblies;
   std::vector<Operation> operations;
   std::vector<Obstacle> obstacles;
-  double floor_height = 0.0;  // world z of the floor (m)
+  double floor_height = 0.0;                      // world z of the floor (m)
+  double grasp_friction = kDefaultGraspFriction;  // see kDefaultGraspFriction
   Discretization discretization;
   std::vector<SequentialPair> sequential_pairs;
 

@@ -162,6 +162,12 @@ class ProblemModelling {
     check_positive(d.base_yaw_step, "base_yaw_step (rad)", at(fields.base_yaw_step, where));
     check_positive(d.grasp_step, "grasp_step (m)", at(fields.grasp_step, where));
     check_positive(d.max_candidates, "max_candidates", at(fields.max_candidates, where));
+    if (!std::isfinite(spec_.grasp_friction_) || spec_.grasp_friction_ <= 0.0) {
+      fail(spec_.grasp_friction_where_,
+           "grasp friction must be a finite number above zero (a Coulomb coefficient, e.g. 0.5), "
+           "got " +
+               number_text(spec_.grasp_friction_));
+    }
   }
 
   // Refuses, before any grasp is generated, a discretization that asks for more candidates than
@@ -410,6 +416,7 @@ class ProblemModelling {
     problem.source_file = spec_.source_file_;
     problem.team = spec_.team_;
     problem.floor_height = spec_.floor_height_;
+    problem.grasp_friction = spec_.grasp_friction_;
     problem.discretization = spec_.discretization_;
     return problem;
   }
@@ -518,19 +525,14 @@ class ProblemModelling {
     const robot::GripperGeometry& gripper = problem.team.model->gripper();
     GraspGenerationOptions options;
     options.step = problem.discretization.grasp_step;
+    options.friction = problem.grasp_friction;
     for (std::size_t p = 0; p < spec_.parts_.size(); ++p) {
       const PartSpec& spec = spec_.parts_[p];
       Part& part = problem.parts[p];
       if (spec.grasps.empty()) {
-        part.grasps = generate_grasps(part.shape, part.body, gripper, options);
-        if (part.grasps.empty()) {
-          fail(spec.where, "part " + in_quotes(part.name) +
-                               " has no grasps: no box or cylinder "
-                               "of it has two opposite faces at most " +
-                               number_text(gripper.max_opening) +
-                               " m apart (the gripper's opening) with room for the fingers; list "
-                               "explicit grasps under 'grasps:' or change the shapes");
-        }
+        part.grasps =
+            generate_grasps(part.shape, part.body, gripper, options, &part.mesh_grasp_stats);
+        if (part.grasps.empty()) fail_without_grasps(spec, part, gripper);
         continue;
       }
       for (std::size_t g = 0; g < spec.grasps.size(); ++g) {
@@ -547,6 +549,18 @@ class ProblemModelling {
                                .explicit_grasp = true});
       }
     }
+  }
+
+  static void fail_without_grasps(const PartSpec& spec, const Part& part,
+                                  const robot::GripperGeometry& gripper) {
+    const std::string meshes = part.mesh_grasp_stats.contacts == 0
+                                   ? std::string()
+                                   : " (on its meshes: " + part.mesh_grasp_stats.summary() + ")";
+    fail(spec.where, "part " + in_quotes(part.name) +
+                         " has no grasps: no shape of it has two opposite faces at most " +
+                         number_text(gripper.max_opening) +
+                         " m apart (the gripper's opening) with room for the fingers" + meshes +
+                         "; list explicit grasps under 'grasps:' or change the shapes");
   }
 
   static const SourceLocation& grasp_where(const PartSpec& part, std::size_t g) {
@@ -581,6 +595,11 @@ void ProblemBuilder::set_discretization(const Discretization& discretization, So
   discretization_ = discretization;
   discretization_where_ = std::move(where);
   discretization_fields_ = std::move(fields);
+}
+
+void ProblemBuilder::set_grasp_friction(double friction, SourceLocation where) {
+  grasp_friction_ = friction;
+  grasp_friction_where_ = std::move(where);
 }
 
 void ProblemBuilder::add_part(PartSpec part) {

@@ -101,6 +101,9 @@ class ProblemBuilder {
   void set_floor_height(double height, SourceLocation where = {});  // world z (m)
   void set_discretization(const Discretization& discretization, SourceLocation where = {},
                           DiscretizationWhere fields = {});
+  // Friction coefficient for grasps generated on meshes (see kDefaultGraspFriction); must be a
+  // finite number above zero.
+  void set_grasp_friction(double friction, SourceLocation where = {});
 
   void add_part(PartSpec part);
   void add_obstacle(ObstacleSpec obstacle);
@@ -121,6 +124,8 @@ class ProblemBuilder {
   Discretization discretization_;
   SourceLocation discretization_where_;
   DiscretizationWhere discretization_fields_;
+  double grasp_friction_ = kDefaultGraspFriction;
+  SourceLocation grasp_friction_where_;
   std::vector<PartSpec> parts_;
   std::vector<ObstacleSpec> obstacles_;
   std::vector<std::variant<PickSpec, AssemblyOperationSpec>> operations_;  // in add order

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "tenon/geometry/mesh_ray.h"
+
 namespace tenon::scene {
 namespace {
 
@@ -35,6 +37,12 @@ double cylinder_bound(const geometry::Cylinder& cylinder, double max_opening, do
   return count;
 }
 
+// Mirrors mesh_grasps(): per surface sample, four approaches, both finger orientations, two
+// depths (before duplicates are dropped, which is also the work of generating them).
+double mesh_bound(const geometry::TriangleMesh& mesh, double step) {
+  return geometry::surface_sample_count(mesh, step) * 4 * 2 * 2;
+}
+
 }  // namespace
 
 double grasp_count_bound(const geometry::CompositeShape& shape,
@@ -48,6 +56,8 @@ double grasp_count_bound(const geometry::CompositeShape& shape,
             count += box_bound(s, gripper.max_opening, grasp_step);
           } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
             count += cylinder_bound(s, gripper.max_opening, grasp_step);
+          } else {
+            count += mesh_bound(*s, grasp_step);
           }
         },
         primitive.shape);
