@@ -6,7 +6,7 @@
 # slow); otherwise the gtest cases matching tenon_slow_cases_<module> run as a second ctest entry,
 # <module>_slow, and the rest as <module>.
 set(tenon_slow_programs domain validate)
-set(tenon_slow_cases_planners "Chair.*")
+set(tenon_slow_cases_planners "Chair.*:ChairMesh.*")
 set(tenon_slow_cases_cli "Interrupt.*")
 set(tenon_slow_cases_experiments "SmallInstance*:Bench.ShortRun*")
 

@@ -1,3 +1,4 @@
 tenon_test(planners
-  SOURCES test_conformance.cpp test_exactness.cpp test_chair.cpp test_registry.cpp
+  SOURCES test_conformance.cpp test_exactness.cpp test_chair.cpp test_mesh_parts.cpp
+          test_registry.cpp
   DEPENDS tenon::planners tenon::io tenon::validate)

@@ -133,8 +133,8 @@ TEST(MeshGrasps, FrictionDecidesWhetherLeaningFacesCanBeGrasped) {
   const double lean = 0.1, height = 0.05;
   const double bottom = 0.018, top = bottom - 2 * height * std::tan(lean);
   // Lying with its trapezoid in the x-y plane; the fingers close across x.
-  const TestPart part = make_part({{trapezoid_prism(bottom, top, height, 0.12), Pose::Identity(),
-                                    "wedge"}});
+  const TestPart part =
+      make_part({{trapezoid_prism(bottom, top, height, 0.12), Pose::Identity(), "wedge"}});
   for (const double friction : {std::tan(0.2) * 0.98, std::tan(0.2) * 1.02}) {
     GraspGenerationOptions options;
     options.friction = friction;
@@ -169,8 +169,8 @@ TEST(MeshGrasps, NoTwoGraspsAreTheSamePoseWithinTheStep) {
 }
 
 TEST(MeshGrasps, SameInputGivesTheSameGraspsInTheSameOrder) {
-  const TestPart part = make_part({{trapezoid_prism(0.02, 0.016, 0.03, 0.1), Pose::Identity(),
-                                    "m"}});
+  const TestPart part =
+      make_part({{trapezoid_prism(0.02, 0.016, 0.03, 0.1), Pose::Identity(), "m"}});
   const auto first = generate_grasps(part.shape, part.body, youbot_gripper(), {});
   const auto second = generate_grasps(part.shape, part.body, youbot_gripper(), {});
   ASSERT_EQ(first.size(), second.size());
@@ -182,9 +182,9 @@ TEST(MeshGrasps, SameInputGivesTheSameGraspsInTheSameOrder) {
 
 TEST(MeshGrasps, APartMixingAMeshAndABoxIsGraspedOnBoth) {
   // A bar (mesh) standing on a plate (box): the plate blocks the bar's lower grasps.
-  const TestPart part = make_part({{box_mesh(Vec3(0.012, 0.018, 0.2)),
-                                    make_pose(Vec3(0, 0, 0.106)), "bar"},
-                                   {Box{Vec3(0.1, 0.1, 0.012)}, Pose::Identity(), "plate"}});
+  const TestPart part =
+      make_part({{box_mesh(Vec3(0.012, 0.018, 0.2)), make_pose(Vec3(0, 0, 0.106)), "bar"},
+                 {Box{Vec3(0.1, 0.1, 0.012)}, Pose::Identity(), "plate"}});
   MeshGraspStats stats;
   const auto grasps = generate_grasps(part.shape, part.body, youbot_gripper(), {}, &stats);
   int on_bar = 0, on_plate = 0;

@@ -234,11 +234,12 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
 constexpr double kRayOffset = 1e-6;  // m
 
 // Two generated poses are the same within the step when their origins lie less than a step apart
-// and no point of the fingers (up to `finger_reach` from the origin) moves a step between them.
+// and no point of the fingers (up to `finger_reach` from the origin) moves a step between them;
+// poses of two different sampled approaches (at least `approach_spacing` apart) never are.
 class PoseDeduplicator {
  public:
-  PoseDeduplicator(double step, double finger_reach)
-      : step_(step), max_angle_(step / finger_reach) {}
+  PoseDeduplicator(double step, double finger_reach, double approach_spacing)
+      : step_(step), max_angle_(std::min(step / finger_reach, 0.5 * approach_spacing)) {}
 
   // False when a kept pose is the same within the step; else keeps this one.
   bool add(const Pose& X_PG) {
@@ -454,7 +455,8 @@ std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
                   .palm_front = palm_front_z(gripper),
                   .out = grasps};
   MeshGraspStats mesh_stats;
-  PoseDeduplicator duplicates(options.step, finger_reach(gripper, context.pad));
+  PoseDeduplicator duplicates(options.step, finger_reach(gripper, context.pad),
+                              2.0 * kPi / options.approach_directions);
   const CollisionBody palm = clearance_palm_body(gripper, options.clearance);
   const double cos_friction_cone = 1.0 / std::sqrt(1.0 + options.friction * options.friction);
   for (std::size_t index = 0; index < part.primitives.size(); ++index) {
