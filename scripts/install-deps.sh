@@ -2,7 +2,8 @@
 # Installs every Debian package tenon needs to build, test and plot, and the browser tests' npm
 # packages from their lock file. Run as root on Debian 12. clang and libclang-rt-14-dev (libFuzzer
 # and clang's sanitizer runtimes) are for scripts/fuzz.sh; GCC's sanitizer runtimes, for
-# scripts/test-sanitized.sh, come with build-essential. Idempotent: packages already present are
+# scripts/test-sanitized.sh, come with build-essential. python3 (Debian's /usr/bin/python3) runs
+# scripts/make-chair-meshes.py and its test. Idempotent: packages already present are
 # left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +12,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox python3
   libjs-three chromium
   clang libclang-rt-14-dev clang-format
 )

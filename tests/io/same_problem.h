@@ -140,6 +140,7 @@ inline void expect_same_operations(const scene::Problem& expected, const scene::
 inline void expect_same_problem(const scene::Problem& expected, const scene::Problem& actual) {
   EXPECT_EQ(expected.name, actual.name);
   EXPECT_EQ(expected.floor_height, actual.floor_height);
+  EXPECT_EQ(expected.grasp_friction, actual.grasp_friction);
   EXPECT_EQ(expected.discretization.base_distance_step, actual.discretization.base_distance_step);
   EXPECT_EQ(expected.discretization.base_yaw_step, actual.discretization.base_yaw_step);
   EXPECT_EQ(expected.discretization.grasp_step, actual.discretization.grasp_step);

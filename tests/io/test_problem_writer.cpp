@@ -46,6 +46,25 @@ TEST(ProblemWriter, ChairReadsBackEqual) {
   expect_same_problem(loaded, round_trip(loaded, examples));
 }
 
+TEST(ProblemWriter, MeshChairReadsBackEqual) {
+  const std::string examples = std::string(TENON_SOURCE_DIR) + "/examples/";
+  const scene::Problem loaded = load_problem(examples + "chair-mesh.yaml");
+  const std::string text = to_yaml(loaded);
+  EXPECT_NE(text.find("{mesh: {file: meshes/rod.stl, scale: 0.001}"), std::string::npos) << text;
+  expect_same_problem(loaded, round_trip(loaded, examples));
+}
+
+TEST(ProblemWriter, GraspFrictionIsWrittenWhenNotTheDefault) {
+  scene::Problem problem = load_problem(kData + "frame_assembly.yaml");
+  EXPECT_EQ(to_yaml(problem).find("grasp_generation"), std::string::npos);
+  const std::string yaml = to_yaml(problem);
+  const std::string with_friction = "grasp_generation: {friction: 0.35}\n" + yaml;
+  const scene::Problem read = load_problem_from_string(with_friction, kData + "written.yaml");
+  EXPECT_EQ(read.grasp_friction, 0.35);
+  EXPECT_NE(to_yaml(read).find("grasp_generation: {friction: 0.35}"), std::string::npos);
+  expect_same_problem(read, round_trip(read, kData));
+}
+
 TEST(ProblemWriter, WritingWhatWasWrittenGivesTheSameText) {
   const scene::Problem loaded = load_problem(kData + "frame_assembly.yaml");
   const std::string once = to_yaml(loaded);

@@ -167,6 +167,19 @@ TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
   EXPECT_EQ(coarse.name, "coarse");  // the file stem when no name is given
 }
 
+TEST(LoadProblem, GraspFrictionIsReadAndDefaultsToTheDocumentedValue) {
+  const auto text = [](const std::string& extra) {
+    return "tenon: 1\nrobots: {count: 1}\n" + extra +
+           "parts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
+           "operations:\n  - {name: pick_bar, pick: bar, pose: {xyz: [0, 0, 0.01]}}\n";
+  };
+  EXPECT_EQ(load_problem_from_string(text(""), "a.yaml").grasp_friction,
+            scene::kDefaultGraspFriction);
+  EXPECT_EQ(load_problem_from_string(text("grasp_generation: {friction: 0.3}\n"), "b.yaml")
+                .grasp_friction,
+            0.3);
+}
+
 TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   const auto load_pose = [](const std::string& pose) {
     const std::string text =
@@ -378,6 +391,17 @@ TEST(BadProblem, NonPositiveRobotCount) {
 TEST(BadProblem, NonPositiveGraspStep) {
   expect_input_error(with_line(1, "tenon: 1\ndiscretization: {grasp_step: -0.01}"), 2,
                      {"grasp_step", "must be positive"});
+}
+
+TEST(BadProblem, NonPositiveGraspFriction) {
+  for (const std::string value : {"0", "-0.5"}) {
+    expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: " + value + "}"), 2,
+                       {"grasp friction", "above zero", "got " + value});
+  }
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: .inf}"), 2, {"friction"});
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: high}"), 2, {"friction"});
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {mu: 0.5}"), 2,
+                     {"grasp_generation", "friction"});
 }
 
 TEST(BadProblem, NonPositiveMeshScale) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <string>
 #include <vector>
 
@@ -212,6 +214,20 @@ TEST(ProblemBuilderErrors, WhatAFileCannotSayIsCheckedToo) {
   no_inputs.add_assembly_operation({.name = "empty", .output = "nothing"});
   expect_words(build_error(no_inputs),
                {"inputs of operation 'empty' must list at least one entry"});
+}
+
+TEST(ProblemBuilderErrors, GraspFrictionMustBeFiniteAndAboveZero) {
+  for (const double friction : {0.0, -0.1, std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN()}) {
+    ProblemBuilder builder = two_bars();
+    builder.set_grasp_friction(friction, {"f.yaml", 3, 19});
+    const InputError error = build_error(builder);
+    expect_words(error, {"grasp friction must be a finite number above zero"});
+    EXPECT_EQ(error.where().line, 3);
+  }
+  ProblemBuilder builder = two_bars();
+  builder.set_grasp_friction(0.2);
+  EXPECT_EQ(builder.build().grasp_friction, 0.2);
 }
 
 TEST(ProblemBuilderErrors, PartWithoutGrasps) {
