@@ -2,12 +2,15 @@
 // collision query that every solver asks millions of times (cold: first time a pair is asked;
 // memoized: asked again). After the Google Benchmark runs it prints the latency distribution of
 // single cold queries measured one by one, since the target is a median.
+// `--problem=FILE` runs them on another problem with an operation named attach_side, such as
+// examples/chair-mesh.yaml.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "tenon/core/random.h"
@@ -19,10 +22,29 @@ namespace {
 
 using namespace tenon;
 
+std::string& problem_file() {
+  static std::string file = std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml";
+  return file;
+}
+
 const scene::Problem& chair() {
-  static const scene::Problem problem =
-      io::load_problem(std::string(TENON_SOURCE_DIR) + "/examples/chair.yaml");
+  static const scene::Problem problem = io::load_problem(problem_file());
   return problem;
+}
+
+// Takes --problem=FILE out of the arguments, before Google Benchmark reads them.
+void take_problem_argument(int& argc, char** argv) {
+  const std::string flag = "--problem=";
+  int kept = 0;
+  for (int i = 0; i < argc; ++i) {
+    const std::string argument = argv[i];
+    if (argument.rfind(flag, 0) == 0) {
+      problem_file() = argument.substr(flag.size());
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
 }
 
 domain::Domains build(int threads) {
@@ -154,6 +176,7 @@ void print_cold_latency_distribution() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  take_problem_argument(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -72,7 +72,7 @@ operations:
     pose: {xyz: [0.0, 0.0, 0.04]}
     inputs:
       - {assembly: back, pose: {xyz: [0, -0.10, 0.28]}}
-      - {assembly: side_a, pose: {xyz: [-0.1265, 0, 0]}}
+      - {assembly: side_a, pose: {xyz: [-0.126, 0, 0]}}
       - {assembly: rod_back, pose: {xyz: [0, -0.10, 0.07]}}
   # 2: that + the seat + the lower front rod.
   - name: attach_seat
@@ -88,6 +88,6 @@ operations:
     pose: {xyz: [5.0, 0.0, 0.04]}
     inputs:
       - {assembly: seat_frame}
-      - {assembly: side_b, pose: {xyz: [0.1265, 0, 0]}}
+      - {assembly: side_b, pose: {xyz: [0.126, 0, 0]}}
       - {assembly: rod_front_high, pose: {xyz: [0, 0.10, 0.125]}}
       - {assembly: rod_back_high, pose: {xyz: [0, -0.10, 0.125]}}

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "tenon/core/error.h"
 #include "tenon/core/random.h"
 #include "tenon/geometry/collision.h"
@@ -72,6 +74,101 @@ TEST(Collision, MeshAgreesWithTheEquivalentBoxOnRandomPoses) {
   EXPECT_GT(hits, 30);
   EXPECT_GT(wholly_inside, 5);
   EXPECT_EQ(disagreements, 0);
+}
+
+// An L-shaped prism, the profile (0,0) (2,0) (2,1) (1,1) (1,2) (0,2) extruded from z = 0 to 1:
+// not convex, so the collision layer keeps its triangles and interior.
+std::shared_ptr<const TriangleMesh> ell_prism_mesh() {
+  auto mesh = std::make_shared<TriangleMesh>();
+  const double profile[6][2] = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  for (const double z : {0.0, 1.0}) {
+    for (const auto& p : profile) mesh->vertices.emplace_back(p[0], p[1], z);
+  }
+  // Caps counter-clockwise seen from outside: the profile split into two rectangles.
+  const int top[4][3] = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}};
+  for (const auto& t : top) {
+    mesh->triangles.emplace_back(t[0] + 6, t[1] + 6, t[2] + 6);
+    mesh->triangles.emplace_back(t[0], t[2], t[1]);
+  }
+  for (int i = 0; i < 6; ++i) {
+    const int j = (i + 1) % 6;
+    mesh->triangles.emplace_back(i, j, j + 6);
+    mesh->triangles.emplace_back(i, j + 6, i + 6);
+  }
+  mesh->source = "ell prism";
+  return mesh;
+}
+
+TEST(Collision, NonConvexMeshAgreesWithTheBoxesItIsMadeOf) {
+  const CollisionBody mesh("mesh", {{ell_prism_mesh(), Pose::Identity(), ""}});
+  const CollisionBody boxes("boxes", {{Box{Vec3(2, 1, 1)}, make_pose(Vec3(1, 0.5, 0.5)), ""},
+                                      {Box{Vec3(1, 1, 1)}, make_pose(Vec3(0.5, 1.5, 0.5)), ""}});
+  const CollisionBody probe("probe", {{Box{Vec3(0.3, 0.2, 0.1)}, Pose::Identity(), ""}});
+  Rng rng(12);
+  int hits = 0, in_the_notch = 0, disagreements = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p(rng.uniform(-0.3, 2.3), rng.uniform(-0.3, 2.3), rng.uniform(-0.3, 1.3));
+    const Pose X =
+        make_pose(p, rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    const bool with_boxes = intersects(boxes, Pose::Identity(), probe, X);
+    hits += with_boxes;
+    in_the_notch += !with_boxes && p.x() > 1.2 && p.y() > 1.2;
+    disagreements += with_boxes != intersects(mesh, Pose::Identity(), probe, X);
+  }
+  EXPECT_GT(hits, 50);
+  EXPECT_GT(in_the_notch, 10);
+  EXPECT_EQ(disagreements, 0);
+}
+
+// A cube of side `size` as a mesh turned inside out as a whole (still the same solid).
+std::shared_ptr<const TriangleMesh> inside_out_cube(double size) {
+  auto mesh = std::make_shared<TriangleMesh>(*unit_cube_mesh());
+  for (auto& v : mesh->vertices) v *= size;
+  for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+TEST(Collision, ConvexMeshTurnedInsideOutAgreesWithTheBox) {
+  const CollisionShape mesh{inside_out_cube(1.0)};
+  const CollisionShape cube{Box{Vec3(1, 1, 1)}};
+  const CollisionShape probe{Box{Vec3(0.3, 0.2, 0.1)}};
+  Rng rng(13);
+  int disagreements = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose X = make_pose(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+                             rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    disagreements += intersects(cube, Pose::Identity(), probe, X) !=
+                     intersects(mesh, Pose::Identity(), probe, X);
+  }
+  EXPECT_EQ(disagreements, 0);
+}
+
+TEST(Collision, ConvexMeshAgainstANonConvexOneIsSolidBothWays) {
+  const CollisionShape ell{ell_prism_mesh()};
+  const CollisionShape small_mesh{inside_out_cube(0.3)};
+  const CollisionShape small_box{Box{Vec3(0.3, 0.3, 0.3)}};
+  Rng rng(14);
+  int hits = 0, disagreements = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Pose X =
+        make_pose(Vec3(rng.uniform(-0.2, 2.2), rng.uniform(-0.2, 2.2), rng.uniform(-0.2, 1.2)),
+                  rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    const bool with_box = intersects(ell, Pose::Identity(), small_box, X);
+    hits += with_box;
+    disagreements += with_box != intersects(ell, Pose::Identity(), small_mesh, X);
+    disagreements += with_box != intersects(small_mesh, X, ell, Pose::Identity());
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_EQ(disagreements, 0);
+}
+
+TEST(Collision, ShapesOfOneMeshShareItsGeometry) {
+  const auto mesh = ell_prism_mesh();
+  const CollisionShape a{mesh};
+  const CollisionShape b{mesh};
+  EXPECT_EQ(&a.impl(), &b.impl());
+  const CollisionShape other{ell_prism_mesh()};  // the same triangles, another mesh
+  EXPECT_NE(&a.impl(), &other.impl());
 }
 
 TEST(Collision, UnsupportedPairThrowsInsteadOfReportingNoContact) {

@@ -2,11 +2,16 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/halfspace.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "tenon/core/error.h"
@@ -18,8 +23,11 @@ struct CollisionShape::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   fcl::NODE_TYPE type = fcl::BV_UNKNOWN;
   Shape shape;                                   // unset for the floor
-  std::shared_ptr<const MeshInterior> interior;  // meshes only
+  std::shared_ptr<const MeshInterior> interior;  // meshes that are not convex
   std::vector<Vec3> inner_points;  // in the shape's frame: one point inside each connected piece
+  // A convex mesh's outward face planes (n . p <= d inside). FCL solves it as a convex polytope,
+  // a solid, so it needs no interior.
+  std::vector<std::pair<Vec3, double>> face_planes;
 };
 
 namespace {
@@ -47,11 +55,86 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
   return model;
 }
 
+// Meshes with more triangles than this are not tested for convexity (the test is quadratic).
+constexpr std::size_t kMaxConvexTriangles = 5000;
+
+using FacePlanes = std::vector<std::pair<Vec3, double>>;
+
+// The outward planes of a closed mesh's triangles when every vertex lies on or inside each of
+// them (within rounding of the coordinates), or nothing when the mesh is not convex.
+std::optional<FacePlanes> convex_face_planes(const TriangleMesh& mesh) {
+  if (mesh.triangles.size() > kMaxConvexTriangles) return std::nullopt;
+  Aabb box;
+  double volume = 0.0;
+  for (const Vec3& v : mesh.vertices) box.extend(v);
+  const auto corner = [&](int index) { return mesh.vertices[static_cast<std::size_t>(index)]; };
+  for (const auto& t : mesh.triangles) volume += corner(t[0]).dot(corner(t[1]).cross(corner(t[2])));
+  const double outward = volume < 0.0 ? -1.0 : 1.0;  // a mesh inside out as a whole
+  const double tolerance = 1e-6 * (box.max - box.min).norm();
+  FacePlanes planes;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 n =
+        outward * (corner(t[1]) - corner(t[0])).cross(corner(t[2]) - corner(t[0])).normalized();
+    const double d = n.dot(corner(t[0]));
+    for (const Vec3& v : mesh.vertices) {
+      if (n.dot(v) > d + tolerance) return std::nullopt;
+    }
+    planes.emplace_back(n, d);
+  }
+  return planes;
+}
+
+// FCL's convex polytope of a convex mesh, its triangles counter-clockwise seen from outside.
+std::shared_ptr<fcl::CollisionGeometryd> make_fcl_convex(const TriangleMesh& mesh,
+                                                         const FacePlanes& planes) {
+  auto vertices =
+      std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices.begin(), mesh.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * mesh.triangles.size());
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto& t = mesh.triangles[i];
+    const Vec3 listed = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                            .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const bool turned = listed.dot(planes[i].first) < 0.0;
+    faces->insert(faces->end(), {3, t[0], turned ? t[2] : t[1], turned ? t[1] : t[2]});
+  }
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.triangles.size()), faces);
+}
+
+// The collision geometry of a mesh: a convex polytope when the mesh is convex, else its
+// triangles in a bounding-volume hierarchy with the interior for containment. Built once per
+// mesh: shapes of one mesh (parts loaded from one file) share it while any of them lives.
+std::shared_ptr<const CollisionShape::Impl> mesh_impl(
+    const std::shared_ptr<const TriangleMesh>& mesh) {
+  static std::mutex mutex;
+  static std::map<const TriangleMesh*, std::weak_ptr<const CollisionShape::Impl>> built;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (auto impl = built[mesh.get()].lock()) return impl;
+  std::erase_if(built, [](const auto& entry) { return entry.second.expired(); });
+  auto impl = std::make_shared<CollisionShape::Impl>();
+  auto interior = std::make_shared<const MeshInterior>(mesh);  // refuses a mesh with no inside
+  if (std::optional<FacePlanes> planes = convex_face_planes(*mesh)) {
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& v : mesh->vertices) centre += v;
+    impl->inner_points = {centre / static_cast<double>(mesh->vertices.size())};
+    impl->geometry = make_fcl_convex(*mesh, *planes);
+    impl->face_planes = std::move(*planes);
+  } else {
+    impl->inner_points = interior->piece_points();
+    impl->interior = std::move(interior);
+    impl->geometry = make_fcl_geometry(mesh);
+  }
+  impl->type = impl->geometry->getNodeType();
+  impl->shape = mesh;
+  built[mesh.get()] = impl;
+  return impl;
+}
+
 // The shape pairs FCL 0.7 answers with a real algorithm for the geometry we create. FCL itself
 // prints a warning and reports "no contact" for the rest; we refuse instead.
 bool supported_pair(fcl::NODE_TYPE a, fcl::NODE_TYPE b) {
   auto is_primitive = [](fcl::NODE_TYPE t) {
-    return t == fcl::GEOM_BOX || t == fcl::GEOM_CYLINDER;
+    return t == fcl::GEOM_BOX || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CONVEX;
   };
   auto is_mesh = [](fcl::NODE_TYPE t) { return t == fcl::BV_OBBRSS; };
   auto is_half_space = [](fcl::NODE_TYPE t) { return t == fcl::GEOM_HALFSPACE; };
@@ -73,6 +156,8 @@ std::string type_name(fcl::NODE_TYPE t) {
       return "half-space";
     case fcl::BV_OBBRSS:
       return "mesh";
+    case fcl::GEOM_CONVEX:
+      return "convex mesh";
     default:
       return "FCL node type " + std::to_string(static_cast<int>(t));
   }
@@ -81,6 +166,10 @@ std::string type_name(fcl::NODE_TYPE t) {
 // True if p_S, in the shape's frame, lies inside the solid shape (or on its surface).
 bool solid_contains(const CollisionShape::Impl& impl, const Vec3& p_S) {
   if (impl.interior) return impl.interior->contains(p_S);
+  if (!impl.face_planes.empty()) {
+    return std::all_of(impl.face_planes.begin(), impl.face_planes.end(),
+                       [&](const auto& plane) { return plane.first.dot(p_S) <= plane.second; });
+  }
   if (const auto* box = std::get_if<Box>(&impl.shape)) {
     return (p_S.cwiseAbs().array() <= 0.5 * box->size.array()).all();
   }
@@ -110,18 +199,17 @@ CollisionShape::CollisionShape(const Shape& shape) {
   if (!has_positive_size(shape)) {
     throw Error("collision geometry: " + describe(shape) + " has no positive size");
   }
-  auto impl = std::make_shared<Impl>();
+  local_aabb_ = geometry::local_aabb(shape);
   if (const auto* mesh = std::get_if<std::shared_ptr<const TriangleMesh>>(&shape)) {
-    impl->interior = std::make_shared<const MeshInterior>(*mesh);  // refuses a mesh with no inside
-    impl->inner_points = impl->interior->piece_points();
-  } else {
-    impl->inner_points = {Vec3::Zero()};  // boxes and cylinders are centred on their frame
+    impl_ = mesh_impl(*mesh);
+    return;
   }
+  auto impl = std::make_shared<Impl>();
+  impl->inner_points = {Vec3::Zero()};  // boxes and cylinders are centred on their frame
   impl->geometry = make_fcl_geometry(shape);
   impl->type = impl->geometry->getNodeType();
   impl->shape = shape;
   impl_ = std::move(impl);
-  local_aabb_ = geometry::local_aabb(shape);
 }
 
 CollisionShape CollisionShape::half_space_below(double height) {
@@ -153,7 +241,8 @@ bool intersects(const CollisionShape& a, const Pose& X_WA, const CollisionShape&
   fcl::collide(ia.geometry.get(), pose_a, ib.geometry.get(), pose_b, request, result);
   if (result.isCollision()) return true;
   // FCL meets a mesh only where surfaces cross: a body wholly inside a mesh, or a mesh wholly
-  // inside a body, touches no triangle. Boxes, cylinders and the floor are solid to FCL already.
+  // inside a body, touches no triangle. Boxes, cylinders, convex meshes and the floor are solid
+  // to FCL already.
   if (a.is_half_space() || b.is_half_space() || (!ia.interior && !ib.interior)) return false;
   return holds_a_point_of(a, X_WA, b, X_WB) || holds_a_point_of(b, X_WB, a, X_WA);
 }
