@@ -180,6 +180,21 @@ TEST(LoadProblem, GraspFrictionIsReadAndDefaultsToTheDocumentedValue) {
             0.3);
 }
 
+TEST(LoadProblem, PartsDrawnFromOneMeshFileShareItsTriangles) {
+  const scene::Problem p =
+      load_problem(std::string(TENON_SOURCE_DIR) + "/examples/chair-mesh.yaml");
+  using MeshPtr = std::shared_ptr<const geometry::TriangleMesh>;
+  const auto mesh_of = [&](const std::string& part, std::size_t shape) {
+    return std::get<MeshPtr>(p.part(*p.find_part(part)).shape.primitives.at(shape).shape);
+  };
+  EXPECT_EQ(mesh_of("rod_back", 0), mesh_of("rod_front_high", 0));
+  EXPECT_EQ(mesh_of("side_a", 2), mesh_of("side_b", 2));
+  EXPECT_NE(mesh_of("side_a", 0), mesh_of("side_a", 1));
+  // Generated on the same triangles, the grasps of both side frames are the same.
+  EXPECT_EQ(p.part(*p.find_part("side_a")).grasps.size(),
+            p.part(*p.find_part("side_b")).grasps.size());
+}
+
 TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   const auto load_pose = [](const std::string& pose) {
     const std::string text =

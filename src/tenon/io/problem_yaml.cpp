@@ -67,10 +67,19 @@ class Source {
     const fs::path given(path);
     return given.is_absolute() ? given : base_dir_ / given;
   }
+  // A mesh file read once per problem file and scale: parts and obstacles drawn from one file
+  // share its triangles, and so its collision geometry.
+  [[nodiscard]] geometry::Shape mesh(const fs::path& path, double scale) const {
+    auto& loaded = meshes_[{path.lexically_normal().string(), scale}];
+    if (!loaded) loaded = geometry::load_mesh(path.string(), scale);
+    return loaded;
+  }
 
  private:
   std::string file_;
   fs::path base_dir_;
+  mutable std::map<std::pair<std::string, double>, std::shared_ptr<const geometry::TriangleMesh>>
+      meshes_;
 };
 
 void require_map(const Source& source, const YAML::Node& node, const std::string& what) {
@@ -324,7 +333,7 @@ ReadMesh read_mesh(const Source& source, const YAML::Node& node, const std::stri
                                path.string() + ") is not a regular file (a folder or a device)");
   }
   try {
-    mesh.shape = geometry::load_mesh(path.string(), mesh.file.scale);
+    mesh.shape = source.mesh(path, mesh.file.scale);
   } catch (const Error& e) {
     source.fail(file_node, std::string(e.what()) + " (mesh of " + what + ")");
   }
