@@ -4,7 +4,9 @@
 # and clang's sanitizer runtimes) are for scripts/fuzz.sh; GCC's sanitizer runtimes, for
 # scripts/test-sanitized.sh, come with build-essential. pybind11-dev and python3-dev build the Python
 # module, whose tests use python3-pytest and python3-numpy and whose example plots with
-# python3-matplotlib; dpkg-dev's dpkg-shlibdeps finds the Debian package's dependencies. Idempotent: packages already present are
+# python3-matplotlib; dpkg-dev's dpkg-shlibdeps finds the Debian package's dependencies. python3
+# (Debian's /usr/bin/python3) also runs scripts/make-chair-meshes.py and its test. Idempotent:
+# packages already present are
 # left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox python3
   libjs-three chromium
   clang libclang-rt-14-dev clang-format
   pybind11-dev python3-dev python3-pytest python3-numpy python3-matplotlib

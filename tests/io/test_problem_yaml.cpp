@@ -167,6 +167,34 @@ TEST(LoadProblem, GraspStepControlsTheGeneratedGrasps) {
   EXPECT_EQ(coarse.name, "coarse");  // the file stem when no name is given
 }
 
+TEST(LoadProblem, GraspFrictionIsReadAndDefaultsToTheDocumentedValue) {
+  const auto text = [](const std::string& extra) {
+    return "tenon: 1\nrobots: {count: 1}\n" + extra +
+           "parts:\n  - {name: bar, shapes: [{box: [0.3, 0.02, 0.02]}]}\n"
+           "operations:\n  - {name: pick_bar, pick: bar, pose: {xyz: [0, 0, 0.01]}}\n";
+  };
+  EXPECT_EQ(load_problem_from_string(text(""), "a.yaml").grasp_friction,
+            scene::kDefaultGraspFriction);
+  EXPECT_EQ(load_problem_from_string(text("grasp_generation: {friction: 0.3}\n"), "b.yaml")
+                .grasp_friction,
+            0.3);
+}
+
+TEST(LoadProblem, PartsDrawnFromOneMeshFileShareItsTriangles) {
+  const scene::Problem p =
+      load_problem(std::string(TENON_SOURCE_DIR) + "/examples/chair-mesh.yaml");
+  using MeshPtr = std::shared_ptr<const geometry::TriangleMesh>;
+  const auto mesh_of = [&](const std::string& part, std::size_t shape) {
+    return std::get<MeshPtr>(p.part(*p.find_part(part)).shape.primitives.at(shape).shape);
+  };
+  EXPECT_EQ(mesh_of("rod_back", 0), mesh_of("rod_front_high", 0));
+  EXPECT_EQ(mesh_of("side_a", 2), mesh_of("side_b", 2));
+  EXPECT_NE(mesh_of("side_a", 0), mesh_of("side_a", 1));
+  // Generated on the same triangles, the grasps of both side frames are the same.
+  EXPECT_EQ(p.part(*p.find_part("side_a")).grasps.size(),
+            p.part(*p.find_part("side_b")).grasps.size());
+}
+
 TEST(LoadProblem, QuaternionAndRpyGiveTheSamePose) {
   const auto load_pose = [](const std::string& pose) {
     const std::string text =
@@ -317,6 +345,17 @@ TEST(BadProblem, BaseProblemLoads) {
 
 // The other bad problems of this kind are data files of the bad-input suite
 // (tests/data/bad/cases.tsv), run through the `tenon` command.
+TEST(BadProblem, NonPositiveGraspFriction) {
+  for (const std::string value : {"0", "-0.5"}) {
+    expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: " + value + "}"), 2,
+                       {"grasp friction", "above zero", "got " + value});
+  }
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: .inf}"), 2, {"friction"});
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {friction: high}"), 2, {"friction"});
+  expect_input_error(with_line(1, "tenon: 1\ngrasp_generation: {mu: 0.5}"), 2,
+                     {"grasp_generation", "friction"});
+}
+
 
 TEST(BadProblem, MissingProblemFile) {
   try {

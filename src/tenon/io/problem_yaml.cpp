@@ -67,10 +67,19 @@ class Source {
     const fs::path given(path);
     return given.is_absolute() ? given : base_dir_ / given;
   }
+  // A mesh file read once per problem file and scale: parts and obstacles drawn from one file
+  // share its triangles, and so its collision geometry.
+  [[nodiscard]] geometry::Shape mesh(const fs::path& path, double scale) const {
+    auto& loaded = meshes_[{path.lexically_normal().string(), scale}];
+    if (!loaded) loaded = geometry::load_mesh(path.string(), scale);
+    return loaded;
+  }
 
  private:
   std::string file_;
   fs::path base_dir_;
+  mutable std::map<std::pair<std::string, double>, std::shared_ptr<const geometry::TriangleMesh>>
+      meshes_;
 };
 
 void require_map(const Source& source, const YAML::Node& node, const std::string& what) {
@@ -324,7 +333,7 @@ ReadMesh read_mesh(const Source& source, const YAML::Node& node, const std::stri
                                path.string() + ") is not a regular file (a folder or a device)");
   }
   try {
-    mesh.shape = geometry::load_mesh(path.string(), mesh.file.scale);
+    mesh.shape = source.mesh(path, mesh.file.scale);
   } catch (const Error& e) {
     source.fail(file_node, std::string(e.what()) + " (mesh of " + what + ")");
   }
@@ -451,9 +460,9 @@ class ProblemLoader {
   }
 
   scene::Problem load_root(const YAML::Node& root) const {
-    const MapView top(
-        source_, root, "the problem file",
-        {"tenon", "name", "robots", "floor", "discretization", "parts", "obstacles", "operations"});
+    const MapView top(source_, root, "the problem file",
+                      {"tenon", "name", "robots", "floor", "discretization", "grasp_generation",
+                       "parts", "obstacles", "operations"});
     check_format_version(top.require("tenon"));
     scene::ProblemBuilder builder(problem_name(top));
     builder.set_source_file(source_.file());
@@ -462,6 +471,7 @@ class ProblemLoader {
     if (auto discretization = top.get("discretization")) {
       read_discretization(*discretization, builder);
     }
+    if (auto grasping = top.get("grasp_generation")) read_grasp_generation(*grasping, builder);
     read_parts(top.require("parts"), builder);
     if (auto obstacles = top.get("obstacles"); obstacles && !obstacles->IsNull()) {
       read_obstacles(*obstacles, builder);
@@ -520,6 +530,15 @@ class ProblemLoader {
     if (auto height = map.get("height")) {
       builder.set_floor_height(read_number(source_, *height, "floor height"),
                                source_.where(*height));
+    }
+  }
+
+  // The builder checks the value, at the location given here.
+  void read_grasp_generation(const YAML::Node& node, scene::ProblemBuilder& builder) const {
+    const MapView map(source_, node, "grasp_generation", {"friction"});
+    if (auto value = map.get("friction")) {
+      builder.set_grasp_friction(read_number(source_, *value, "grasp_generation friction"),
+                                 source_.where(*value));
     }
   }
 
