@@ -6,8 +6,7 @@
 # module, whose tests use python3-pytest and python3-numpy and whose example plots with
 # python3-matplotlib; dpkg-dev's dpkg-shlibdeps finds the Debian package's dependencies. python3
 # (Debian's /usr/bin/python3) also runs scripts/make-chair-meshes.py and its test. Idempotent:
-# packages already present are
-# left alone.
+# packages already present are left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

@@ -356,7 +356,6 @@ TEST(BadProblem, NonPositiveGraspFriction) {
                      {"grasp_generation", "friction"});
 }
 
-
 TEST(BadProblem, MissingProblemFile) {
   try {
     (void)load_problem(kData + "no_such_problem.yaml");
