@@ -1,1 +1,1 @@
-tenon_test(domain SOURCES test_domain.cpp DEPENDS tenon::domain tenon::io)
+tenon_test(domain SOURCES test_domain.cpp test_body_pose_cache.cpp DEPENDS tenon::domain tenon::io)

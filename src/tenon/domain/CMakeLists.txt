@@ -1,3 +1,3 @@
 tenon_module(domain
-  SOURCES domain.cpp robot_collision.cpp
+  SOURCES domain.cpp body_pose_cache.cpp robot_collision.cpp
   DEPENDS tenon::scene)

@@ -125,14 +125,13 @@ class VariableBuilder {
               continue;
           }
           variable.values.push_back({q, grasp.part, grasp.grasp});
-          variable.X_WB.insert(variable.X_WB.end(), posed.X_WB.begin(), posed.X_WB.end());
-          variable.body_aabbs.insert(variable.body_aabbs.end(), posed.body_aabbs.begin(),
-                                     posed.body_aabbs.end());
           variable.robot_aabbs.push_back(posed.robot_aabb);
         }
       }
     }
     stats.accepted = variable.values.size();
+    variable.values.shrink_to_fit();
+    variable.robot_aabbs.shrink_to_fit();
   }
 
   [[nodiscard]] bool stopped() const { return stopped_; }
@@ -235,6 +234,7 @@ std::vector<VariableId> Domains::empty_variables() const {
 Domains build_domains(const scene::Problem& problem, const DomainOptions& options) {
   Domains domains;
   domains.bodies_per_robot = problem.team.model->bodies().size();
+  domains.floor_height = problem.floor_height;
   domains.of_operation.resize(problem.operations.size());
   for (std::size_t o = 0; o < problem.operations.size(); ++o) {
     const auto& operation = problem.operations[o];

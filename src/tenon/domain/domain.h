@@ -53,10 +53,8 @@ struct Variable {
   std::string name;     // "operation/assembly", for messages
   std::vector<Value> values;
   DomainStats stats;
-  // Cached robot geometry of every value, for the robot-robot collision query: body poses in the
-  // world (values.size() x bodies, row-major), per-body world AABBs, and one AABB per value.
-  std::vector<Pose> X_WB;
-  std::vector<geometry::Aabb> body_aabbs;
+  // The world AABB of each value's whole robot, for the broad phase of the robot-robot collision
+  // query. Body poses are not kept: BodyPoseCache recomputes them for the narrow phase.
   std::vector<geometry::Aabb> robot_aabbs;
 };
 
@@ -79,7 +77,8 @@ struct Domains {
   std::vector<Variable> variables;
   std::vector<std::vector<VariableId>> of_operation;  // indexed by OperationId
   std::size_t bodies_per_robot = 0;
-  bool complete = true;  // false if building stopped early
+  double floor_height = 0.0;  // the problem's, where the robots stand (m)
+  bool complete = true;       // false if building stopped early
 
   [[nodiscard]] const Variable& variable(VariableId id) const { return variables.at(id.index()); }
   // The variable o x_a of input a of operation o.

@@ -7,13 +7,18 @@
 namespace tenon::domain {
 namespace {
 // Largest dense memo table per variable pair; beyond it a hash map keeps only the pairs asked.
-constexpr std::size_t kMaxDenseTableBytes = std::size_t{64} << 20;
+// Only pairs past the broad phase are memoized, a small share of a large table's cells, so a
+// hash map costs less there (on Stairs-25 the dense tables would be most of the peak memory) at
+// a little more time a lookup.
+constexpr std::size_t kMaxDenseTableBytes = std::size_t{16} << 20;
 }  // namespace
 
-RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model)
+RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
+                                         std::size_t posed_values)
     : domains_(domains),
       model_(model),
       bodies_(domains.bodies_per_robot),
+      poses_(domains, model, posed_values),
       tables_(domains.variables.size() * domains.variables.size()) {}
 
 RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, VariableId y) {
@@ -34,6 +39,10 @@ RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, Variabl
 
 bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId v) {
   ++statistics_.queries;
+  if (!robots_overlap(x, u, y, v)) {
+    ++statistics_.broad_phase_rejects;
+    return false;
+  }
   if (y < x) {
     std::swap(x, y);
     std::swap(u, v);
@@ -50,15 +59,8 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
     ++statistics_.memo_hits;
     return it->second;
   }
-  const Variable& vx = domains_.variable(x);
-  const Variable& vy = domains_.variable(y);
-  bool answer = false;
-  if (!vx.robot_aabbs[u.index()].overlaps(vy.robot_aabbs[v.index()])) {
-    ++statistics_.broad_phase_rejects;
-  } else {
-    ++statistics_.narrow_phase_queries;
-    answer = collide_uncached(x, u, y, v);
-  }
+  ++statistics_.narrow_phase_queries;
+  const bool answer = narrow_phase(x, u, y, v);
   if (memo.dense) {
     memo.packed[cell >> 2] |= static_cast<std::uint8_t>((answer ? 2 : 1) << ((cell & 3) * 2));
   } else {
@@ -68,19 +70,25 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
 }
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
-  const Variable& vx = domains_.variable(x);
-  const Variable& vy = domains_.variable(y);
-  if (!vx.robot_aabbs[u.index()].overlaps(vy.robot_aabbs[v.index()])) return false;
+  return robots_overlap(x, u, y, v) && narrow_phase(x, u, y, v);
+}
+
+bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const {
+  return domains_.variable(x).robot_aabbs[u.index()].overlaps(
+      domains_.variable(y).robot_aabbs[v.index()]);
+}
+
+bool RobotCollisionQuery::narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const {
+  const robot::WorldBodies& posed_u = poses_.bodies(x, u);
+  const robot::WorldBodies& posed_v = poses_.bodies(y, v);
   const auto bodies = model_.bodies();
-  const std::size_t base_u = u.index() * bodies_;
-  const std::size_t base_v = v.index() * bodies_;
   for (std::size_t i = 0; i < bodies_; ++i) {
-    const auto& box_i = vx.body_aabbs[base_u + i];
-    if (!box_i.overlaps(vy.robot_aabbs[v.index()])) continue;
+    const auto& box_i = posed_u.body_aabbs[i];
+    if (!box_i.overlaps(posed_v.robot_aabb)) continue;
     for (std::size_t j = 0; j < bodies_; ++j) {
-      if (!box_i.overlaps(vy.body_aabbs[base_v + j])) continue;
-      if (geometry::intersects(bodies[i].geometry, vx.X_WB[base_u + i], bodies[j].geometry,
-                               vy.X_WB[base_v + j])) {
+      if (!box_i.overlaps(posed_v.body_aabbs[j])) continue;
+      if (geometry::intersects(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
+                               posed_v.X_WB[j])) {
         return true;
       }
     }

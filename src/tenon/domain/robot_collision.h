@@ -5,19 +5,25 @@
 #include <unordered_map>
 #include <vector>
 
+#include "tenon/domain/body_pose_cache.h"
 #include "tenon/domain/domain.h"
 
 namespace tenon::domain {
 
 // "Do value u of variable x and value v of variable y put their robots in collision?" — the
-// constraint every solver asks millions of times. Answered from the cached body poses of each
-// value: a whole-robot AABB reject, then per-body AABB rejects, then FCL on the link primitives;
-// answers are memoized (two bits per value pair, tables allocated per variable pair on first use).
+// constraint every solver asks millions of times. Answered by a whole-robot AABB reject (the
+// domains keep one box per value), then per-body AABB rejects and FCL on the link primitives,
+// with the two robots' bodies from a BodyPoseCache of bounded size. Answers past the broad phase
+// are memoized (two bits per value pair in a table per variable pair, allocated on first use;
+// past a size, a hash map of the pairs asked). The broad phase is not: comparing two boxes costs
+// less than looking the answer up, and most pairs end there, so memoizing them cost most of the
+// memory (gigabytes on Stairs-25) for no time.
 //
 // Not thread-safe: one instance per thread (it memoizes). The Domains must outlive it.
 class RobotCollisionQuery {
  public:
-  RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model);
+  RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
+                      std::size_t posed_values = BodyPoseCache::kDefaultCapacity);
 
   [[nodiscard]] bool collide(VariableId x, ValueId u, VariableId y, ValueId v);
   // The same answer without the memo (for tests). The validator does not use it: it tests robot
@@ -30,6 +36,8 @@ class RobotCollisionQuery {
     std::uint64_t broad_phase_rejects = 0;
     std::uint64_t narrow_phase_queries = 0;
   };
+  // The body poses of the values the narrow phase compared.
+  [[nodiscard]] const BodyPoseCache& body_poses() const { return poses_; }
   [[nodiscard]] const Statistics& statistics() const { return statistics_; }
   // Bytes held by the memo tables.
   [[nodiscard]] std::size_t memo_bytes() const;
@@ -43,10 +51,14 @@ class RobotCollisionQuery {
     bool dense = false;
   };
   PairTable& table(VariableId x, VariableId y);
+  [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
+  // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
+  [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
 
   const Domains& domains_;
   const robot::RobotModel& model_;
   std::size_t bodies_;
+  mutable BodyPoseCache poses_;                     // posing a value changes no answer
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
   Statistics statistics_;
 };

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <unordered_map>
+
+#include "tenon/core/ids.h"
+#include "tenon/domain/domain.h"
+#include "tenon/robot/robot_in_world.h"
+
+namespace tenon::domain {
+
+// The robot's bodies posed in the world for values of the domains, recomputed from the value's
+// configuration when asked and kept for the most recently used values only (least recently used
+// out first). Domains keep one AABB per value and no body poses: at 13 bodies a youBot value's
+// poses and boxes take about 2.3 KB, so keeping all of them cost gigabytes on large problems,
+// while a narrow-phase check needs only the two robots it compares. Recomputing is bit for bit
+// what domain building computed, so answers do not depend on the capacity.
+//
+// Not thread-safe: one per thread. The Domains and the model must outlive it.
+class BodyPoseCache {
+ public:
+  // About 9 MB for the youBot.
+  static constexpr std::size_t kDefaultCapacity = 4096;
+
+  // capacity: values kept at most, at least 2 (a pair's two robots stay valid together).
+  BodyPoseCache(const Domains& domains, const robot::RobotModel& model,
+                std::size_t capacity = kDefaultCapacity);
+
+  // The bodies of value u of x. The reference stays valid until the second call after this one.
+  const robot::WorldBodies& bodies(VariableId x, ValueId u);
+
+  [[nodiscard]] std::size_t capacity() const { return capacity_; }
+  [[nodiscard]] std::size_t size() const { return order_.size(); }
+  // Times bodies() had to pose a value.
+  [[nodiscard]] std::uint64_t misses() const { return misses_; }
+
+ private:
+  struct Entry {
+    std::uint64_t key = 0;
+    robot::WorldBodies bodies;
+  };
+
+  const Domains& domains_;
+  robot::RobotInWorld world_;
+  std::size_t capacity_;
+  std::list<Entry> order_;  // most recently used first
+  std::unordered_map<std::uint64_t, std::list<Entry>::iterator> index_;
+  std::uint64_t misses_ = 0;
+};
+
+}  // namespace tenon::domain
