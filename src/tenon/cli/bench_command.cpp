@@ -30,6 +30,7 @@ struct BenchOptions {
   bool regrasp_plots = true;
   int threads = 0;
   std::shared_ptr<ParameterFlags> flags;  // the planner parameters
+  std::shared_ptr<ResolutionFlags> resolution;
 };
 
 std::string planner_list() {
@@ -51,6 +52,7 @@ experiments::BenchConfig bench_config(const BenchOptions& options) {
   planners::RunOptions run;
   planners::apply_option_texts(run, options.flags->given(), "the command line");
   config.planner_options = run.planner_options;
+  config.resolution = options.resolution->given();
   return config;
 }
 
@@ -150,6 +152,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_flag("!--no-regrasp-plots", options->regrasp_plots,
                 "only the transfers-over-time plots, not the Fig. 5 regrasp plots");
   options->flags = std::make_shared<ParameterFlags>(*sub, planners::planner_parameters());
+  options->resolution = std::make_shared<ResolutionFlags>(*sub);
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return {sub, [options] { return run_bench_command(*options); }};

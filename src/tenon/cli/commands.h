@@ -25,5 +25,7 @@ Command add_generate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_view_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
+Command add_import_solution_command(CLI::App& app);
 
 }  // namespace tenon::cli

@@ -9,6 +9,7 @@
 #include "tenon/cli/commands.h"
 #include "tenon/cli/domain_report.h"
 #include "tenon/cli/exit_codes.h"
+#include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -21,6 +22,7 @@ struct DomainsOptions {
   std::string problem_file;
   bool json = false;
   int threads = 0;
+  std::shared_ptr<ResolutionFlags> resolution;
 };
 
 using GraspSet = std::set<scene::GraspIdentity>;
@@ -85,7 +87,8 @@ nlohmann::json stats_json(const domain::DomainStats& stats) {
 
 int run_domains(const DomainsOptions& options) {
   Stopwatch load_clock;
-  const scene::Problem problem = io::load_problem(options.problem_file);
+  const scene::Problem problem =
+      io::load_problem(options.problem_file, options.resolution->given());
   const double load_seconds = load_clock.seconds();
   Stopwatch build_clock;
   domain::DomainOptions domain_options;
@@ -164,6 +167,7 @@ Command add_domains_command(CLI::App& app) {
       "the grasps it represents and why candidates were rejected");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_flag("--json", options->json, "print JSON instead of a table");
+  options->resolution = std::make_shared<ResolutionFlags>(*sub);
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(non_negative_number());
   return {sub, [options] { return run_domains(*options); }};

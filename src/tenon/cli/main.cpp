@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   commands.push_back(tenon::cli::add_bench_command(app));
   commands.push_back(tenon::cli::add_view_command(app));
   commands.push_back(tenon::cli::add_render_command(app));
+  commands.push_back(tenon::cli::add_export_command(app));
+  commands.push_back(tenon::cli::add_import_solution_command(app));
 
   try {
     app.parse(argc, argv);

@@ -29,6 +29,21 @@ class ParameterFlags {
   std::map<std::string, bool> switches_;
 };
 
+// The resolution overrides' flags (planners::resolution_parameters()), for every command that
+// builds domains.
+class ResolutionFlags {
+ public:
+  explicit ResolutionFlags(CLI::App& command)
+      : flags_(command, planners::resolution_parameter_list()) {}
+  // The override the flags given ask for (empty when none was given).
+  [[nodiscard]] scene::ResolutionOverride given() const {
+    return planners::resolution_override(flags_.given(), "the command line");
+  }
+
+ private:
+  ParameterFlags flags_;
+};
+
 // Every parameter, run-level and planner ones, for `tenon plan`.
 std::vector<const planners::Parameter*> all_parameters();
 

@@ -33,6 +33,7 @@ struct PlanOptions {
   bool quiet = false;
   int threads = 0;
   std::shared_ptr<ParameterFlags> flags;  // every run and planner parameter
+  std::shared_ptr<ResolutionFlags> resolution;
 };
 
 std::string count(int n, const char* noun) {
@@ -208,7 +209,8 @@ int run_plan(const PlanOptions& options) {
 
   const planners::RunOptions run = run_options(options);
   auto planner = planners::make_planner(run.planner);
-  const scene::Problem problem = io::load_problem(options.problem_file);
+  const scene::Problem problem =
+      io::load_problem(options.problem_file, options.resolution->given());
   Stopwatch clock;
   const domain::Domains domains = build_domains(problem, options, interrupt);
   if (!domains.complete) {
@@ -241,6 +243,7 @@ Command add_plan_command(CLI::App& app) {
       "the planner finds; Ctrl-C or SIGTERM stops and keeps the best plan");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   options->flags = std::make_shared<ParameterFlags>(*sub, all_parameters());
+  options->resolution = std::make_shared<ResolutionFlags>(*sub);
   sub->add_option("--options-from", options->options_from,
                   "plan file whose recorded options this run takes, except those given here; "
                   "with the same problem file it repeats the run")

@@ -215,7 +215,7 @@ std::vector<RunRecord> run_bench(const BenchConfig& config, const BenchProgress&
   }
   std::size_t done = 0;
   for (const auto& file : config.problem_files) {
-    const scene::Problem problem = io::load_problem(file);
+    const scene::Problem problem = io::load_problem(file, config.resolution);
     if (progress.status) progress.status("building domains of " + problem.name);
     Stopwatch clock;
     domain::DomainOptions domain_options;

@@ -29,7 +29,8 @@ struct BenchConfig {
   // Work each run may do besides its time limit, counted by the planner: with a budget that ends
   // every run first, the runs are the same on any machine. Empty: time limits only.
   planners::PlannerBudget budget;
-  int threads = 0;  // for building domains
+  int threads = 0;                         // for building domains
+  scene::ResolutionOverride resolution{};  // steps in place of the problem files'
 };
 
 // One run. Times are seconds since the planner started (domain building excluded, reported apart).

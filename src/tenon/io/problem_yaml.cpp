@@ -392,8 +392,9 @@ robot::OptionValue read_robot_option(const Source& source, const YAML::Node& nod
 // field; the builder does the modelling and its errors point at those locations.
 class ProblemLoader {
  public:
-  ProblemLoader(const Source& source, const robot::RobotRegistry& robots)
-      : source_(source), robots_(robots) {}
+  ProblemLoader(const Source& source, const robot::RobotRegistry& robots,
+                const scene::ResolutionOverride& resolution)
+      : source_(source), robots_(robots), resolution_(resolution) {}
 
   scene::Problem load(const std::string& text) {
     const YAML::Node root = parse_one_document(text);
@@ -467,6 +468,7 @@ class ProblemLoader {
       read_obstacles(*obstacles, builder);
     }
     read_operations(top.require("operations"), builder);
+    builder.override_resolution(resolution_);
     return builder.build();
   }
 
@@ -688,13 +690,15 @@ class ProblemLoader {
 
   const Source& source_;
   const robot::RobotRegistry& robots_;
+  scene::ResolutionOverride resolution_{};
 };
 
 scene::Problem load_with_source(const std::string& text, const std::string& file,
-                                const robot::RobotRegistry& robots) {
+                                const robot::RobotRegistry& robots,
+                                const scene::ResolutionOverride& resolution = {}) {
   const fs::path parent = fs::path(file).parent_path();
   const Source source(file, parent.empty() ? fs::path(".") : parent);
-  return ProblemLoader(source, robots).load(text);
+  return ProblemLoader(source, robots, resolution).load(text);
 }
 
 void check_size(std::size_t bytes, const std::string& file) {
@@ -709,6 +713,11 @@ void check_size(std::size_t bytes, const std::string& file) {
 }  // namespace
 
 scene::Problem load_problem(const std::string& path, const robot::RobotRegistry& robots) {
+  return load_problem(path, scene::ResolutionOverride{}, robots);
+}
+
+scene::Problem load_problem(const std::string& path, const scene::ResolutionOverride& resolution,
+                            const robot::RobotRegistry& robots) {
   std::ifstream in(path, std::ios::binary);
   std::error_code error;
   if (!in || fs::is_directory(path, error)) {
@@ -723,7 +732,7 @@ scene::Problem load_problem(const std::string& path, const robot::RobotRegistry&
     text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
   }
   check_size(text.size(), path);
-  return load_with_source(text, path, robots);
+  return load_with_source(text, path, robots, resolution);
 }
 
 scene::Problem load_problem_from_string(const std::string& text, const std::string& name,

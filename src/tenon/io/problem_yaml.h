@@ -17,6 +17,9 @@ namespace tenon::io {
 // before parsing), a second YAML document and text that is not UTF-8; nothing is written.
 scene::Problem load_problem(const std::string& path,
                             const robot::RobotRegistry& robots = robot::default_robot_registry());
+// The same with some steps of the file's discretization replaced (before grasps are generated).
+scene::Problem load_problem(const std::string& path, const scene::ResolutionOverride& resolution,
+                            const robot::RobotRegistry& robots = robot::default_robot_registry());
 
 // The same for problem text held in memory; `name` stands for the file in messages and in
 // Problem::source_file, and mesh paths are resolved relative to its folder (the current folder

@@ -291,6 +291,47 @@ std::vector<Parameter> make_parameters() {
   return all;
 }
 
+// A step that replaces the problem file's when given.
+Parameter resolution_step(std::string name, std::string help,
+                          std::optional<double> scene::ResolutionOverride::*member, double unit) {
+  Parameter parameter;
+  parameter.name = std::move(name);
+  parameter.type = ParameterType::kReal;
+  parameter.help = std::move(help);
+  parameter.minimum = 0.0;
+  parameter.minimum_excluded = true;
+  parameter.can_be_off = true;
+  parameter.run_level = true;
+  parameter.get = [member, unit](const RunOptions& run) {
+    const auto& value = run.resolution.*member;
+    return value ? real_text(*value / unit) : std::string("off");
+  };
+  parameter.set = [member, unit](RunOptions& run, const std::string& text) {
+    if (text == "off") {
+      run.resolution.*member = std::nullopt;
+    } else {
+      run.resolution.*member = *parse_real(text) * unit;
+    }
+  };
+  return parameter;
+}
+
+std::vector<Parameter> make_resolution_parameters() {
+  return {
+      resolution_step("base_distance_step",
+                      "m between sampled base poses along the reach line, in place of the "
+                      "problem file's",
+                      &scene::ResolutionOverride::base_distance_step, 1.0),
+      resolution_step("base_yaw_step_deg",
+                      "degrees between sampled base headings, in place of the problem file's",
+                      &scene::ResolutionOverride::base_yaw_step, kPi / 180.0),
+      resolution_step("grasp_step",
+                      "m between generated grasp positions on a face, in place of the problem "
+                      "file's (parts with listed grasps keep them)",
+                      &scene::ResolutionOverride::grasp_step, 1.0),
+  };
+}
+
 std::string markdown_cell(std::string text) {
   std::string escaped;
   for (char c : text) {
@@ -434,6 +475,43 @@ std::string options_table_markdown() {
           << markdown_cell(parameter.range_text()) << (parameter.can_be_off ? " or off" : "")
           << " | " << (parameter.run_level ? "every planner" : readers) << " | "
           << markdown_cell(parameter.help) << " |\n";
+  }
+  return table.str();
+}
+
+const std::vector<Parameter>& resolution_parameters() {
+  static const std::vector<Parameter> all = make_resolution_parameters();
+  return all;
+}
+
+std::vector<const Parameter*> resolution_parameter_list() {
+  std::vector<const Parameter*> list;
+  for (const Parameter& parameter : resolution_parameters()) list.push_back(&parameter);
+  return list;
+}
+
+scene::ResolutionOverride resolution_override(const std::map<std::string, std::string>& texts,
+                                              const std::string& source) {
+  RunOptions run;
+  for (const Parameter& parameter : resolution_parameters()) {
+    const auto it = texts.find(parameter.name);
+    if (it == texts.end()) continue;
+    if (const std::string problem = parameter.check(it->second); !problem.empty()) {
+      throw Error(source + ": option " + parameter.name + ": " + problem, ErrorKind::kInput);
+    }
+    parameter.set(run, it->second);
+  }
+  return run.resolution;
+}
+
+std::string resolution_table_markdown() {
+  std::ostringstream table;
+  table << "| flag | type | default | allowed | meaning |\n"
+        << "|---|---|---|---|---|\n";
+  for (const Parameter& parameter : resolution_parameters()) {
+    table << "| `" << parameter.flag() << "` | " << to_string(parameter.type) << " | `"
+          << parameter.default_shown() << "` | " << markdown_cell(parameter.range_text())
+          << " or off | " << markdown_cell(parameter.help) << " |\n";
   }
   return table.str();
 }

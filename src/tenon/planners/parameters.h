@@ -18,6 +18,9 @@ struct RunOptions {
   std::optional<double> regrasp_cost{};  // s per regrasp: the paper's stop rule; empty: off
   std::optional<int> target_regrasps{};  // stop once a plan has at most this many; empty: off
   PlannerOptions planner_options;        // the seed is here
+  // Steps in place of the problem file's; applied when the problem is read. Not recorded as
+  // options: the plan file records the discretization the run used.
+  scene::ResolutionOverride resolution{};
 };
 
 // The stop condition of a run: its time limit, target and regrasp-cost rule, any of `extra`.
@@ -89,5 +92,18 @@ std::string real_text(double value);
 
 // The options table of docs/options.md, in Markdown, from the descriptions above.
 std::string options_table_markdown();
+
+// The resolution overrides (base_distance_step, base_yaw_step_deg, grasp_step), for every command
+// that builds domains: off by default (the problem file's steps), set in RunOptions::resolution.
+// Apart from parameters(): a run does not record them, since the plan file records the
+// discretization itself.
+const std::vector<Parameter>& resolution_parameters();
+std::vector<const Parameter*> resolution_parameter_list();
+// The override that the texts by name (of resolution_parameters(), e.g. the flags given) ask for;
+// throws Error naming `source` for a bad value.
+scene::ResolutionOverride resolution_override(const std::map<std::string, std::string>& texts,
+                                              const std::string& source);
+// Their table in docs/options.md.
+std::string resolution_table_markdown();
 
 }  // namespace tenon::planners

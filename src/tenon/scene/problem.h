@@ -118,6 +118,21 @@ struct Discretization {
   double max_candidates = 1e11;
 };
 
+// Steps that replace a problem file's own, e.g. from the command line, so that a run or an
+// export can be coarser than the file. A field left empty keeps the file's.
+struct ResolutionOverride {
+  std::optional<double> base_distance_step{};  // m
+  std::optional<double> base_yaw_step{};       // rad
+  std::optional<double> grasp_step{};          // m
+
+  [[nodiscard]] bool empty() const { return !base_distance_step && !base_yaw_step && !grasp_step; }
+  void apply_to(Discretization& discretization) const {
+    if (base_distance_step) discretization.base_distance_step = *base_distance_step;
+    if (base_yaw_step) discretization.base_yaw_step = *base_yaw_step;
+    if (grasp_step) discretization.grasp_step = *grasp_step;
+  }
+};
+
 // `count` identical robots of one model. The model was made from `model_name` and `options` (by a
 // robot::RobotRegistry when read from a file); the options are kept as given, for writers.
 struct RobotTeam {

@@ -583,6 +583,13 @@ void ProblemBuilder::set_discretization(const Discretization& discretization, So
   discretization_fields_ = std::move(fields);
 }
 
+void ProblemBuilder::override_resolution(const ResolutionOverride& resolution) {
+  resolution.apply_to(discretization_);
+  if (resolution.base_distance_step) discretization_fields_.base_distance_step = {};
+  if (resolution.base_yaw_step) discretization_fields_.base_yaw_step = {};
+  if (resolution.grasp_step) discretization_fields_.grasp_step = {};
+}
+
 void ProblemBuilder::add_part(PartSpec part) {
   parts_.push_back(std::move(part));
 }

@@ -101,6 +101,9 @@ class ProblemBuilder {
   void set_floor_height(double height, SourceLocation where = {});  // world z (m)
   void set_discretization(const Discretization& discretization, SourceLocation where = {},
                           DiscretizationWhere fields = {});
+  // Replaces the given steps of the discretization set so far; their errors then name no place
+  // in the file.
+  void override_resolution(const ResolutionOverride& resolution);
 
   void add_part(PartSpec part);
   void add_obstacle(ObstacleSpec obstacle);

@@ -1,0 +1,158 @@
+#include "tenon/exchange/cost_network.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "tenon/core/error.h"
+
+namespace tenon::exchange {
+namespace {
+
+// A hard binary function from which pairs are allowed (row-major over the two domains), written
+// the shorter way: the forbidden pairs at a default of 0, or the allowed ones at a default of top.
+CostFunction hard_binary(std::size_t first, std::size_t second, std::size_t columns,
+                         const std::vector<bool>& allowed, Cost top) {
+  const auto allowed_count =
+      static_cast<std::size_t>(std::count(allowed.begin(), allowed.end(), true));
+  const bool list_allowed = allowed_count < allowed.size() - allowed_count;
+  CostFunction function{.scope = {first, second}, .default_cost = list_allowed ? top : 0};
+  for (std::size_t cell = 0; cell < allowed.size(); ++cell) {
+    if (allowed[cell] != list_allowed) continue;
+    function.tuples.push_back({cell / columns, cell % columns});
+    function.costs.push_back(list_allowed ? 0 : top);
+  }
+  return function;
+}
+
+std::vector<scene::GraspIdentity> identities(const domain::Variable& variable) {
+  std::vector<scene::GraspIdentity> result;
+  result.reserve(variable.values.size());
+  for (const auto& value : variable.values) result.push_back(value.identity());
+  return result;
+}
+
+// The transfer variable of a slot: regrasp first, then each candidate with each grasp identity
+// that both its variable's and the consumer's domains contain, in order.
+NetworkVariable transfer_variable(const planners::GraspCsp& csp, SlotIndex s) {
+  const auto& slot = csp.slot(s);
+  const auto consumer = identities(csp.domains().variable(slot.consumer_variable));
+  const std::set<scene::GraspIdentity> consumed(consumer.begin(), consumer.end());
+  NetworkVariable variable{.name = "t" + std::to_string(s.index()), .is_transfer = true, .slot = s};
+  variable.transfer_values.push_back({});
+  for (std::size_t c = 0; c < slot.candidates.size(); ++c) {
+    const auto produced = identities(csp.domains().variable(slot.candidates[c].producer_variable));
+    for (const auto& grasp : std::set<scene::GraspIdentity>(produced.begin(), produced.end())) {
+      if (consumed.contains(grasp)) {
+        variable.transfer_values.push_back({false, CandidateIndex(c), grasp});
+      }
+    }
+  }
+  variable.domain_size = variable.transfer_values.size();
+  return variable;
+}
+
+// Which (transfer value, configuration) pairs agree: a regrasp with any configuration, a transfer
+// with those of its grasp; `candidate` empty for the consumer, else only that candidate's
+// transfers are tied.
+std::vector<bool> transfer_agreement(const NetworkVariable& transfer,
+                                     const std::vector<scene::GraspIdentity>& values,
+                                     std::optional<CandidateIndex> candidate) {
+  std::vector<bool> allowed(transfer.domain_size * values.size());
+  for (std::size_t t = 0; t < transfer.domain_size; ++t) {
+    const auto& value = transfer.transfer_values[t];
+    const bool tied = !value.regrasp && (!candidate || value.candidate == *candidate);
+    for (std::size_t u = 0; u < values.size(); ++u) {
+      allowed[t * values.size() + u] = !tied || values[u] == value.grasp;
+    }
+  }
+  return allowed;
+}
+
+void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network) {
+  auto& query = csp.collision_query();
+  for (const auto& variables : csp.domains().of_operation) {
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      for (std::size_t j = i + 1; j < variables.size(); ++j) {
+        const VariableId x = std::min(variables[i], variables[j]);
+        const VariableId y = std::max(variables[i], variables[j]);
+        const std::size_t rows = csp.domains().variable(x).values.size();
+        const std::size_t columns = csp.domains().variable(y).values.size();
+        std::vector<bool> allowed(rows * columns);
+        for (std::size_t u = 0; u < rows; ++u) {
+          for (std::size_t v = 0; v < columns; ++v) {
+            allowed[u * columns + v] = !query.collide_uncached(x, ValueId(u), y, ValueId(v));
+          }
+        }
+        network.functions.push_back(
+            hard_binary(x.index(), y.index(), columns, allowed, network.top));
+      }
+    }
+  }
+}
+
+void add_transfer_functions(const planners::GraspCsp& csp, CostNetwork& network) {
+  for (std::size_t s = 0; s < csp.slots().size(); ++s) {
+    const auto& slot = csp.slot(SlotIndex(s));
+    const std::size_t t = csp.domains().variables.size() + s;
+    const NetworkVariable& transfer = network.variables[t];
+    network.functions.push_back(CostFunction{
+        .scope = {t}, .tuples = {{0}}, .costs = {regrasp_cost(csp.problem(), slot.pair)}});
+    const auto consumer = identities(csp.domains().variable(slot.consumer_variable));
+    network.functions.push_back(hard_binary(t, slot.consumer_variable.index(), consumer.size(),
+                                            transfer_agreement(transfer, consumer, std::nullopt),
+                                            network.top));
+    for (std::size_t c = 0; c < slot.candidates.size(); ++c) {
+      const VariableId producer = slot.candidates[c].producer_variable;
+      const auto produced = identities(csp.domains().variable(producer));
+      network.functions.push_back(
+          hard_binary(t, producer.index(), produced.size(),
+                      transfer_agreement(transfer, produced, CandidateIndex(c)), network.top));
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t CostNetwork::max_domain_size() const {
+  std::size_t largest = 0;
+  for (const auto& variable : variables) largest = std::max(largest, variable.domain_size);
+  return largest;
+}
+
+std::size_t CostNetwork::tuple_count() const {
+  std::size_t count = 0;
+  for (const auto& function : functions) count += function.tuples.size();
+  return count;
+}
+
+Cost regrasp_cost(const scene::Problem& /*problem*/, const scene::SequentialPair& /*pair*/) {
+  return 1;
+}
+
+CostNetwork build_cost_network(planners::GraspCsp& csp) {
+  const auto& domains = csp.domains();
+  if (!domains.complete) throw Error("the domains were not built to the end; nothing to export");
+  if (const auto empty = domains.empty_variables(); !empty.empty()) {
+    throw Error("variable " + domains.variable(empty.front()).name +
+                    " has no collision-free configuration; the problem is infeasible at this "
+                    "discretization",
+                ErrorKind::kInfeasible);
+  }
+  CostNetwork network;
+  network.name = csp.problem().name;
+  for (const auto& variable : domains.variables) {
+    network.variables.push_back({.name = "x" + std::to_string(variable.id.index()),
+                                 .domain_size = variable.values.size(),
+                                 .variable = variable.id});
+  }
+  for (std::size_t s = 0; s < csp.slots().size(); ++s) {
+    network.variables.push_back(transfer_variable(csp, SlotIndex(s)));
+    network.top += regrasp_cost(csp.problem(), csp.slot(SlotIndex(s)).pair);
+  }
+  add_collision_functions(csp, network);
+  add_transfer_functions(csp, network);
+  return network;
+}
+
+}  // namespace tenon::exchange
