@@ -2,7 +2,9 @@
 # Installs every Debian package tenon needs to build, test and plot, and the browser tests' npm
 # packages from their lock file. Run as root on Debian 12. clang and libclang-rt-14-dev (libFuzzer
 # and clang's sanitizer runtimes) are for scripts/fuzz.sh; GCC's sanitizer runtimes, for
-# scripts/test-sanitized.sh, come with build-essential. Idempotent: packages already present are
+# scripts/test-sanitized.sh, come with build-essential. toulbar2 is the solver the tests
+# cross-check `tenon export` against; time (/usr/bin/time -v) measures peak memory in
+# scripts/bench-memory.sh. Idempotent: packages already present are
 # left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +14,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  toulbar2 time
   libjs-three chromium
   clang libclang-rt-14-dev clang-format
 )

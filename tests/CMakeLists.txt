@@ -9,6 +9,7 @@ set(tenon_slow_programs domain validate)
 set(tenon_slow_cases_planners "Chair.*")
 set(tenon_slow_cases_cli "Interrupt.*")
 set(tenon_slow_cases_experiments "SmallInstance*:Bench.ShortRun*")
+set(tenon_slow_cases_exchange "CoarseChair.*")
 
 function(tenon_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;DEPENDS" ${ARGN})

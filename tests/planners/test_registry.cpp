@@ -206,6 +206,38 @@ TEST(Parameters, DocsOptionsTableIsTheRegistrys) {
       << options_table_markdown();
 }
 
+// The resolution overrides have their own table in docs/options.md, made the same way.
+TEST(Parameters, DocsResolutionTableIsTheRegistrys) {
+  std::ifstream in(std::string(TENON_SOURCE_DIR) + "/docs/options.md");
+  ASSERT_TRUE(in) << "docs/options.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::string begin = "<!-- resolution table: generated from the registry -->\n";
+  const auto from = doc.find(begin);
+  const auto to = doc.find("<!-- end of resolution table -->");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  EXPECT_EQ(doc.substr(from + begin.size(), to - from - begin.size()), resolution_table_markdown())
+      << "docs/options.md disagrees with the registry; the table should read:\n"
+      << resolution_table_markdown();
+}
+
+TEST(Parameters, ResolutionOverridesReadTheirUnitsAndRefuseBadSteps) {
+  const auto resolution = resolution_override(
+      {{"base_distance_step", "0.1"}, {"base_yaw_step_deg", "45"}, {"grasp_step", "off"}}, "f");
+  EXPECT_EQ(resolution.base_distance_step, 0.1);
+  EXPECT_DOUBLE_EQ(*resolution.base_yaw_step, kPi / 4);
+  EXPECT_FALSE(resolution.grasp_step);
+  EXPECT_TRUE(resolution_override({}, "f").empty());
+  EXPECT_THROW((void)resolution_override({{"grasp_step", "0"}}, "f"), Error);
+  EXPECT_THROW((void)resolution_override({{"base_yaw_step_deg", "wide"}}, "f"), Error);
+  // Not run options: a plan file's recorded discretization does not turn into an override.
+  RunOptions untouched;
+  apply_option_texts(untouched, {{"base_distance_step", "0.1"}}, "f");
+  EXPECT_TRUE(untouched.resolution.empty());
+}
+
 // A planner run stops on its budget at the same point whatever the machine: the same trace and
 // the same count of solver calls, which is the budget (or one more: the call that saw it spent).
 TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
