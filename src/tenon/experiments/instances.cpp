@@ -271,7 +271,7 @@ std::vector<std::pair<int, int>> cell_order(int n) {
 }  // namespace
 
 Instance stairs_instance(int steps) {
-  require_size(steps, 1, 40, "the number of steps");
+  require_size(steps, 1, 60, "the number of steps");
   PanelProblem problem(instance_name("stairs", steps), 3, scene::Discretization{});
   problem.add_part("tread_0");
   for (int k = 1; k <= steps; ++k) {
