@@ -21,8 +21,9 @@ namespace tenon::domain {
 // Not thread-safe: one per thread. The Domains and the model must outlive it.
 class BodyPoseCache {
  public:
-  // About 9 MB for the youBot.
-  static constexpr std::size_t kDefaultCapacity = 4096;
+  // About 80 MB for the youBot (13 bodies): enough for the values a five-robot operation of the
+  // grids keeps comparing, so that posing them again costs little.
+  static constexpr std::size_t kDefaultCapacity = 32768;
 
   // capacity: values kept at most, at least 2 (a pair's two robots stay valid together).
   BodyPoseCache(const Domains& domains, const robot::RobotModel& model,

@@ -6,11 +6,13 @@
 
 namespace tenon::domain {
 namespace {
-// Largest dense memo table per variable pair; beyond it a hash map keeps only the pairs asked.
-// Only pairs past the broad phase are memoized, a small share of a large table's cells, so a
-// hash map costs less there (on Stairs-25 the dense tables would be most of the peak memory) at
-// a little more time a lookup.
-constexpr std::size_t kMaxDenseTableBytes = std::size_t{16} << 20;
+// Largest dense memo table per variable pair, and the most bytes all dense tables of a query may
+// take together; a table past either is a hash map that keeps only the answers past the broad
+// phase. Dense tables are the fastest, but on the large domains of Stairs-25 they alone took most
+// of a 5 GB peak; tables are made dense in the order they are first used, which is the same in
+// every run, so answers and plans do not depend on it.
+constexpr std::size_t kMaxDenseTableBytes = std::size_t{64} << 20;
+constexpr std::size_t kDenseBudgetBytes = std::size_t{256} << 20;
 }  // namespace
 
 RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
@@ -29,9 +31,10 @@ RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, Variabl
     const std::size_t columns = domains_.variable(y).values.size();
     slot->columns = columns;
     const std::size_t bytes = (rows * columns + 3) / 4;
-    if (bytes <= kMaxDenseTableBytes) {
+    if (bytes <= kMaxDenseTableBytes && dense_bytes_ + bytes <= kDenseBudgetBytes) {
       slot->dense = true;
       slot->packed.assign(bytes, 0);
+      dense_bytes_ += bytes;
     }
   }
   return *slot;
@@ -39,10 +42,6 @@ RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, Variabl
 
 bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId v) {
   ++statistics_.queries;
-  if (!robots_overlap(x, u, y, v)) {
-    ++statistics_.broad_phase_rejects;
-    return false;
-  }
   if (y < x) {
     std::swap(x, y);
     std::swap(u, v);
@@ -55,18 +54,30 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
       ++statistics_.memo_hits;
       return bits == 2;
     }
-  } else if (auto it = memo.sparse.find(cell); it != memo.sparse.end()) {
-    ++statistics_.memo_hits;
-    return it->second;
+  }
+  if (!robots_overlap(x, u, y, v)) {
+    ++statistics_.broad_phase_rejects;
+    if (memo.dense) remember(memo, cell, false);
+    return false;
+  }
+  if (!memo.dense) {
+    if (auto it = memo.sparse.find(cell); it != memo.sparse.end()) {
+      ++statistics_.memo_hits;
+      return it->second;
+    }
   }
   ++statistics_.narrow_phase_queries;
   const bool answer = narrow_phase(x, u, y, v);
-  if (memo.dense) {
-    memo.packed[cell >> 2] |= static_cast<std::uint8_t>((answer ? 2 : 1) << ((cell & 3) * 2));
-  } else {
-    memo.sparse.emplace(cell, answer);
-  }
+  remember(memo, cell, answer);
   return answer;
+}
+
+void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool collide) {
+  if (memo.dense) {
+    memo.packed[cell >> 2] |= static_cast<std::uint8_t>((collide ? 2 : 1) << ((cell & 3) * 2));
+  } else {
+    memo.sparse.emplace(cell, collide);
+  }
 }
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {

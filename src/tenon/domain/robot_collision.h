@@ -13,11 +13,11 @@ namespace tenon::domain {
 // "Do value u of variable x and value v of variable y put their robots in collision?" — the
 // constraint every solver asks millions of times. Answered by a whole-robot AABB reject (the
 // domains keep one box per value), then per-body AABB rejects and FCL on the link primitives,
-// with the two robots' bodies from a BodyPoseCache of bounded size. Answers past the broad phase
-// are memoized (two bits per value pair in a table per variable pair, allocated on first use;
-// past a size, a hash map of the pairs asked). The broad phase is not: comparing two boxes costs
-// less than looking the answer up, and most pairs end there, so memoizing them cost most of the
-// memory (gigabytes on Stairs-25) for no time.
+// with the two robots' bodies from a BodyPoseCache of bounded size. Answers are memoized in a
+// table per variable pair, allocated on first use: two bits per value pair while that is small
+// enough and all such tables fit a budget, beyond it a hash map that keeps only the answers past
+// the broad phase (most pairs of large domains end at the broad phase, which costs about what a
+// lookup costs, and keeping them all took gigabytes on Stairs-25).
 //
 // Not thread-safe: one instance per thread (it memoizes). The Domains must outlive it.
 class RobotCollisionQuery {
@@ -51,6 +51,7 @@ class RobotCollisionQuery {
     bool dense = false;
   };
   PairTable& table(VariableId x, VariableId y);
+  static void remember(PairTable& memo, std::size_t cell, bool collide);
   [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
   // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
   [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
@@ -60,6 +61,7 @@ class RobotCollisionQuery {
   std::size_t bodies_;
   mutable BodyPoseCache poses_;                     // posing a value changes no answer
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
+  std::size_t dense_bytes_ = 0;                     // of the dense tables
   Statistics statistics_;
 };
 

@@ -126,9 +126,13 @@ ValueMap read_value_map(const std::string& text, const std::string& file) {
   return result;
 }
 
-plan::PlanDocument plan_from_solution(const planners::GraspCsp& csp, const ValueMap& map,
-                                      const std::vector<std::size_t>& solution,
-                                      const std::string& solution_file) {
+namespace {
+
+// The configuration variables' values of a solution, after checking that the map fits the
+// rebuilt domains.
+csp::Assignment configurations_of(const planners::GraspCsp& csp, const ValueMap& map,
+                                  const std::vector<std::size_t>& solution,
+                                  const std::string& solution_file) {
   const auto& domains = csp.domains();
   if (map.configuration_variables != domains.variables.size() ||
       map.domain_sizes.size() != domains.variables.size() + csp.slots().size()) {
@@ -149,6 +153,15 @@ plan::PlanDocument plan_from_solution(const planners::GraspCsp& csp, const Value
     }
     assignment.assign(variable.id, ValueId(solution.at(variable.id.index())));
   }
+  return assignment;
+}
+
+}  // namespace
+
+plan::PlanDocument plan_from_solution(const planners::GraspCsp& csp, const ValueMap& map,
+                                      const std::vector<std::size_t>& solution,
+                                      const std::string& solution_file) {
+  csp::Assignment assignment = configurations_of(csp, map, solution, solution_file);
   planners::PlannerResult result;
   result.status = planners::PlannerResult::Status::kPlanFound;
   result.potential_transfers = csp.potential_transfers();
@@ -157,11 +170,11 @@ plan::PlanDocument plan_from_solution(const planners::GraspCsp& csp, const Value
   result.transfer_via = csp.transfers(assignment);
   result.stopped_by = StopReason::kCompleted;  // toulbar2 wrote the solution at its end
   result.best = std::move(assignment);
-  return planners::make_plan_document(
-      csp, result, "toulbar2", 0,
-      {{"base_distance_step", std::to_string(map.discretization.base_distance_step)},
-       {"base_yaw_step", std::to_string(map.discretization.base_yaw_step)},
-       {"grasp_step", std::to_string(map.discretization.grasp_step)}});
+  const auto& d = map.discretization;
+  return planners::make_plan_document(csp, result, "toulbar2", 0,
+                                      {{"base_distance_step", std::to_string(d.base_distance_step)},
+                                       {"base_yaw_step", std::to_string(d.base_yaw_step)},
+                                       {"grasp_step", std::to_string(d.grasp_step)}});
 }
 
 }  // namespace tenon::exchange
