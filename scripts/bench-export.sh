@@ -33,6 +33,10 @@ seconds() {  # command...: runs it, prints its wall time in seconds
   awk -v a="$start" -v b="$end" 'BEGIN {printf "%.2f", b - a}'
 }
 
+solve() {  # network, solution, log: toulbar2 for 10 minutes at most (it exits 0 whatever happens)
+  timeout 600 toulbar2 "$1" -w="$2" > "$3" 2>&1 || true
+}
+
 echo "| instance | resolution flags | variables | tuples | wcsp (MB) | export (s) | toulbar2 (s) | optimum | plan valid |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for entry in "${runs[@]}"; do
@@ -44,14 +48,14 @@ for entry in "${runs[@]}"; do
   tuples=$(sed -n 's/.* \([0-9]*\) tuples written.*/\1/p' "$out/$name.export.log")
   size=$(awk -v b="$(stat -c %s "$network")" 'BEGIN {printf "%.1f", b / 1e6}')
   rm -f "$out/$name.sol"
-  solve_s=$(seconds timeout 600 toulbar2 "$network" -w="$out/$name.sol" > "$out/$name.toulbar2.log" 2>&1 || true)
+  solve_s=$(seconds solve "$network" "$out/$name.sol" "$out/$name.toulbar2.log")
   optimum=$(sed -n 's/^Optimum: \([0-9]*\).*/\1/p' "$out/$name.toulbar2.log")
   valid=no
   if [ -s "$out/$name.sol" ] &&
      "$tenon" import-solution "$problem" "$out/$name.sol" --map "$network.map.json" \
        --out "$out/$name.plan.json" 2> /dev/null &&
-     "$tenon" validate "$problem" "$out/$name.plan.json" > /dev/null 2>&1; then
+     "$tenon" validate "$problem" "$out/$name.plan.json" "${flags[@]}" > /dev/null 2>&1; then
     valid=yes
   fi
-  echo "| $name | ${flags[*]:-(the file's)} | $variables | $tuples | $size | $export_s | $solve_s | ${optimum:-none} | $valid |"
+  echo "| $name | ${flags[*]:-none} | $variables | $tuples | $size | $export_s | $solve_s | ${optimum:-none} | $valid |"
 done

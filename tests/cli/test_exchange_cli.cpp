@@ -44,6 +44,8 @@ TEST(Resolution, APlanRecordsTheDiscretizationItUsed) {
       0);
   const auto plan = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(plan.at("planner").at("options").at("grasp_step"), "0.030000");
+  // Its grasps are those generated at that step: the validator generates them the same way.
+  EXPECT_EQ(run_tenon({"validate", kSmallPair, out, "--grasp-step", "0.03"}).exit_code, 0);
 }
 
 TEST(Export, WritesTheNetworkAndTheMapBesideIt) {

@@ -3,6 +3,7 @@
 
 #include "tenon/cli/commands.h"
 #include "tenon/cli/exit_codes.h"
+#include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
@@ -14,10 +15,12 @@ namespace {
 struct ValidateOptions {
   std::string problem_file;
   std::string plan_file;
+  std::shared_ptr<ResolutionFlags> resolution;  // the steps the plan was made at
 };
 
 int run_validate(const ValidateOptions& options) {
-  const scene::Problem problem = io::load_problem(options.problem_file);
+  const scene::Problem problem =
+      io::load_problem(options.problem_file, options.resolution->given());
   const plan::PlanDocument plan = plan::read_plan_file(options.plan_file);
   const auto report = validate::validate_plan(problem, plan);
   if (report.valid()) {
@@ -48,6 +51,8 @@ Command add_validate_command(CLI::App& app) {
       "violation listed when it is not valid)");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
+  // A plan made with --grasp-step names grasps generated at that step.
+  options->resolution = std::make_shared<ResolutionFlags>(*sub);
   return {sub, [options] { return run_validate(*options); }};
 }
 
