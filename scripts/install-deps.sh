@@ -5,8 +5,9 @@
 # scripts/test-sanitized.sh, come with build-essential. pybind11-dev and python3-dev build the Python
 # module, whose tests use python3-pytest and python3-numpy and whose example plots with
 # python3-matplotlib; dpkg-dev's dpkg-shlibdeps finds the Debian package's dependencies. python3
-# (Debian's /usr/bin/python3) also runs scripts/make-chair-meshes.py and its test. Idempotent:
-# packages already present are left alone.
+# (Debian's /usr/bin/python3) also runs scripts/make-chair-meshes.py and its test. toulbar2 is the
+# solver the tests cross-check `tenon export` against; time (/usr/bin/time -v) measures peak
+# memory in scripts/bench-memory.sh. Idempotent: packages already present are left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox python3
+  toulbar2 time
   libjs-three chromium
   clang libclang-rt-14-dev clang-format
   pybind11-dev python3-dev python3-pytest python3-numpy python3-matplotlib

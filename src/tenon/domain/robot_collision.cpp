@@ -6,14 +6,21 @@
 
 namespace tenon::domain {
 namespace {
-// Largest dense memo table per variable pair; beyond it a hash map keeps only the pairs asked.
+// Largest dense memo table per variable pair, and the most bytes all dense tables of a query may
+// take together; a table past either is a hash map that keeps only the answers past the broad
+// phase. Dense tables are the fastest, but on the large domains of Stairs-25 they alone took most
+// of a 5 GB peak; tables are made dense in the order they are first used, which is the same in
+// every run, so answers and plans do not depend on it.
 constexpr std::size_t kMaxDenseTableBytes = std::size_t{64} << 20;
+constexpr std::size_t kDenseBudgetBytes = std::size_t{256} << 20;
 }  // namespace
 
-RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model)
+RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
+                                         std::size_t posed_values)
     : domains_(domains),
       model_(model),
       bodies_(domains.bodies_per_robot),
+      poses_(domains, model, posed_values),
       tables_(domains.variables.size() * domains.variables.size()) {}
 
 RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, VariableId y) {
@@ -24,9 +31,10 @@ RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, Variabl
     const std::size_t columns = domains_.variable(y).values.size();
     slot->columns = columns;
     const std::size_t bytes = (rows * columns + 3) / 4;
-    if (bytes <= kMaxDenseTableBytes) {
+    if (bytes <= kMaxDenseTableBytes && dense_bytes_ + bytes <= kDenseBudgetBytes) {
       slot->dense = true;
       slot->packed.assign(bytes, 0);
+      dense_bytes_ += bytes;
     }
   }
   return *slot;
@@ -46,41 +54,52 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
       ++statistics_.memo_hits;
       return bits == 2;
     }
-  } else if (auto it = memo.sparse.find(cell); it != memo.sparse.end()) {
-    ++statistics_.memo_hits;
-    return it->second;
   }
-  const Variable& vx = domains_.variable(x);
-  const Variable& vy = domains_.variable(y);
-  bool answer = false;
-  if (!vx.robot_aabbs[u.index()].overlaps(vy.robot_aabbs[v.index()])) {
+  if (!robots_overlap(x, u, y, v)) {
     ++statistics_.broad_phase_rejects;
-  } else {
-    ++statistics_.narrow_phase_queries;
-    answer = collide_uncached(x, u, y, v);
+    if (memo.dense) remember(memo, cell, false);
+    return false;
   }
-  if (memo.dense) {
-    memo.packed[cell >> 2] |= static_cast<std::uint8_t>((answer ? 2 : 1) << ((cell & 3) * 2));
-  } else {
-    memo.sparse.emplace(cell, answer);
+  if (!memo.dense) {
+    if (auto it = memo.sparse.find(cell); it != memo.sparse.end()) {
+      ++statistics_.memo_hits;
+      return it->second;
+    }
   }
+  ++statistics_.narrow_phase_queries;
+  const bool answer = narrow_phase(x, u, y, v);
+  remember(memo, cell, answer);
   return answer;
 }
 
+void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool collide) {
+  if (memo.dense) {
+    memo.packed[cell >> 2] |= static_cast<std::uint8_t>((collide ? 2 : 1) << ((cell & 3) * 2));
+  } else {
+    memo.sparse.emplace(cell, collide);
+  }
+}
+
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
-  const Variable& vx = domains_.variable(x);
-  const Variable& vy = domains_.variable(y);
-  if (!vx.robot_aabbs[u.index()].overlaps(vy.robot_aabbs[v.index()])) return false;
+  return robots_overlap(x, u, y, v) && narrow_phase(x, u, y, v);
+}
+
+bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const {
+  return domains_.variable(x).robot_aabbs[u.index()].overlaps(
+      domains_.variable(y).robot_aabbs[v.index()]);
+}
+
+bool RobotCollisionQuery::narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const {
+  const robot::WorldBodies& posed_u = poses_.bodies(x, u);
+  const robot::WorldBodies& posed_v = poses_.bodies(y, v);
   const auto bodies = model_.bodies();
-  const std::size_t base_u = u.index() * bodies_;
-  const std::size_t base_v = v.index() * bodies_;
   for (std::size_t i = 0; i < bodies_; ++i) {
-    const auto& box_i = vx.body_aabbs[base_u + i];
-    if (!box_i.overlaps(vy.robot_aabbs[v.index()])) continue;
+    const auto& box_i = posed_u.body_aabbs[i];
+    if (!box_i.overlaps(posed_v.robot_aabb)) continue;
     for (std::size_t j = 0; j < bodies_; ++j) {
-      if (!box_i.overlaps(vy.body_aabbs[base_v + j])) continue;
-      if (geometry::intersects(bodies[i].geometry, vx.X_WB[base_u + i], bodies[j].geometry,
-                               vy.X_WB[base_v + j])) {
+      if (!box_i.overlaps(posed_v.body_aabbs[j])) continue;
+      if (geometry::intersects(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
+                               posed_v.X_WB[j])) {
         return true;
       }
     }

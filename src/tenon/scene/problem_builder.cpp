@@ -631,6 +631,13 @@ void ProblemBuilder::set_grasp_friction(double friction, SourceLocation where) {
   grasp_friction_where_ = std::move(where);
 }
 
+void ProblemBuilder::override_resolution(const ResolutionOverride& resolution) {
+  resolution.apply_to(discretization_);
+  if (resolution.base_distance_step) discretization_fields_.base_distance_step = {};
+  if (resolution.base_yaw_step) discretization_fields_.base_yaw_step = {};
+  if (resolution.grasp_step) discretization_fields_.grasp_step = {};
+}
+
 void ProblemBuilder::add_part(PartSpec part) {
   parts_.push_back(std::move(part));
 }

@@ -104,6 +104,9 @@ class ProblemBuilder {
   // Friction coefficient for grasps generated on meshes (see kDefaultGraspFriction); must be a
   // finite number above zero.
   void set_grasp_friction(double friction, SourceLocation where = {});
+  // Replaces the given steps of the discretization set so far; their errors then name no place
+  // in the file.
+  void override_resolution(const ResolutionOverride& resolution);
 
   void add_part(PartSpec part);
   void add_obstacle(ObstacleSpec obstacle);
