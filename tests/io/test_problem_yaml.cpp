@@ -248,7 +248,8 @@ TEST(RobotRegistryInProblems, ASecondModelLoadsThroughItsRegistry) {
       registry);
   EXPECT_EQ(problem.team.model_name, "youbot_driver");
   const auto limits = problem.team.model->joint_limits();
-  const auto driver = robot::make_youbot({.hardware_joint_limits = true})->joint_limits();
+  const auto driver_model = robot::make_youbot({.hardware_joint_limits = true});
+  const auto driver = driver_model->joint_limits();  // a view into the model, which must live
   ASSERT_EQ(limits.size(), driver.size());
   for (std::size_t j = 0; j < limits.size(); ++j) EXPECT_EQ(limits[j].lower, driver[j].lower);
   EXPECT_NE(limits[0].lower, robot::make_youbot()->joint_limits()[0].lower);

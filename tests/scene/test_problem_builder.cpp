@@ -78,7 +78,8 @@ TEST(ProblemBuilder, GeneratesGraspsAtTheGraspStepAndMeasuresExplicitOnes) {
   ProblemBuilder builder = two_bars();
   const Pose X_PG = make_pose(Vec3(0, 0, 0.0225), rot_x(kPi));  // from above, closing across y
   builder.add_part({.name = "block", .shape = bar_shape(), .grasps = {X_PG}});
-  const Part& block = builder.build().parts.at(2);
+  const Problem built = builder.build();
+  const Part& block = built.parts.at(2);
   ASSERT_EQ(block.grasps.size(), 1u);
   EXPECT_TRUE(block.grasps[0].explicit_grasp);
   EXPECT_NEAR(block.grasps[0].width, 0.02, 1e-5);
