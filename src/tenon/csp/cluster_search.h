@@ -1,0 +1,122 @@
+#pragma once
+
+// The tree solver's search inside one cluster; not part of the public interface.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "tenon/core/stop.h"
+#include "tenon/csp/bitset.h"
+#include "tenon/csp/model.h"
+#include "tenon/csp/tree_elimination.h"
+
+namespace tenon::csp::detail {
+
+// The compatibility rows of one cluster: for value u of its i-th variable and its j-th variable,
+// the set of j's values consistent with u. Computed on first use and kept; thread-safe when the
+// compatibility is (a row two threads compute at once is computed twice, kept once). Hard
+// constraints with variables outside the cluster are not seen.
+class RowCache {
+ public:
+  RowCache(const Model& model, std::vector<VariableId> variables,
+           const ConcurrentCompatibility* compatibility);
+  ~RowCache();
+  RowCache(const RowCache&) = delete;
+  RowCache& operator=(const RowCache&) = delete;
+
+  [[nodiscard]] std::size_t size() const { return variables_.size(); }
+  [[nodiscard]] VariableId variable(std::size_t i) const { return variables_[i]; }
+  [[nodiscard]] std::size_t domain_size(std::size_t i) const { return sizes_[i]; }
+  [[nodiscard]] bool joined(std::size_t i, std::size_t j) const {
+    return constraint_[i * size() + j].valid();
+  }
+  const Bitset& row(std::size_t i, std::size_t u, std::size_t j);
+  [[nodiscard]] std::uint64_t checks() const { return checks_.load(); }
+
+ private:
+  Bitset compute(std::size_t i, std::size_t u, std::size_t j);
+
+  const Model& model_;
+  std::vector<VariableId> variables_;
+  std::vector<std::size_t> sizes_;
+  const ConcurrentCompatibility* compatibility_;
+  std::vector<HardConstraintId> constraint_;  // size() x size(); invalid where none
+  // Per ordered pair (i, j) of joined variables: one slot per value of i.
+  std::vector<std::unique_ptr<std::atomic<const Bitset*>[]>> rows_;
+  std::atomic<std::uint64_t> checks_{0};
+};
+
+// The cost of each value of each cluster variable, and the values grouped by cost, cheapest
+// first.
+struct ClusterCosts {
+  struct Level {
+    double cost = 0.0;
+    Bitset values;
+  };
+  std::vector<std::vector<double>> of_value;  // per cluster variable
+  std::vector<std::vector<Level>> levels;     // per cluster variable
+
+  // From a cost per value; every variable's levels sorted by cost.
+  static ClusterCosts from_values(std::vector<std::vector<double>> costs);
+  // The cheapest cost among the values in `domain`, or none when it is empty.
+  [[nodiscard]] std::optional<double> least(std::size_t i, const Bitset& domain) const;
+  // The cost of a complete assignment, summed in variable order.
+  [[nodiscard]] double total(const std::vector<std::size_t>& values) const;
+};
+
+struct ClusterSolution {
+  double cost = 0.0;
+  std::vector<std::size_t> values;  // per cluster variable
+};
+
+// Branch and bound over one cluster: MRV on bitset domains, forward checking with the cached
+// rows, values cheapest first, pruning by the sum of each free variable's cheapest value, and arc
+// consistency between variables whose domains are small enough to revise cheaply.
+class ClusterSearch {
+ public:
+  ClusterSearch(RowCache& rows, const ClusterCosts& costs, const StopConditionPtr& stop);
+
+  // Searches assignments within `domains` that cost less than upper_bound, calling on_solution
+  // for each better one found. first_only: stops at the first. False when stopped.
+  bool run(std::vector<Bitset> domains, double upper_bound, bool first_only,
+           const std::function<void(const ClusterSolution&)>& on_solution);
+  [[nodiscard]] const std::optional<ClusterSolution>& best() const { return best_; }
+  [[nodiscard]] std::uint64_t nodes() const { return nodes_; }
+  // Why the last run stopped; kNone when it finished.
+  [[nodiscard]] StopReason stop_reason() const { return stop_reason_; }
+
+ private:
+  static constexpr std::size_t kReviseLimit = 64;  // domains revised by arc consistency
+
+  bool poll_stop();
+  bool propagate(std::vector<Bitset>& domains, double assigned_cost);
+  bool prune_by_cost(std::vector<Bitset>& domains, double assigned_cost, bool& changed);
+  bool revise_small(std::vector<Bitset>& domains, bool& changed);
+  void search(std::vector<Bitset>& domains, double assigned_cost);
+  void branch(std::vector<Bitset>& domains, std::size_t x, double assigned_cost);
+  bool try_value(const std::vector<Bitset>& domains, std::size_t x, std::size_t u,
+                 double assigned_cost);
+  [[nodiscard]] std::optional<std::size_t> choose_variable(
+      const std::vector<Bitset>& domains) const;
+  [[nodiscard]] bool finished() const { return stopped_ || (first_only_ && best_); }
+
+  RowCache& rows_;
+  const ClusterCosts& costs_;
+  const StopConditionPtr& stop_;
+  std::vector<std::size_t> values_;  // per variable; npos while unassigned
+  std::vector<char> assigned_;
+  double upper_bound_ = 0.0;
+  bool first_only_ = false;
+  bool stopped_ = false;
+  StopReason stop_reason_ = StopReason::kNone;
+  std::uint32_t ticks_ = 0;
+  std::uint64_t nodes_ = 0;
+  std::optional<ClusterSolution> best_;
+  const std::function<void(const ClusterSolution&)>* on_solution_ = nullptr;
+};
+
+}  // namespace tenon::csp::detail

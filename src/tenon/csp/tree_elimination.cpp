@@ -1,0 +1,493 @@
+#include "tenon/csp/tree_elimination.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "tenon/core/error.h"
+#include "tenon/csp/cluster_search.h"
+
+namespace tenon::csp {
+namespace {
+
+using detail::ClusterCosts;
+using detail::ClusterSearch;
+using detail::ClusterSolution;
+using detail::RowCache;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Slack when a search must find a solution of a cost already known: sums of the same costs in
+// another order may differ in the last bits.
+double just_above(double cost) {
+  return cost + 1e-9 * std::max(1.0, std::abs(cost));
+}
+
+ClusterCosts zero_costs(const RowCache& rows) {
+  std::vector<std::vector<double>> zero;
+  for (std::size_t i = 0; i < rows.size(); ++i) zero.emplace_back(rows.domain_size(i), 0.0);
+  return ClusterCosts::from_values(std::move(zero));
+}
+
+// Runs task(0), ..., task(count - 1) on up to `threads` threads.
+void run_parallel(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
+  const auto workers = static_cast<std::size_t>(std::max(1, threads));
+  if (workers == 1 || count <= 1) {
+    for (std::size_t t = 0; t < count; ++t) task(t);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < std::min(workers, count); ++w) {
+    pool.emplace_back([&] {
+      for (std::size_t t = next++; t < count; t = next++) task(t);
+    });
+  }
+  for (auto& thread : pool) thread.join();
+}
+
+// What elimination knows of one cluster once it is solved: f*, an assignment reaching it, and
+// f(C, l) with an assignment for every label l of the parent's link variable with f(C, l) below
+// f* + the link's cost.
+struct ClusterTable {
+  bool solved = false;
+  double least = 0.0;
+  std::vector<std::size_t> least_values;
+  std::map<std::int64_t, ClusterSolution> by_label;
+};
+
+class TreeSolver {
+ public:
+  TreeSolver(const TreeCsp& tree, const TreeSolveOptions& options)
+      : tree_(tree), model_(*tree.model), options_(options) {}
+
+  TreeOutcome solve();
+
+ private:
+  void check_tree();
+  void order_children_first();
+  [[nodiscard]] int threads() const { return tree_.compatibility ? options_.threads : 1; }
+  void count_search(std::uint64_t nodes);
+  bool note_stop(StopReason reason) {
+    if (outcome_.stop_reason == StopReason::kNone) outcome_.stop_reason = reason;
+    return false;
+  }
+  std::vector<Bitset> full_domains(const RowCache& rows) const;
+
+  bool solve_alone();
+  bool solve_alone(std::size_t c);
+  std::vector<VariableId> explain_infeasible(std::size_t c);
+  bool has_assignment(const std::vector<VariableId>& variables);
+
+  bool eliminate(std::size_t c);
+  ClusterCosts costs_of(std::size_t c) const;
+  double link_cost(std::size_t child, std::int64_t label) const;
+  std::vector<std::int64_t> wanted_labels(std::size_t c) const;
+  Bitset label_values(const RowCache& rows, std::size_t i, std::int64_t label) const;
+  void record(std::size_t c, const ClusterSolution& solution, double cap, std::mutex* lock);
+  bool query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs);
+  bool query_label(std::size_t c, std::int64_t label, RowCache& rows, const ClusterCosts& costs,
+                   std::mutex& lock);
+
+  void offer_read_off(bool deterministic);
+  void read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan,
+                bool deterministic);
+  std::vector<std::size_t> child_values(std::size_t child, std::int64_t label, bool deterministic);
+  std::optional<std::vector<std::size_t>> resolve_label(std::size_t c, std::int64_t label,
+                                                        double cost);
+  void raise_lower_bound();
+
+  const TreeCsp& tree_;
+  const Model& model_;
+  const TreeSolveOptions& options_;
+  std::vector<std::vector<std::size_t>> children_;
+  std::vector<std::size_t> order_;  // children before parents
+  std::vector<ClusterTable> tables_;
+  Assignment alone_;                  // every cluster solved alone
+  std::vector<std::int64_t> wanted_;  // of the cluster being eliminated, sorted
+  TreeOutcome outcome_;
+  std::mutex search_lock_;
+};
+
+void TreeSolver::check_tree() {
+  if (tree_.model == nullptr) throw Error("solve_tree: no model");
+  if (tree_.links.size() != tree_.clusters.size()) {
+    throw Error("solve_tree: one link entry per cluster expected");
+  }
+  std::vector<int> cluster_of(model_.num_variables(), -1);
+  for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
+    for (const VariableId x : tree_.clusters[c]) {
+      if (x.index() >= cluster_of.size() || cluster_of[x.index()] != -1) {
+        throw Error("solve_tree: the clusters do not partition the variables");
+      }
+      cluster_of[x.index()] = static_cast<int>(c);
+    }
+  }
+  if (std::count(cluster_of.begin(), cluster_of.end(), -1) != 0) {
+    throw Error("solve_tree: a variable belongs to no cluster");
+  }
+  for (std::size_t h = 0; h < model_.num_hard_constraints(); ++h) {
+    const auto& constraint = model_.hard_constraint(HardConstraintId(h));
+    if (cluster_of[constraint.first.index()] != cluster_of[constraint.second.index()]) {
+      throw Error("solve_tree: a hard constraint joins two clusters");
+    }
+  }
+  children_.assign(tree_.clusters.size(), {});
+  for (std::size_t c = 0; c < tree_.links.size(); ++c) {
+    const auto& link = tree_.links[c];
+    if (!link) continue;
+    if (link->parent >= tree_.clusters.size() || !link->variable.valid() ||
+        link->variable.index() >= cluster_of.size() ||
+        cluster_of[link->variable.index()] != static_cast<int>(link->parent) ||
+        !(link->cost >= 0.0) || link->cost == kInfinity) {
+      throw Error(
+          "solve_tree: a link names no variable of its parent, or its cost is not finite "
+          "and at least zero");
+    }
+    children_[link->parent].push_back(c);
+  }
+  order_children_first();
+}
+
+void TreeSolver::order_children_first() {
+  std::vector<char> done(tree_.clusters.size(), 0);
+  // A cluster joins the order once its children have; a cycle leaves some out.
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
+      if (done[c]) continue;
+      const bool ready = std::all_of(children_[c].begin(), children_[c].end(),
+                                     [&](std::size_t child) { return done[child] != 0; });
+      if (!ready) continue;
+      done[c] = 1;
+      order_.push_back(c);
+      progress = true;
+    }
+  }
+  if (order_.size() != tree_.clusters.size()) throw Error("solve_tree: the links form a cycle");
+}
+
+void TreeSolver::count_search(std::uint64_t nodes) {
+  std::lock_guard guard(search_lock_);
+  outcome_.nodes += nodes;
+  if (options_.on_search) options_.on_search(nodes);
+}
+
+std::vector<Bitset> TreeSolver::full_domains(const RowCache& rows) const {
+  std::vector<Bitset> domains;
+  for (std::size_t i = 0; i < rows.size(); ++i) domains.emplace_back(rows.domain_size(i), true);
+  return domains;
+}
+
+TreeOutcome TreeSolver::solve() {
+  check_tree();
+  tables_.assign(tree_.clusters.size(), {});
+  if (solve_alone()) {
+    bool complete = true;
+    for (const std::size_t c : order_) {
+      if (!eliminate(c)) {
+        complete = false;
+        break;
+      }
+      raise_lower_bound();
+      offer_read_off(/*deterministic=*/false);
+    }
+    if (complete) {
+      offer_read_off(/*deterministic=*/true);
+      outcome_.status = TreeStatus::kOptimal;
+      outcome_.lower_bound = outcome_.cost;
+      outcome_.stop_reason = StopReason::kCompleted;
+    }
+  }
+  return outcome_;
+}
+
+// Phase 1: every cluster alone, in cluster order; the plan that breaks every link it must.
+bool TreeSolver::solve_alone() {
+  alone_ = Assignment(model_.num_variables());
+  for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
+    if (!solve_alone(c)) return false;
+  }
+  outcome_.best = alone_;
+  outcome_.cost = tree_cost(tree_, alone_);
+  if (options_.on_improvement) options_.on_improvement(alone_, outcome_.cost);
+  return true;
+}
+
+bool TreeSolver::solve_alone(std::size_t c) {
+  RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
+  const ClusterCosts costs = zero_costs(rows);
+  ClusterSearch search(rows, costs, options_.stop);
+  const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
+  count_search(search.nodes());
+  outcome_.compatibility_checks += rows.checks();
+  if (!finished) return note_stop(search.stop_reason());
+  if (!search.best()) {
+    outcome_.status = TreeStatus::kInfeasible;
+    outcome_.stop_reason = StopReason::kCompleted;
+    outcome_.infeasible = TreeInfeasibility{c, explain_infeasible(c)};
+    return false;
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    alone_.assign(rows.variable(i), ValueId(search.best()->values[i]));
+  }
+  return true;
+}
+
+// The smallest conflict among: one variable with an empty domain, two variables that cannot
+// both take values, the whole cluster.
+std::vector<VariableId> TreeSolver::explain_infeasible(std::size_t c) {
+  const auto& variables = tree_.clusters[c];
+  for (const VariableId x : variables) {
+    if (model_.domain_size(x) == 0) return {x};
+  }
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    for (std::size_t j = i + 1; j < variables.size(); ++j) {
+      if (!has_assignment({variables[i], variables[j]})) return {variables[i], variables[j]};
+    }
+  }
+  return variables;
+}
+
+// Whether the variables alone have an assignment (true when stopped: nothing proven).
+bool TreeSolver::has_assignment(const std::vector<VariableId>& variables) {
+  RowCache rows(model_, variables, tree_.compatibility);
+  const ClusterCosts costs = zero_costs(rows);
+  ClusterSearch search(rows, costs, options_.stop);
+  const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
+  count_search(search.nodes());
+  return !finished || search.best().has_value();
+}
+
+// Phase 2 for one cluster, its children done: f* first, then f(C, l) for every label l of the
+// parent's link variable that the search for f* did not settle.
+bool TreeSolver::eliminate(std::size_t c) {
+  RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
+  const ClusterCosts costs = costs_of(c);
+  wanted_ = wanted_labels(c);
+  ClusterTable& table = tables_[c];
+  ClusterSearch search(rows, costs, options_.stop);
+  const bool finished =
+      search.run(full_domains(rows), kInfinity, false,
+                 [&](const ClusterSolution& s) { record(c, s, kInfinity, nullptr); });
+  count_search(search.nodes());
+  if (!finished) {
+    outcome_.compatibility_checks += rows.checks();
+    return note_stop(search.stop_reason());
+  }
+  table.least = search.best()->cost;
+  table.least_values = search.best()->values;
+  if (tree_.links[c]) {
+    const double cap = table.least + tree_.links[c]->cost;
+    std::erase_if(table.by_label, [cap](const auto& entry) { return entry.second.cost >= cap; });
+    if (!query_labels(c, rows, costs)) {
+      outcome_.compatibility_checks += rows.checks();
+      return false;
+    }
+  }
+  outcome_.compatibility_checks += rows.checks();
+  table.solved = true;
+  return true;
+}
+
+// A value's cost: per child linked to its variable, min(f(child, label), f*(child) + cost).
+ClusterCosts TreeSolver::costs_of(std::size_t c) const {
+  const auto& variables = tree_.clusters[c];
+  std::vector<std::vector<double>> costs;
+  for (const VariableId x : variables) {
+    std::vector<double> of_value(model_.domain_size(x), 0.0);
+    for (const std::size_t child : children_[c]) {
+      if (tree_.links[child]->variable != x) continue;
+      for (std::size_t v = 0; v < of_value.size(); ++v) {
+        of_value[v] += link_cost(child, model_.label(x, ValueId(v)));
+      }
+    }
+    costs.push_back(std::move(of_value));
+  }
+  return ClusterCosts::from_values(std::move(costs));
+}
+
+double TreeSolver::link_cost(std::size_t child, std::int64_t label) const {
+  const ClusterTable& table = tables_[child];
+  const double broken = table.least + tree_.links[child]->cost;
+  const auto it = table.by_label.find(label);
+  return it == table.by_label.end() ? broken : std::min(it->second.cost, broken);
+}
+
+// The labels of the parent's link variable that some variable of c can take.
+std::vector<std::int64_t> TreeSolver::wanted_labels(std::size_t c) const {
+  std::vector<std::int64_t> wanted;
+  if (!tree_.links[c]) return wanted;
+  const VariableId link = tree_.links[c]->variable;
+  for (std::size_t v = 0; v < model_.domain_size(link); ++v) {
+    const std::int64_t label = model_.label(link, ValueId(v));
+    const bool present =
+        std::any_of(tree_.clusters[c].begin(), tree_.clusters[c].end(),
+                    [&](VariableId x) { return !model_.values_with_label(x, label).empty(); });
+    if (present) wanted.push_back(label);
+  }
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  return wanted;
+}
+
+Bitset TreeSolver::label_values(const RowCache& rows, std::size_t i, std::int64_t label) const {
+  Bitset values(rows.domain_size(i));
+  for (const ValueId v : model_.values_with_label(rows.variable(i), label)) values.set(v.index());
+  return values;
+}
+
+// A solution found in c bounds f(c, l) for every wanted label it takes.
+void TreeSolver::record(std::size_t c, const ClusterSolution& solution, double cap,
+                        std::mutex* lock) {
+  if (solution.cost >= cap || wanted_.empty()) return;
+  std::unique_lock guard = lock ? std::unique_lock(*lock) : std::unique_lock<std::mutex>();
+  auto& by_label = tables_[c].by_label;
+  for (std::size_t i = 0; i < solution.values.size(); ++i) {
+    const std::int64_t label = model_.label(tree_.clusters[c][i], ValueId(solution.values[i]));
+    if (!std::binary_search(wanted_.begin(), wanted_.end(), label)) continue;
+    const auto it = by_label.find(label);
+    if (it == by_label.end() || solution.cost < it->second.cost) by_label[label] = solution;
+  }
+}
+
+bool TreeSolver::query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs) {
+  std::vector<std::int64_t> pending;
+  for (const std::int64_t label : wanted_) {
+    const auto it = tables_[c].by_label.find(label);
+    if (it == tables_[c].by_label.end() || it->second.cost > tables_[c].least) {
+      pending.push_back(label);
+    }
+  }
+  std::mutex lock;
+  std::atomic<bool> complete{true};
+  run_parallel(pending.size(), threads(), [&](std::size_t t) {
+    if (complete && !query_label(c, pending[t], rows, costs, lock)) complete = false;
+  });
+  return complete;
+}
+
+// f(c, label): for each variable that can take the label, the best assignment with it there.
+bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
+                             const ClusterCosts& costs, std::mutex& lock) {
+  const ClusterTable& table = tables_[c];
+  const double cap = table.least + tree_.links[c]->cost;
+  ClusterSearch search(rows, costs, options_.stop);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::vector<Bitset> domains = full_domains(rows);
+    if (!domains[i].intersect(label_values(rows, i, label))) continue;
+    double bound = cap;
+    {
+      std::lock_guard guard(lock);
+      const auto it = table.by_label.find(label);
+      if (it != table.by_label.end()) bound = std::min(bound, it->second.cost);
+    }
+    if (bound <= table.least) return true;
+    const bool finished = search.run(std::move(domains), bound, false,
+                                     [&](const ClusterSolution& s) { record(c, s, cap, &lock); });
+    count_search(search.nodes());
+    if (!finished) {
+      std::lock_guard guard(lock);
+      note_stop(search.stop_reason());
+      return false;
+    }
+  }
+  return true;
+}
+
+// The best plan known: solved subtrees read off from their roots down, the rest as solved alone.
+void TreeSolver::offer_read_off(bool deterministic) {
+  Assignment plan = alone_;
+  for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
+    const auto& link = tree_.links[c];
+    const bool top = !link || !tables_[link->parent].solved;
+    if (tables_[c].solved && top) read_off(c, tables_[c].least_values, plan, deterministic);
+  }
+  const double cost = tree_cost(tree_, plan);
+  const bool better = !outcome_.best || cost < outcome_.cost;
+  if (better || deterministic) {
+    outcome_.best = plan;
+    outcome_.cost = cost;
+  }
+  if (better && options_.on_improvement) options_.on_improvement(plan, cost);
+}
+
+void TreeSolver::read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan,
+                          bool deterministic) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    plan.assign(tree_.clusters[c][i], ValueId(values[i]));
+  }
+  for (const std::size_t child : children_[c]) {
+    const VariableId x = tree_.links[child]->variable;
+    const std::int64_t label = model_.label(x, plan.value(x));
+    read_off(child, child_values(child, label, deterministic), plan, deterministic);
+  }
+}
+
+// The child's assignment under a parent whose link variable has `label`: one keeping the label
+// when that is cheaper than breaking the link, else the child's best.
+std::vector<std::size_t> TreeSolver::child_values(std::size_t child, std::int64_t label,
+                                                  bool deterministic) {
+  const ClusterTable& table = tables_[child];
+  const auto it = table.by_label.find(label);
+  if (it == table.by_label.end()) return table.least_values;
+  if (!deterministic) return it->second.values;
+  // Threads find the label's assignments in any order; search again for one that does not
+  // depend on them.
+  return resolve_label(child, label, it->second.cost).value_or(it->second.values);
+}
+
+std::optional<std::vector<std::size_t>> TreeSolver::resolve_label(std::size_t c, std::int64_t label,
+                                                                  double cost) {
+  RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
+  const ClusterCosts costs = costs_of(c);
+  ClusterSearch search(rows, costs, options_.stop);
+  std::optional<std::vector<std::size_t>> found;
+  for (std::size_t i = 0; i < rows.size() && !found; ++i) {
+    std::vector<Bitset> domains = full_domains(rows);
+    if (!domains[i].intersect(label_values(rows, i, label))) continue;
+    search.run(std::move(domains), just_above(cost), true, [](const auto&) {});
+    if (search.best()) found = search.best()->values;
+  }
+  count_search(search.nodes());
+  outcome_.compatibility_checks += rows.checks();
+  return found;
+}
+
+void TreeSolver::raise_lower_bound() {
+  double bound = 0.0;
+  for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
+    const auto& link = tree_.links[c];
+    const bool top = !link || !tables_[link->parent].solved;
+    if (tables_[c].solved && top) bound += tables_[c].least;
+  }
+  if (bound <= outcome_.lower_bound) return;
+  outcome_.lower_bound = bound;
+  if (options_.on_lower_bound) options_.on_lower_bound(bound);
+}
+
+}  // namespace
+
+double tree_cost(const TreeCsp& tree, const Assignment& assignment) {
+  const Model& model = *tree.model;
+  double cost = 0.0;
+  for (std::size_t c = 0; c < tree.clusters.size(); ++c) {
+    const auto& link = tree.links[c];
+    if (!link) continue;
+    const std::int64_t label = model.label(link->variable, assignment.value(link->variable));
+    const bool holds =
+        std::any_of(tree.clusters[c].begin(), tree.clusters[c].end(),
+                    [&](VariableId x) { return model.label(x, assignment.value(x)) == label; });
+    if (!holds) cost += link->cost;
+  }
+  return cost;
+}
+
+TreeOutcome solve_tree(const TreeCsp& tree, const TreeSolveOptions& options) {
+  TreeSolver solver(tree, options);
+  return solver.solve();
+}
+
+}  // namespace tenon::csp

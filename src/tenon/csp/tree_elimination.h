@@ -1,0 +1,94 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "tenon/core/stop.h"
+#include "tenon/csp/assignment.h"
+#include "tenon/csp/model.h"
+
+namespace tenon::csp {
+
+// Answers hard constraints from several threads at once: the tree solver computes compatibility
+// rows in parallel. Asked only about variables of one cluster that share a hard constraint, in
+// either order.
+class ConcurrentCompatibility {
+ public:
+  virtual ~ConcurrentCompatibility() = default;
+  [[nodiscard]] virtual bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const = 0;
+};
+
+// A cluster's link to its parent: the cluster's output goes on in `variable` of the parent, and
+// costs `cost` unless some variable of the cluster takes a value whose label equals that
+// variable's (in the grasp model: a regrasp, unless a robot keeps its grasp).
+struct TreeLink {
+  std::size_t parent = 0;
+  VariableId variable;
+  double cost = 1.0;
+};
+
+// A tree-structured weighted CSP over a Model: the clusters partition the model's variables,
+// every hard constraint joins two variables of one cluster, and every non-root cluster has one
+// link to its parent (a forest: several roots). Soft constraints of the model are not read: the
+// links carry the costs. A plan's cost is the sum of the costs of the links that do not hold.
+struct TreeCsp {
+  const Model* model = nullptr;
+  std::vector<std::vector<VariableId>> clusters;
+  std::vector<std::optional<TreeLink>> links;  // per cluster; none for a root
+  // Null: the model's oracles, from one thread (threads is then ignored).
+  const ConcurrentCompatibility* compatibility = nullptr;
+};
+
+// The sum of the costs of the links that do not hold in a complete assignment.
+double tree_cost(const TreeCsp& tree, const Assignment& assignment);
+
+struct TreeSolveOptions {
+  int threads = 1;  // the label queries of one cluster run in parallel; the result is the same
+  StopConditionPtr stop;  // may be null
+  // Each better complete assignment and its cost, from the calling thread.
+  std::function<void(const Assignment&, double)> on_improvement;
+  // The proven lower bound whenever it rises, from the calling thread.
+  std::function<void(double)> on_lower_bound;
+  // Each finished search of one cluster and the nodes it used; one call at a time.
+  std::function<void(std::uint64_t)> on_search;
+};
+
+enum class TreeStatus {
+  kOptimal,     // the best assignment has the least cost
+  kInfeasible,  // proven: some cluster has no assignment satisfying its hard constraints
+  kStopped,     // the stop condition fired; best (if any) and lower_bound hold what was proven
+};
+
+// Why a cluster has no assignment: the smallest set of its variables found without one, one
+// variable (an empty domain), two (no compatible pair of values) or the whole cluster.
+struct TreeInfeasibility {
+  std::size_t cluster = 0;
+  std::vector<VariableId> conflict;
+};
+
+struct TreeOutcome {
+  TreeStatus status = TreeStatus::kStopped;
+  StopReason stop_reason = StopReason::kNone;  // kCompleted unless stopped
+  std::optional<Assignment> best;
+  double cost = 0.0;         // of best
+  double lower_bound = 0.0;  // no assignment costs less; equals cost when optimal
+  std::optional<TreeInfeasibility> infeasible;
+  std::uint64_t nodes = 0;
+  std::uint64_t compatibility_checks = 0;
+};
+
+// Cluster-tree elimination from the leaves to the root (Dechter's bucket-tree scheme on the
+// cluster tree). Each cluster is first solved alone (the all-links-broken plan, offered first);
+// then, children before parents, f*(C) = the least cost of C's subtree and, for each label l of
+// the parent's link variable, f(C, l) = the least cost when some variable of C takes label l; a
+// parent's variable then costs min(f(C, l), f*(C) + cost) per label. Each cluster's weighted CSP
+// is solved exactly by branch and bound over bitset domains, with compatibility rows computed on
+// demand and cached, forward checking, cost pruning and arc consistency on small domains. The
+// best plan is read off from the root down after each cluster. The result does not depend on the
+// thread count. Throws Error when the tree is malformed.
+TreeOutcome solve_tree(const TreeCsp& tree, const TreeSolveOptions& options);
+
+}  // namespace tenon::csp

@@ -1,0 +1,304 @@
+// The tree solver against an independent brute force over random tree-structured weighted CSPs:
+// the judge reads its own tables and costs, never the solver's model.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "tenon/core/error.h"
+#include "tenon/core/random.h"
+#include "tenon/csp/tree_elimination.h"
+
+namespace tenon::csp {
+namespace {
+
+// A random tree CSP as plain data, with the model and tree built from it.
+struct RandomTree : ConcurrentCompatibility {
+  struct Edge {
+    std::size_t x = 0;
+    std::size_t y = 0;
+    std::vector<char> allowed;  // allowed[u * domain[y] + v]
+  };
+  std::vector<std::size_t> domain;
+  std::vector<std::vector<std::int64_t>> labels;
+  std::vector<Edge> edges;
+  std::vector<std::vector<std::size_t>> clusters;
+  std::vector<int> parent;  // -1: a root
+  std::vector<std::size_t> link_variable;
+  std::vector<double> link_cost;
+
+  Model model;
+  TreeCsp tree;
+
+  bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const override {
+    for (const Edge& e : edges) {
+      if (e.x == x.index() && e.y == y.index()) {
+        return e.allowed[u.index() * domain[e.y] + v.index()] != 0;
+      }
+      if (e.y == x.index() && e.x == y.index()) {
+        return e.allowed[v.index() * domain[e.y] + u.index()] != 0;
+      }
+    }
+    return true;
+  }
+
+  // The judge: whether the values satisfy every table, and their cost from the links.
+  [[nodiscard]] bool holds(const std::vector<std::size_t>& value) const {
+    for (const Edge& e : edges) {
+      if (e.allowed[value[e.x] * domain[e.y] + value[e.y]] == 0) return false;
+    }
+    return true;
+  }
+  [[nodiscard]] double cost(const std::vector<std::size_t>& value) const {
+    double sum = 0.0;
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      if (parent[c] < 0) continue;
+      const std::int64_t wanted = labels[link_variable[c]][value[link_variable[c]]];
+      bool kept = false;
+      for (const std::size_t x : clusters[c]) kept = kept || labels[x][value[x]] == wanted;
+      if (!kept) sum += link_cost[c];
+    }
+    return sum;
+  }
+  // The least cost over every assignment, or none when no assignment satisfies the tables.
+  [[nodiscard]] std::optional<double> brute_force_optimum() const {
+    std::vector<std::size_t> value(domain.size(), 0);
+    for (const std::size_t size : domain) {
+      if (size == 0) return std::nullopt;
+    }
+    std::optional<double> best;
+    while (true) {
+      if (holds(value) && (!best || cost(value) < *best)) best = cost(value);
+      std::size_t i = domain.size();
+      while (i > 0 && ++value[i - 1] == domain[i - 1]) value[--i] = 0;
+      if (i == 0) return best;
+    }
+  }
+  [[nodiscard]] std::vector<std::size_t> values_of(const Assignment& a) const {
+    std::vector<std::size_t> value;
+    for (std::size_t x = 0; x < domain.size(); ++x) value.push_back(a.value(VariableId(x)).index());
+    return value;
+  }
+};
+
+// Clusters of 1-3 variables, domains of 0-4 values (rarely empty), 1-6 labels, tight random
+// tables inside clusters, each cluster linked to an earlier one (sometimes a second root), link
+// costs unit or drawn from {0, 0.5, 1.25, 2} (exact in binary, so sums compare exactly).
+std::unique_ptr<RandomTree> make_random_tree(Rng& rng, bool weighted) {
+  auto t = std::make_unique<RandomTree>();
+  const auto pick = [&](int low, int high) {
+    return low + static_cast<int>(rng.below(static_cast<std::uint64_t>(high - low + 1)));
+  };
+  const int cluster_count = pick(1, 5);
+  const int label_count = pick(1, 6);
+  const double tightness = rng.uniform(0.1, 0.7);
+  // At most 9 variables of at most 4 values: the brute force tries at most 4^9 assignments.
+  for (int c = 0; c < cluster_count && t->domain.size() <= 6; ++c) {
+    std::vector<std::size_t> members;
+    for (int k = pick(1, 3); k > 0; --k) {
+      const std::size_t x = t->domain.size();
+      const auto size = static_cast<std::size_t>(rng.below(40) == 0 ? 0 : pick(1, 4));
+      std::vector<std::int64_t> labels(size);
+      for (auto& label : labels) label = pick(0, label_count - 1);
+      t->domain.push_back(size);
+      t->labels.push_back(labels);
+      t->model.add_variable(std::move(labels));
+      for (const std::size_t y : members) {
+        if (rng.uniform() < 0.3) continue;
+        std::vector<char> allowed(t->domain[y] * size);
+        for (auto& cell : allowed) cell = rng.uniform() >= tightness ? 1 : 0;
+        t->edges.push_back({y, x, std::move(allowed)});
+      }
+      members.push_back(x);
+    }
+    t->clusters.push_back(members);
+    const bool root = c == 0 || rng.below(8) == 0;
+    t->parent.push_back(root ? -1 : pick(0, c - 1));
+    const auto& parent_members =
+        root ? members : t->clusters[static_cast<std::size_t>(t->parent.back())];
+    t->link_variable.push_back(parent_members[rng.index(parent_members.size())]);
+    const double costs[] = {0.0, 0.5, 1.25, 2.0};
+    t->link_cost.push_back(weighted ? costs[rng.index(4)] : 1.0);
+  }
+  return t;
+}
+
+// Builds the model's constraints and the tree once the data is drawn.
+void build(RandomTree& t, bool concurrent) {
+  for (const auto& e : t.edges) {
+    auto oracle =
+        std::make_shared<FunctionOracle>([&t](VariableId x, ValueId u, VariableId y, ValueId v) {
+          return t.consistent(x, u, y, v);
+        });
+    t.model.add_hard_constraint(VariableId(e.x), VariableId(e.y), oracle);
+  }
+  t.tree.model = &t.model;
+  for (std::size_t c = 0; c < t.clusters.size(); ++c) {
+    std::vector<VariableId> members;
+    for (const std::size_t x : t.clusters[c]) members.emplace_back(x);
+    t.tree.clusters.push_back(members);
+    if (t.parent[c] < 0) {
+      t.tree.links.emplace_back();
+    } else {
+      t.tree.links.push_back(TreeLink{static_cast<std::size_t>(t.parent[c]),
+                                      VariableId(t.link_variable[c]), t.link_cost[c]});
+    }
+  }
+  t.tree.compatibility = concurrent ? &t : nullptr;
+}
+
+void expect_optimal(const RandomTree& t, const TreeOutcome& outcome,
+                    std::optional<double> optimum) {
+  if (!optimum) {
+    ASSERT_EQ(outcome.status, TreeStatus::kInfeasible);
+    ASSERT_TRUE(outcome.infeasible.has_value());
+    return;
+  }
+  ASSERT_EQ(outcome.status, TreeStatus::kOptimal);
+  ASSERT_TRUE(outcome.best.has_value());
+  const auto values = t.values_of(*outcome.best);
+  EXPECT_TRUE(t.holds(values));
+  EXPECT_EQ(t.cost(values), *optimum);
+  EXPECT_EQ(outcome.cost, *optimum);
+  EXPECT_EQ(outcome.lower_bound, *optimum);
+  EXPECT_EQ(tree_cost(t.tree, *outcome.best), *optimum);
+}
+
+TEST(TreeElimination, OptimumEqualsBruteForceOnRandomTrees) {
+  Rng rng(13);
+  int infeasible = 0;
+  int with_cost = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 1);
+    build(*t, /*concurrent=*/false);
+    const auto optimum = t->brute_force_optimum();
+    infeasible += !optimum;
+    with_cost += optimum && *optimum > 0;
+    std::vector<double> offered;
+    TreeSolveOptions options;
+    options.on_improvement = [&](const Assignment& a, double cost) {
+      EXPECT_TRUE(t->holds(t->values_of(a)));
+      EXPECT_EQ(t->cost(t->values_of(a)), cost);
+      offered.push_back(cost);
+    };
+    const TreeOutcome outcome = solve_tree(t->tree, options);
+    ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, outcome, optimum));
+    for (std::size_t k = 1; k < offered.size(); ++k) EXPECT_LT(offered[k], offered[k - 1]);
+  }
+  EXPECT_GT(infeasible, 20);
+  EXPECT_GT(with_cost, 40);
+}
+
+TEST(TreeElimination, ThreadsGiveTheSameAnswer) {
+  Rng rng(7);
+  for (int trial = 0; trial < 150; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 0);
+    build(*t, /*concurrent=*/true);
+    TreeSolveOptions one;
+    TreeSolveOptions four;
+    four.threads = 4;
+    const TreeOutcome a = solve_tree(t->tree, one);
+    const TreeOutcome b = solve_tree(t->tree, four);
+    ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, a, t->brute_force_optimum()));
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.best, b.best);
+    EXPECT_EQ(a.cost, b.cost);
+  }
+}
+
+TEST(TreeElimination, InfeasibleClusterIsNamedWithAConflictThatHasNoAssignment) {
+  Rng rng(21);
+  int seen = 0;
+  for (int trial = 0; trial < 600 && seen < 40; ++trial) {
+    auto t = make_random_tree(rng, false);
+    build(*t, false);
+    if (t->brute_force_optimum()) continue;
+    ++seen;
+    const TreeOutcome outcome = solve_tree(t->tree, {});
+    ASSERT_EQ(outcome.status, TreeStatus::kInfeasible);
+    const auto& conflict = outcome.infeasible->conflict;
+    ASSERT_FALSE(conflict.empty());
+    // The conflict's variables alone have no assignment: enumerate them against the tables.
+    RandomTree sub;
+    for (const VariableId x : conflict) {
+      EXPECT_NE(std::find(t->tree.clusters[outcome.infeasible->cluster].begin(),
+                          t->tree.clusters[outcome.infeasible->cluster].end(), x),
+                t->tree.clusters[outcome.infeasible->cluster].end());
+      sub.domain.push_back(t->domain[x.index()]);
+    }
+    for (const auto& e : t->edges) {
+      const auto at = [&](std::size_t x) {
+        return std::find(conflict.begin(), conflict.end(), VariableId(x)) - conflict.begin();
+      };
+      if (at(e.x) < static_cast<long>(conflict.size()) &&
+          at(e.y) < static_cast<long>(conflict.size())) {
+        sub.edges.push_back(
+            {static_cast<std::size_t>(at(e.x)), static_cast<std::size_t>(at(e.y)), e.allowed});
+      }
+    }
+    EXPECT_FALSE(sub.brute_force_optimum().has_value());
+  }
+  EXPECT_GE(seen, 20);
+}
+
+TEST(TreeElimination, StoppedEarlyKeepsAPlanAndAProvenLowerBound) {
+  Rng rng(5);
+  int stopped = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 0);
+    build(*t, false);
+    const auto optimum = t->brute_force_optimum();
+    if (!optimum) continue;
+    // A budget of searches, counted by the solver itself: the stop lands anywhere in the run.
+    auto searches = std::make_shared<std::uint64_t>(0);
+    const std::uint64_t budget = rng.below(12);
+    TreeSolveOptions options;
+    options.on_search = [searches](std::uint64_t) { ++*searches; };
+    options.stop = stop_when([searches, budget] {
+      return *searches >= budget ? StopReason::kBudget : StopReason::kNone;
+    });
+    const TreeOutcome outcome = solve_tree(t->tree, options);
+    if (outcome.status == TreeStatus::kOptimal) {
+      ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, outcome, optimum));
+      continue;
+    }
+    ++stopped;
+    ASSERT_EQ(outcome.status, TreeStatus::kStopped);
+    EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+    EXPECT_LE(outcome.lower_bound, *optimum);
+    if (outcome.best) {
+      EXPECT_TRUE(t->holds(t->values_of(*outcome.best)));
+      EXPECT_EQ(t->cost(t->values_of(*outcome.best)), outcome.cost);
+      EXPECT_GE(outcome.cost, *optimum);
+    }
+  }
+  EXPECT_GT(stopped, 50);
+}
+
+TEST(TreeElimination, RefusesMalformedTrees) {
+  Model model;
+  model.add_variable(std::vector<std::int64_t>{0, 1});
+  model.add_variable(std::vector<std::int64_t>{0});
+  TreeCsp tree{&model, {{VariableId(0)}, {VariableId(1)}}, {std::nullopt, std::nullopt}, nullptr};
+  tree.links[1] = TreeLink{0, VariableId(1), 1.0};  // the variable is not the parent's
+  EXPECT_THROW(solve_tree(tree, {}), Error);
+  tree.links[1] = TreeLink{0, VariableId(0), -1.0};
+  EXPECT_THROW(solve_tree(tree, {}), Error);
+  tree.links[1] = TreeLink{0, VariableId(0), 1.0};
+  tree.links[0] = TreeLink{1, VariableId(1), 1.0};  // a cycle
+  EXPECT_THROW(solve_tree(tree, {}), Error);
+  tree.links[0] = std::nullopt;
+  tree.clusters = {{VariableId(0)}};  // variable 1 in no cluster
+  tree.links = {std::nullopt};
+  EXPECT_THROW(solve_tree(tree, {}), Error);
+}
+
+}  // namespace
+}  // namespace tenon::csp
