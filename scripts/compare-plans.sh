@@ -45,8 +45,11 @@ run_all() {  # binary, folder
   done
 }
 
-# Timings and the recorded options (which may gain entries) are not behaviour.
-comparable() { jq 'del(.seconds, .planner.options) | .trace |= map(del(.t))' "$1"; }
+# Timings and the recorded options (which may gain entries) are not behaviour; nor are outcome
+# fields a newer format adds (regrasp_cost, lower_bound), which the validator checks.
+comparable() {
+  jq 'del(.seconds, .planner.options, .regrasp_cost, .lower_bound) | .trace |= map(del(.t))' "$1"
+}
 
 run_all "$old" "$out/old"
 run_all "$new" "$out/new"

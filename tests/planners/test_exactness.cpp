@@ -84,7 +84,8 @@ std::set<GraspTuple> feasible_tuples(const domain::Domains& domains, OperationId
 
 struct BruteForce {
   std::vector<std::set<GraspTuple>> tuples;  // per operation
-  int minimum_regrasps = -1;
+  int minimum_regrasps = -1;                 // of the plans of least regrasp cost
+  double minimum_cost = -1.0;
 };
 
 BruteForce brute_force(const scene::Problem& problem, const domain::Domains& domains) {
@@ -95,41 +96,53 @@ BruteForce brute_force(const scene::Problem& problem, const domain::Domains& dom
   }
   // Children of each operation: (producer, consumer input) pairs. Each operation produces at most
   // one consumed assembly, so the pairs form a forest and the operations are in producer order.
-  std::vector<std::vector<std::pair<std::size_t, InputIndex>>> children(problem.operations.size());
+  struct Child {
+    std::size_t producer;
+    InputIndex input;
+    double regrasp_cost;
+  };
+  std::vector<std::vector<Child>> children(problem.operations.size());
   std::vector<int> parents(problem.operations.size(), 0);
   for (const auto& pair : problem.sequential_pairs) {
-    children[pair.consumer.index()].push_back({pair.producer.index(), pair.consumer_input});
+    children[pair.consumer.index()].push_back(
+        {pair.producer.index(), pair.consumer_input, pair.regrasp_cost});
     ++parents[pair.producer.index()];
   }
   for (int p : parents)
     EXPECT_LE(p, 1) << "an assembly consumed twice: the dynamic program does not apply";
-  constexpr int kInfinity = std::numeric_limits<int>::max() / 4;
-  // cost[o][t]: fewest regrasps in the subtree of o when o takes its t-th feasible tuple.
-  std::vector<std::vector<int>> cost(problem.operations.size());
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  // cost[o][t]: the least (regrasp cost, regrasps) in the subtree of o when o takes its t-th
+  // feasible tuple.
+  using Cost = std::pair<double, int>;
+  std::vector<std::vector<Cost>> cost(problem.operations.size());
   for (std::size_t o = 0; o < problem.operations.size(); ++o) {
     for (const auto& tuple : out.tuples[o]) {
-      int total = 0;
-      for (const auto& [producer, input] : children[o]) {
-        int best = kInfinity;
+      Cost total{0.0, 0};
+      for (const Child& child : children[o]) {
+        Cost best{kInfinity, 0};
         std::size_t t = 0;
-        for (const auto& produced : out.tuples[producer]) {
-          const bool kept =
-              std::find(produced.begin(), produced.end(), tuple[input.index()]) != produced.end();
-          best = std::min(best, cost[producer][t] + (kept ? 0 : 1));
+        for (const auto& produced : out.tuples[child.producer]) {
+          const bool kept = std::find(produced.begin(), produced.end(),
+                                      tuple[child.input.index()]) != produced.end();
+          const Cost& below = cost[child.producer][t];
+          best = std::min(best,
+                          kept ? below : Cost{below.first + child.regrasp_cost, below.second + 1});
           ++t;
         }
-        total = std::min(kInfinity, total + best);
+        total = {total.first + best.first, total.second + best.second};
       }
       cost[o].push_back(total);
     }
   }
-  int minimum = 0;
+  Cost minimum{0.0, 0};
   for (std::size_t o = 0; o < problem.operations.size(); ++o) {
     if (parents[o] != 0) continue;    // counted in its consumer
     if (cost[o].empty()) return out;  // an operation with no collision-free assignment
-    minimum += *std::min_element(cost[o].begin(), cost[o].end());
+    const Cost least = *std::min_element(cost[o].begin(), cost[o].end());
+    minimum = {minimum.first + least.first, minimum.second + least.second};
   }
-  out.minimum_regrasps = minimum;
+  out.minimum_cost = minimum.first;
+  out.minimum_regrasps = minimum.second;
   return out;
 }
 
@@ -230,7 +243,8 @@ TEST_P(Exactness, OptimalPlannersFindTheBruteForceMinimum) {
   };
   for (const Optimal& which : {Optimal{kNaivePlanner, LocalSearch::kMinConflicts},
                                Optimal{kAnytimePlanner, LocalSearch::kComplete},
-                               Optimal{kAnytimePlanner, LocalSearch::kDecomposed}}) {
+                               Optimal{kAnytimePlanner, LocalSearch::kDecomposed},
+                               Optimal{kExactPlanner, LocalSearch::kMinConflicts}}) {
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
       SCOPED_TRACE(reproduce(GetParam(), std::string(which.planner), which.local_search, seed));
       GraspCsp csp(p().problem, p().domains);
@@ -272,6 +286,39 @@ TEST_P(Exactness, MinConflictsNeverBeatsTheMinimum) {
     }
   }
 }
+
+// With unequal regrasp costs: the exact and naive planners find the brute force's least cost,
+// anytime with min-conflicts never goes below it, and every planner reports the cost.
+class WeightedExactness : public Exactness {};
+
+TEST_P(WeightedExactness, PlannersMinimizeTheRegraspCost) {
+  const double minimum = brute_force_of(GetParam()).minimum_cost;
+  ASSERT_GE(minimum, 0.0) << GetParam() << " is infeasible";
+  std::cout << "[ figures  ] " << GetParam() << ": brute-force least regrasp cost " << minimum
+            << "\n";
+  for (const std::string_view name : {kExactPlanner, kNaivePlanner, kAnytimePlanner}) {
+    for (const std::uint64_t seed : {1u, 2u}) {
+      SCOPED_TRACE(reproduce(GetParam(), std::string(name), LocalSearch::kMinConflicts, seed));
+      GraspCsp csp(p().problem, p().domains);
+      const auto planner = make_planner(name);
+      const auto result =
+          solve_within(*planner, csp, {.seed = seed}, {.budget = {.solver_calls = kFinishCalls}});
+      ASSERT_TRUE(result.best.has_value());
+      EXPECT_EQ(result.regrasp_cost, csp.regrasp_cost(*result.best));
+      EXPECT_GE(result.regrasp_cost, minimum);
+      if (name != kAnytimePlanner) {
+        EXPECT_EQ(result.stopped_by, StopReason::kCompleted);
+        EXPECT_TRUE(result.optimal);
+        EXPECT_EQ(result.regrasp_cost, minimum);
+      }
+      if (result.optimal) EXPECT_EQ(result.regrasp_cost, minimum);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(WeightedProblems, WeightedExactness,
+                         ::testing::Values("small_tight_weighted", "small_chain_weighted"),
+                         [](const auto& info) { return info.param; });
 
 INSTANTIATE_TEST_SUITE_P(SmallProblems, Exactness,
                          ::testing::ValuesIn(tenon::testing::small_problem_names()),

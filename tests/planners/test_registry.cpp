@@ -34,7 +34,7 @@ TEST(Registry, ListsEachPlannerOnceWithTheDefaultFirst) {
     EXPECT_EQ(make_planner(info.name)->name(), info.name);
   }
   EXPECT_EQ(default_planner().name, kAnytimePlanner);
-  EXPECT_EQ(planner_names(), (std::vector<std::string>{"anytime", "naive"}));
+  EXPECT_EQ(planner_names(), (std::vector<std::string>{"anytime", "naive", "exact"}));
 }
 
 TEST(Registry, UnknownPlannerIsInvalidInputNamingTheChoices) {
@@ -45,7 +45,8 @@ TEST(Registry, UnknownPlannerIsInvalidInputNamingTheChoices) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("choose anytime or naive"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("choose anytime, naive or exact"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "tenon/cli/commands.h"
@@ -37,6 +38,25 @@ struct PlanOptions {
 
 std::string count(int n, const char* noun) {
   return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+// A cost in its shortest text: "3", "2.5".
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+// ", regrasp cost 2.5" when the costs are not all 1, and ", lower bound 2" when stopped with one.
+std::string cost_text(const planners::PlannerResult& result) {
+  std::string text;
+  if (result.regrasp_cost != static_cast<double>(result.regrasps)) {
+    text += ", regrasp cost " + number_text(result.regrasp_cost);
+  }
+  if (result.lower_bound && !result.optimal) {
+    text += ", lower bound " + number_text(*result.lower_bound);
+  }
+  return text;
 }
 
 // Raised by SIGINT and SIGTERM; the planners poll it through a stop condition.
@@ -91,15 +111,29 @@ class ProgressLine final : public planners::PlannerObserver {
     last_draw_ = seconds;
   }
 
+  void on_lower_bound(double bound, double seconds) override {
+    bound_ = bound;
+    if (quiet_) return;
+    if (terminal_) {
+      draw(imposed_, seconds, true);
+    } else {
+      std::cerr << "tenon: " << std::fixed << std::setprecision(2) << seconds
+                << " s: proven lower bound " << number_text(bound) << "\n";
+    }
+  }
+
   void finish() {
     if (!quiet_ && terminal_ && drawn_) std::cerr << "\n";
   }
 
  private:
   std::string describe_best() const {
-    return best_ < 0 ? std::string("no plan yet") : count(best_, "regrasp");
+    std::string text = best_ < 0 ? std::string("no plan yet") : count(best_, "regrasp");
+    if (bound_) text += " (lower bound " + number_text(*bound_) + ")";
+    return text;
   }
   void draw(int imposed, double seconds, bool force) {
+    imposed_ = imposed;
     if (!force && seconds - last_draw_ < 0.1) return;
     std::ostringstream line;
     line << "\r\033[K"
@@ -114,6 +148,8 @@ class ProgressLine final : public planners::PlannerObserver {
   bool terminal_;
   bool drawn_ = false;
   int best_ = -1;
+  int imposed_ = 0;
+  std::optional<double> bound_;
   double last_draw_ = -1e9;
 };
 
@@ -187,7 +223,7 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
   write_plan(options, run, csp, result);
   if (!options.quiet) {
     std::cerr << "tenon: " << count(result.regrasps, "regrasp") << ", " << result.transfers
-              << " of " << count(result.potential_transfers, "transfer")
+              << " of " << count(result.potential_transfers, "transfer") << cost_text(result)
               << (result.optimal ? " (optimal)" : "") << "; stopped by "
               << to_string(result.stopped_by) << " after " << std::fixed << std::setprecision(2)
               << result.seconds << " s";
@@ -225,8 +261,10 @@ int run_plan(const PlanOptions& options) {
   auto progress = std::make_shared<planners::PlannerProgress>();
   planners::GraspCsp csp(problem, domains);
   ProgressLine line(options.quiet);
+  planners::PlannerOptions planner_options = run.planner_options;
+  planner_options.threads = options.threads;
   const planners::PlannerResult result = planner->solve(
-      csp, run.planner_options, planners::run_stop(run, progress, {interrupt}), &line, progress);
+      csp, planner_options, planners::run_stop(run, progress, {interrupt}), &line, progress);
   line.finish();
   return finish(options, run, csp, result);
 }
@@ -247,7 +285,9 @@ Command add_plan_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
-  sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
+  sub->add_option("--threads", options->threads,
+                  "threads for building domains and for planners that use several (exact); the "
+                  "plan does not depend on it (0: all cores)")
       ->check(non_negative_number());
   return {sub, [options] { return run_plan(*options); }};
 }

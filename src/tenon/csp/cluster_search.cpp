@@ -19,43 +19,61 @@ RowCache::RowCache(const Model& model, std::vector<VariableId> variables,
       if (j == variables_.end()) continue;  // outside: the caller decides whether that is allowed
       const auto jj = static_cast<std::size_t>(j - variables_.begin());
       constraint_[i * size() + jj] = n.constraint;
-      rows_[i * size() + jj] = std::make_unique<std::atomic<const Bitset*>[]>(sizes_[i]);
+      rows_[i * size() + jj].resize(sizes_[i]);
     }
   }
 }
 
-RowCache::~RowCache() {
-  for (std::size_t p = 0; p < rows_.size(); ++p) {
-    if (!rows_[p]) continue;
-    for (std::size_t u = 0; u < sizes_[p / size()]; ++u) delete rows_[p][u].load();
-  }
+RowCache::Row& RowCache::row(std::size_t i, std::size_t u, std::size_t j) {
+  auto& slot = rows_[i * size() + j][u];
+  if (!slot) slot = std::make_unique<Row>(Row{Bitset(sizes_[j]), Bitset(sizes_[j])});
+  return *slot;
 }
 
-const Bitset& RowCache::row(std::size_t i, std::size_t u, std::size_t j) {
-  std::atomic<const Bitset*>& slot = rows_[i * size() + j][u];
-  if (const Bitset* cached = slot.load(std::memory_order_acquire)) return *cached;
-  auto* computed = new Bitset(compute(i, u, j));
-  const Bitset* expected = nullptr;
-  if (!slot.compare_exchange_strong(expected, computed, std::memory_order_acq_rel)) {
-    delete computed;
-    return *expected;
-  }
-  return *computed;
-}
-
-Bitset RowCache::compute(std::size_t i, std::size_t u, std::size_t j) {
-  Bitset result(sizes_[j]);
+bool RowCache::ask(std::size_t i, std::size_t u, std::size_t j, std::size_t v) {
+  checks_.fetch_add(1, std::memory_order_relaxed);
   const VariableId x = variables_[i];
   const VariableId y = variables_[j];
-  const HardConstraintId c = constraint_[i * size() + j];
-  for (std::size_t v = 0; v < sizes_[j]; ++v) {
-    const bool ok = compatibility_ != nullptr
-                        ? compatibility_->consistent(x, ValueId(u), y, ValueId(v))
-                        : model_.consistent(c, x, ValueId(u), ValueId(v));
-    if (ok) result.set(v);
+  if (compatibility_ != nullptr) return compatibility_->consistent(x, ValueId(u), y, ValueId(v));
+  return model_.consistent(constraint_[i * size() + j], x, ValueId(u), ValueId(v));
+}
+
+bool RowCache::restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& domain) {
+  std::lock_guard guard(stripe(i, u, j));
+  Row& r = row(i, u, j);
+  Bitset unknown = domain;
+  unknown.remove(r.known);
+  for (std::size_t v = unknown.first(); v != Bitset::npos; v = unknown.next(v + 1)) {
+    r.known.set(v);
+    if (ask(i, u, j, v)) r.consistent.set(v);
   }
-  checks_.fetch_add(sizes_[j], std::memory_order_relaxed);
-  return result;
+  return domain.intersect(r.consistent);
+}
+
+bool RowCache::supported(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain) {
+  std::lock_guard guard(stripe(i, u, j));
+  Row& r = row(i, u, j);
+  if (r.consistent.intersects(domain)) return true;
+  Bitset unknown = domain;
+  unknown.remove(r.known);
+  for (std::size_t v = unknown.first(); v != Bitset::npos; v = unknown.next(v + 1)) {
+    r.known.set(v);
+    if (ask(i, u, j, v)) {
+      r.consistent.set(v);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool RowCache::consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v) {
+  std::lock_guard guard(stripe(i, u, j));
+  Row& r = row(i, u, j);
+  if (!r.known.test(v)) {
+    r.known.set(v);
+    if (ask(i, u, j, v)) r.consistent.set(v);
+  }
+  return r.consistent.test(v);
 }
 
 ClusterCosts ClusterCosts::from_values(std::vector<std::vector<double>> costs) {
@@ -107,6 +125,73 @@ bool ClusterSearch::run(std::vector<Bitset> domains, double upper_bound, bool fi
   return !stopped_;
 }
 
+std::optional<ClusterSolution> ClusterSearch::probe(const std::vector<Bitset>& domains,
+                                                    double upper_bound, std::uint64_t node_budget,
+                                                    Rng* rng) {
+  values_.assign(rows_.size(), Bitset::npos);
+  assigned_.assign(rows_.size(), 0);
+  stopped_ = false;
+  stop_reason_ = StopReason::kNone;
+  nodes_ = 0;
+  probe_budget_ = node_budget;
+  upper_bound_ = upper_bound;
+  std::vector<std::size_t> order(rows_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return domains[a].count() < domains[b].count();
+  });
+  // rest[d]: the cheapest the variables from depth d on can cost.
+  std::vector<double> rest(order.size() + 1, 0.0);
+  for (std::size_t d = order.size(); d-- > 0;) {
+    const auto least = costs_.least(order[d], domains[order[d]]);
+    if (!least) return std::nullopt;
+    rest[d] = rest[d + 1] + *least;
+  }
+  if (poll_stop() || !dive(domains, order, rest, 0, 0.0, rng)) return std::nullopt;
+  return ClusterSolution{costs_.total(values_), values_};
+}
+
+bool ClusterSearch::tick() {
+  ++nodes_;
+  if (++ticks_ >= 64) {
+    ticks_ = 0;
+    if (poll_stop()) return false;
+  }
+  return true;
+}
+
+// True once every variable has a value; false when the dive failed or ran out of nodes.
+bool ClusterSearch::dive(const std::vector<Bitset>& domains, const std::vector<std::size_t>& order,
+                         const std::vector<double>& rest, std::size_t depth, double cost,
+                         Rng* rng) {
+  if (depth == order.size()) return true;
+  const std::size_t x = order[depth];
+  for (const auto& level : costs_.levels[x]) {
+    if (cost + level.cost + rest[depth + 1] >= upper_bound_) return false;
+    Bitset candidates = domains[x];
+    if (!candidates.intersect(level.values)) continue;
+    std::vector<std::size_t> values;
+    for (std::size_t u = candidates.first(); u != Bitset::npos; u = candidates.next(u + 1)) {
+      values.push_back(u);
+    }
+    if (rng != nullptr) rng->shuffle(values);
+    for (const std::size_t u : values) {
+      if (nodes_ >= probe_budget_ || !tick()) return false;
+      bool fits = true;
+      for (std::size_t d = 0; d < depth && fits; ++d) {
+        const std::size_t y = order[d];
+        fits = !rows_.joined(y, x) || rows_.consistent(y, values_[y], x, u);
+      }
+      if (!fits) continue;
+      values_[x] = u;
+      if (dive(domains, order, rest, depth + 1, cost + level.cost, rng)) return true;
+      if (nodes_ >= probe_budget_ || stopped_) return false;
+    }
+  }
+  values_[x] = Bitset::npos;
+  return false;
+}
+
 bool ClusterSearch::poll_stop() {
   stop_reason_ = stop_ ? stop_->check() : StopReason::kNone;
   stopped_ = stop_reason_ != StopReason::kNone;
@@ -155,7 +240,7 @@ bool ClusterSearch::revise_small(std::vector<Bitset>& domains, bool& changed) {
     for (std::size_t b = 0; b < rows_.size(); ++b) {
       if (b == a || assigned_[b] || !rows_.joined(a, b)) continue;
       for (std::size_t u = domains[a].first(); u != Bitset::npos; u = domains[a].next(u + 1)) {
-        if (rows_.row(a, u, b).intersects(domains[b])) continue;
+        if (rows_.supported(a, u, b, domains[b])) continue;
         domains[a].reset(u);
         changed = true;
       }
@@ -228,7 +313,7 @@ bool ClusterSearch::try_value(const std::vector<Bitset>& domains, std::size_t x,
   next[x].set(u);
   for (std::size_t y = 0; y < rows_.size(); ++y) {
     if (assigned_[y] || !rows_.joined(x, y)) continue;
-    if (!next[y].intersect(rows_.row(x, u, y))) return true;
+    if (!rows_.restrict(x, u, y, next[y])) return true;
   }
   if (propagate(next, assigned_cost)) search(next, assigned_cost);
   return !stopped_;

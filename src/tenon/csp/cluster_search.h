@@ -2,13 +2,16 @@
 
 // The tree solver's search inside one cluster; not part of the public interface.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
+#include "tenon/core/random.h"
 #include "tenon/core/stop.h"
 #include "tenon/csp/bitset.h"
 #include "tenon/csp/model.h"
@@ -17,16 +20,15 @@
 namespace tenon::csp::detail {
 
 // The compatibility rows of one cluster: for value u of its i-th variable and its j-th variable,
-// the set of j's values consistent with u. Computed on first use and kept; thread-safe when the
-// compatibility is (a row two threads compute at once is computed twice, kept once). Hard
-// constraints with variables outside the cluster are not seen.
+// which of j's values are consistent with u. A row is filled in lazily, only for the values a
+// search asks about (the live values of a domain), and kept: later questions about the same value
+// ask the compatibility only about values not asked before. Thread-safe when the compatibility is
+// (rows are guarded by striped locks). Hard constraints with variables outside the cluster are
+// not seen.
 class RowCache {
  public:
   RowCache(const Model& model, std::vector<VariableId> variables,
            const ConcurrentCompatibility* compatibility);
-  ~RowCache();
-  RowCache(const RowCache&) = delete;
-  RowCache& operator=(const RowCache&) = delete;
 
   [[nodiscard]] std::size_t size() const { return variables_.size(); }
   [[nodiscard]] VariableId variable(std::size_t i) const { return variables_[i]; }
@@ -34,19 +36,35 @@ class RowCache {
   [[nodiscard]] bool joined(std::size_t i, std::size_t j) const {
     return constraint_[i * size() + j].valid();
   }
-  const Bitset& row(std::size_t i, std::size_t u, std::size_t j);
+  // Keeps in `domain` (of j) the values consistent with value u of i; false when none is left.
+  bool restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& domain);
+  // Whether some value in `domain` (of j) is consistent with value u of i.
+  bool supported(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain);
+  // Whether value u of i and value v of j are consistent.
+  bool consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v);
   [[nodiscard]] std::uint64_t checks() const { return checks_.load(); }
 
  private:
-  Bitset compute(std::size_t i, std::size_t u, std::size_t j);
+  struct Row {
+    Bitset known;       // the values of j asked about
+    Bitset consistent;  // those of them consistent with u
+  };
+  static constexpr std::size_t kStripes = 64;
+
+  Row& row(std::size_t i, std::size_t u, std::size_t j);  // under the stripe's lock
+  bool ask(std::size_t i, std::size_t u, std::size_t j, std::size_t v);
+  std::mutex& stripe(std::size_t i, std::size_t u, std::size_t j) {
+    return stripes_[(u * 31 + i * size() + j) % kStripes];
+  }
 
   const Model& model_;
   std::vector<VariableId> variables_;
   std::vector<std::size_t> sizes_;
   const ConcurrentCompatibility* compatibility_;
   std::vector<HardConstraintId> constraint_;  // size() x size(); invalid where none
-  // Per ordered pair (i, j) of joined variables: one slot per value of i.
-  std::vector<std::unique_ptr<std::atomic<const Bitset*>[]>> rows_;
+  // Per ordered pair (i, j) of joined variables: one row per value of i, made on first use.
+  std::vector<std::vector<std::unique_ptr<Row>>> rows_;
+  std::array<std::mutex, kStripes> stripes_;
   std::atomic<std::uint64_t> checks_{0};
 };
 
@@ -84,6 +102,13 @@ class ClusterSearch {
   // for each better one found. first_only: stops at the first. False when stopped.
   bool run(std::vector<Bitset> domains, double upper_bound, bool first_only,
            const std::function<void(const ClusterSolution&)>& on_solution);
+  // A cheap dive for a first solution below upper_bound: plain backtracking that checks a value
+  // only against the values already assigned, variables smallest domain first, values cheapest
+  // first (in a random order within a cost when `rng` is given), at most `node_budget` values
+  // tried. Finds solutions fast where forward checking over whole domains would ask many
+  // questions; proves nothing when it fails. Stops by the stop condition too.
+  std::optional<ClusterSolution> probe(const std::vector<Bitset>& domains, double upper_bound,
+                                       std::uint64_t node_budget, Rng* rng);
   [[nodiscard]] const std::optional<ClusterSolution>& best() const { return best_; }
   [[nodiscard]] std::uint64_t nodes() const { return nodes_; }
   // Why the last run stopped; kNone when it finished.
@@ -93,6 +118,9 @@ class ClusterSearch {
   static constexpr std::size_t kReviseLimit = 64;  // domains revised by arc consistency
 
   bool poll_stop();
+  bool dive(const std::vector<Bitset>& domains, const std::vector<std::size_t>& order,
+            const std::vector<double>& rest, std::size_t depth, double cost, Rng* rng);
+  bool tick();
   bool propagate(std::vector<Bitset>& domains, double assigned_cost);
   bool prune_by_cost(std::vector<Bitset>& domains, double assigned_cost, bool& changed);
   bool revise_small(std::vector<Bitset>& domains, bool& changed);
@@ -115,6 +143,7 @@ class ClusterSearch {
   StopReason stop_reason_ = StopReason::kNone;
   std::uint32_t ticks_ = 0;
   std::uint64_t nodes_ = 0;
+  std::uint64_t probe_budget_ = 0;
   std::optional<ClusterSolution> best_;
   const std::function<void(const ClusterSolution&)>* on_solution_ = nullptr;
 };

@@ -18,6 +18,18 @@ using detail::ClusterSolution;
 using detail::RowCache;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Values a dive may try before branch and bound takes over: a value costs the dive a few
+// questions, a node of branch and bound one question per live value of every other variable.
+constexpr std::uint64_t kProbeNodes = 20000;
+// Cluster alone: dives from 1000 values on, doubling, before branch and bound.
+constexpr std::uint64_t kFirstProbeNodes = 1000;
+constexpr int kProbeRestarts = 8;
+
+// The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
+// depends on nothing else (not on threads).
+Rng probe_rng(std::size_t c, std::int64_t label) {
+  return Rng(0x7ee0U + c * 1000003U + static_cast<std::uint64_t>(label));
+}
 
 // Slack when a search must find a solution of a cost already known: sums of the same costs in
 // another order may differ in the last bits.
@@ -78,10 +90,13 @@ class TreeSolver {
 
   bool solve_alone();
   bool solve_alone(std::size_t c);
+  std::optional<ClusterSolution> probe_with_restarts(std::size_t c, ClusterSearch& search,
+                                                     const std::vector<Bitset>& domains);
   std::vector<VariableId> explain_infeasible(std::size_t c);
   bool has_assignment(const std::vector<VariableId>& variables);
 
   bool eliminate(std::size_t c);
+  bool find_least(std::size_t c, RowCache& rows, const ClusterCosts& costs);
   ClusterCosts costs_of(std::size_t c) const;
   double link_cost(std::size_t child, std::int64_t label) const;
   std::vector<std::int64_t> wanted_labels(std::size_t c) const;
@@ -220,20 +235,39 @@ bool TreeSolver::solve_alone(std::size_t c) {
   RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
   const ClusterCosts costs = zero_costs(rows);
   ClusterSearch search(rows, costs, options_.stop);
-  const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
-  count_search(search.nodes());
+  std::optional<ClusterSolution> found = probe_with_restarts(c, search, full_domains(rows));
+  if (!found && search.stop_reason() == StopReason::kNone) {
+    const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
+    count_search(search.nodes());
+    if (finished) found = search.best();
+  }
   outcome_.compatibility_checks += rows.checks();
-  if (!finished) return note_stop(search.stop_reason());
-  if (!search.best()) {
+  if (search.stop_reason() != StopReason::kNone) return note_stop(search.stop_reason());
+  if (!found) {
     outcome_.status = TreeStatus::kInfeasible;
     outcome_.stop_reason = StopReason::kCompleted;
     outcome_.infeasible = TreeInfeasibility{c, explain_infeasible(c)};
     return false;
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    alone_.assign(rows.variable(i), ValueId(search.best()->values[i]));
+    alone_.assign(rows.variable(i), ValueId(found->values[i]));
   }
   return true;
+}
+
+// Dives with a doubling node budget, the first in domain order and the others in random orders
+// drawn from a generator seeded by the cluster (so the answer depends on nothing else): a tight
+// cluster can leave one value order stuck where another succeeds at once.
+std::optional<ClusterSolution> TreeSolver::probe_with_restarts(std::size_t c, ClusterSearch& search,
+                                                               const std::vector<Bitset>& domains) {
+  Rng rng = probe_rng(c, -1);
+  std::uint64_t budget = kFirstProbeNodes;
+  for (int attempt = 0; attempt < kProbeRestarts; ++attempt, budget *= 2) {
+    auto found = search.probe(domains, kInfinity, budget, attempt == 0 ? nullptr : &rng);
+    count_search(search.nodes());
+    if (found || search.stop_reason() != StopReason::kNone) return found;
+  }
+  return std::nullopt;
 }
 
 // The smallest conflict among: one variable with an empty domain, two variables that cannot
@@ -268,27 +302,34 @@ bool TreeSolver::eliminate(std::size_t c) {
   const ClusterCosts costs = costs_of(c);
   wanted_ = wanted_labels(c);
   ClusterTable& table = tables_[c];
-  ClusterSearch search(rows, costs, options_.stop);
-  const bool finished =
-      search.run(full_domains(rows), kInfinity, false,
-                 [&](const ClusterSolution& s) { record(c, s, kInfinity, nullptr); });
-  count_search(search.nodes());
-  if (!finished) {
-    outcome_.compatibility_checks += rows.checks();
-    return note_stop(search.stop_reason());
-  }
-  table.least = search.best()->cost;
-  table.least_values = search.best()->values;
-  if (tree_.links[c]) {
+  bool complete = find_least(c, rows, costs);
+  if (complete && tree_.links[c]) {
     const double cap = table.least + tree_.links[c]->cost;
     std::erase_if(table.by_label, [cap](const auto& entry) { return entry.second.cost >= cap; });
-    if (!query_labels(c, rows, costs)) {
-      outcome_.compatibility_checks += rows.checks();
-      return false;
-    }
+    complete = query_labels(c, rows, costs);
   }
   outcome_.compatibility_checks += rows.checks();
-  table.solved = true;
+  table.solved = complete;
+  return complete;
+}
+
+// f*(c) and an assignment reaching it. A dive gives a first bound cheaply; branch and bound then
+// looks only for better.
+bool TreeSolver::find_least(std::size_t c, RowCache& rows, const ClusterCosts& costs) {
+  ClusterSearch search(rows, costs, options_.stop);
+  const auto keep = [&](const ClusterSolution& s) { record(c, s, kInfinity, nullptr); };
+  Rng rng = probe_rng(c, -2);
+  std::optional<ClusterSolution> least =
+      search.probe(full_domains(rows), kInfinity, kProbeNodes, &rng);
+  count_search(search.nodes());
+  if (least) keep(*least);
+  const bool finished =
+      search.run(full_domains(rows), least ? least->cost : kInfinity, false, keep);
+  count_search(search.nodes());
+  if (!finished) return note_stop(search.stop_reason());
+  if (search.best()) least = search.best();
+  tables_[c].least = least->cost;
+  tables_[c].least_values = least->values;
   return true;
 }
 
@@ -369,24 +410,29 @@ bool TreeSolver::query_labels(std::size_t c, RowCache& rows, const ClusterCosts&
   return complete;
 }
 
-// f(c, label): for each variable that can take the label, the best assignment with it there.
+// f(c, label): for each variable that can take the label, the best assignment with it there. A
+// dive first: most labels that can be kept are kept by the first values it tries.
 bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
                              const ClusterCosts& costs, std::mutex& lock) {
   const ClusterTable& table = tables_[c];
   const double cap = table.least + tree_.links[c]->cost;
+  const auto bound_now = [&] {
+    std::lock_guard guard(lock);
+    const auto it = table.by_label.find(label);
+    return it == table.by_label.end() ? cap : std::min(cap, it->second.cost);
+  };
+  const auto keep = [&](const ClusterSolution& s) { record(c, s, cap, &lock); };
   ClusterSearch search(rows, costs, options_.stop);
+  Rng rng = probe_rng(c, label);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::vector<Bitset> domains = full_domains(rows);
     if (!domains[i].intersect(label_values(rows, i, label))) continue;
-    double bound = cap;
-    {
-      std::lock_guard guard(lock);
-      const auto it = table.by_label.find(label);
-      if (it != table.by_label.end()) bound = std::min(bound, it->second.cost);
-    }
-    if (bound <= table.least) return true;
-    const bool finished = search.run(std::move(domains), bound, false,
-                                     [&](const ClusterSolution& s) { record(c, s, cap, &lock); });
+    if (bound_now() <= table.least) return true;
+    if (const auto found = search.probe(domains, bound_now(), kProbeNodes, &rng)) keep(*found);
+    count_search(search.nodes());
+    if (search.stop_reason() == StopReason::kNone && bound_now() <= table.least) return true;
+    const bool finished = search.stop_reason() == StopReason::kNone &&
+                          search.run(std::move(domains), bound_now(), false, keep);
     count_search(search.nodes());
     if (!finished) {
       std::lock_guard guard(lock);
@@ -444,14 +490,19 @@ std::optional<std::vector<std::size_t>> TreeSolver::resolve_label(std::size_t c,
   RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
   const ClusterCosts costs = costs_of(c);
   ClusterSearch search(rows, costs, options_.stop);
+  Rng rng = probe_rng(c, label);
   std::optional<std::vector<std::size_t>> found;
   for (std::size_t i = 0; i < rows.size() && !found; ++i) {
     std::vector<Bitset> domains = full_domains(rows);
     if (!domains[i].intersect(label_values(rows, i, label))) continue;
-    search.run(std::move(domains), just_above(cost), true, [](const auto&) {});
-    if (search.best()) found = search.best()->values;
+    if (auto dived = search.probe(domains, just_above(cost), kProbeNodes, &rng)) {
+      found = dived->values;
+    } else if (search.stop_reason() == StopReason::kNone) {
+      search.run(std::move(domains), just_above(cost), true, [](const auto&) {});
+      if (search.best()) found = search.best()->values;
+    }
+    count_search(search.nodes());
   }
-  count_search(search.nodes());
   outcome_.compatibility_checks += rows.checks();
   return found;
 }

@@ -352,7 +352,9 @@ void write_operation(const scene::Problem& problem, const scene::Operation& op,
   out << "    inputs:\n";
   for (const scene::OperationInput& input : op.inputs) {
     out << "      - {assembly: " << text(problem.assembly(input.assembly).name)
-        << pose_field(input.X_OI) << "}\n";
+        << pose_field(input.X_OI);
+    if (input.regrasp_cost) out << ", regrasp_cost: " << number(*input.regrasp_cost);
+    out << "}\n";
   }
 }
 

@@ -677,12 +677,17 @@ class ProblemLoader {
     op.inputs_where = source_.where(inputs);
     for (std::size_t k = 0; k < inputs.size(); ++k) {
       const std::string input_what = "input " + std::to_string(k + 1) + " of " + what;
-      const MapView input_map(source_, inputs[k], input_what, {"assembly", "pose"});
+      const MapView input_map(source_, inputs[k], input_what, {"assembly", "pose", "regrasp_cost"});
       const YAML::Node assembly_node = input_map.require("assembly");
       op.inputs.push_back(
           {.assembly = read_text(source_, assembly_node, "assembly of " + input_what),
            .X_OI = read_optional_pose(source_, input_map, "pose of " + input_what),
            .assembly_where = source_.where(assembly_node)});
+      if (auto cost = input_map.get("regrasp_cost")) {
+        op.inputs.back().regrasp_cost =
+            read_number(source_, *cost, "regrasp_cost of " + input_what);
+        op.inputs.back().regrasp_cost_where = source_.where(*cost);
+      }
     }
   }
 

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,10 +50,14 @@ struct PlanDocument {
   std::vector<PlannedOperation> operations;
   std::vector<PlannedPair> pairs;
   int regrasps = 0;
+  // The sum of the regrasped pairs' costs (the number of regrasps when every cost is 1). Files
+  // older than regrasp costs lack it.
+  std::optional<double> regrasp_cost;
   int transfers = 0;
   int potential_transfers = 0;
   bool optimal = false;
-  std::string stopped_by;  // completed, time_limit, interrupt, regrasp_cost, target
+  std::optional<double> lower_bound;  // proven: no plan costs less (planners that prove bounds)
+  std::string stopped_by;             // completed, time_limit, interrupt, regrasp_cost, target
   std::vector<TracePoint> trace;
   double seconds = 0.0;
 };

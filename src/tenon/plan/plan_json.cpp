@@ -311,6 +311,14 @@ void read_outcome(const Reader& r, const json& document, PlanDocument& plan) {
   plan.potential_transfers =
       r.integer(r.member(document, "potential_transfers", "$"), "$.potential_transfers");
   plan.optimal = r.boolean(r.member(document, "optimal", "$"), "$.optimal");
+  if (document.contains("regrasp_cost")) {
+    plan.regrasp_cost = r.number(document["regrasp_cost"], "$.regrasp_cost");
+    if (*plan.regrasp_cost < 0) r.reject("$.regrasp_cost", "a cost cannot be negative");
+  }
+  if (document.contains("lower_bound")) {
+    plan.lower_bound = r.number(document["lower_bound"], "$.lower_bound");
+    if (*plan.lower_bound < 0) r.reject("$.lower_bound", "a cost cannot be negative");
+  }
   plan.stopped_by = r.text(r.member(document, "stopped_by", "$"), "$.stopped_by");
   static const std::set<std::string> kStopReasons{"completed",    "time_limit", "interrupt",
                                                   "regrasp_cost", "target",     "budget"};
@@ -442,7 +450,7 @@ json parse_json(const std::string& text, const std::string& name) {
 std::string to_json(const PlanDocument& plan) {
   ordered options = ordered::object();
   for (const auto& [key, value] : plan.options) options[key] = value;
-  const ordered document = {
+  ordered document = {
       {"format", "tenon-plan"},
       {"version", plan.format_version},
       {"problem",
@@ -450,13 +458,15 @@ std::string to_json(const PlanDocument& plan) {
       {"planner", {{"name", plan.planner}, {"seed", plan.seed}, {"options", options}}},
       {"operations", operations_json(plan.operations)},
       {"sequential_pairs", pairs_json(plan.pairs)},
-      {"regrasps", plan.regrasps},
-      {"transfers", plan.transfers},
-      {"potential_transfers", plan.potential_transfers},
-      {"optimal", plan.optimal},
-      {"stopped_by", plan.stopped_by},
-      {"seconds", plan.seconds},
-      {"trace", trace_json(plan.trace)}};
+      {"regrasps", plan.regrasps}};
+  if (plan.regrasp_cost) document["regrasp_cost"] = *plan.regrasp_cost;
+  document["transfers"] = plan.transfers;
+  document["potential_transfers"] = plan.potential_transfers;
+  document["optimal"] = plan.optimal;
+  if (plan.lower_bound) document["lower_bound"] = *plan.lower_bound;
+  document["stopped_by"] = plan.stopped_by;
+  document["seconds"] = plan.seconds;
+  document["trace"] = trace_json(plan.trace);
   return document.dump(2) + "\n";
 }
 
@@ -469,10 +479,10 @@ PlanDocument parse_plan(const std::string& text, const std::string& name) {
   read_pairs(r, document, plan);
   read_outcome(r, document, plan);
   // Last, so that a misspelt required key is reported as the key missing.
-  r.only_fields(
-      document, "$",
-      {"format", "version", "problem", "planner", "operations", "sequential_pairs", "regrasps",
-       "transfers", "potential_transfers", "optimal", "stopped_by", "seconds", "trace"});
+  r.only_fields(document, "$",
+                {"format", "version", "problem", "planner", "operations", "sequential_pairs",
+                 "regrasps", "regrasp_cost", "transfers", "potential_transfers", "optimal",
+                 "lower_bound", "stopped_by", "seconds", "trace"});
   return plan;
 }
 

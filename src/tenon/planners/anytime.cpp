@@ -45,10 +45,11 @@ class AnytimePlanner final : public Planner {
         continue;
       }
       // Every n-combination failed even with the whole graph free: with a complete local
-      // search that proves no plan has fewer regrasps (Proposition 4.2). Min-conflicts proves
-      // nothing, and a new pass draws new random choices, so it goes on while passes are left.
+      // search that proves no plan has fewer regrasps (Proposition 4.2), hence none costs less
+      // when every regrasp costs the same. Min-conflicts proves nothing, and a new pass draws
+      // new random choices, so it goes on while passes are left.
       if (run.options.local_search != LocalSearch::kMinConflicts) {
-        run.result.optimal = true;
+        run.result.optimal = run.csp.uniform_costs();
         return;
       }
       if (++passes >= run.options.min_conflicts_passes) return;
@@ -251,8 +252,8 @@ class AnytimePlanner final : public Planner {
     if (level >= levels.size()) return false;
     auto solution = solve_local(run, choices, levels[level], stopped);
     if (!solution) return false;
-    run.offer(*solution, static_cast<int>(choices.size()));
-    return true;
+    // More transfers is always cheaper with equal costs; with unequal ones it may not be.
+    return run.offer(*solution, static_cast<int>(choices.size()));
   }
 
   static std::size_t max_levels() { return 4; }

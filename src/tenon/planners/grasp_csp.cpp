@@ -1,5 +1,7 @@
 #include "tenon/planners/grasp_csp.h"
 
+#include <algorithm>
+
 #include "tenon/csp/assignment.h"
 
 namespace tenon::planners {
@@ -72,6 +74,21 @@ TransferVia GraspCsp::transfers(const csp::Assignment& assignment) const {
     }
   }
   return result;
+}
+
+double GraspCsp::regrasp_cost(const csp::Assignment& assignment) const {
+  const TransferVia via = transfers(assignment);
+  double cost = 0.0;
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    if (!via[s]) cost += slots_[s].pair.regrasp_cost;
+  }
+  return cost;
+}
+
+bool GraspCsp::uniform_costs() const {
+  return std::all_of(slots_.begin(), slots_.end(), [&](const TransferSlot& slot) {
+    return slot.pair.regrasp_cost == slots_.front().pair.regrasp_cost;
+  });
 }
 
 int GraspCsp::transfer_count(const csp::Assignment& assignment) const {

@@ -63,6 +63,13 @@ class GraspCsp {
   [[nodiscard]] int regrasps(const csp::Assignment& assignment) const {
     return potential_transfers() - transfer_count(assignment);
   }
+  // What a regrasp in the slot's pair costs (its sequential pair's regrasp_cost).
+  [[nodiscard]] double regrasp_cost(SlotIndex s) const { return slot(s).pair.regrasp_cost; }
+  // The sum of the regrasp costs of the slots whose transfer does not hold: what planners
+  // minimize. With every cost 1 it is the number of regrasps.
+  [[nodiscard]] double regrasp_cost(const csp::Assignment& assignment) const;
+  // Whether every pair's regrasp costs the same: then fewer regrasps is cheaper.
+  [[nodiscard]] bool uniform_costs() const;
 
   static std::int64_t grasp_label(const scene::GraspIdentity& identity);
 

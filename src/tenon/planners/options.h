@@ -50,6 +50,9 @@ struct PlannerOptions {
   // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
   // paper's start, the best plan as it is.
   bool align_labels = true;
+  // Threads of the planners that use several (exact); 0: one per hardware core. The result does
+  // not depend on it, so it is not recorded with the other options.
+  int threads = 0;
 };
 
 }  // namespace tenon::planners

@@ -59,15 +59,32 @@ Planner::Run::Run(GraspCsp& csp_in, const PlannerOptions& options_in, StopCondit
 
 bool Planner::Run::offer(const csp::Assignment& assignment, int transfers_imposed) {
   const int regrasps = csp.regrasps(assignment);
-  if (result.best && regrasps >= result.regrasps) return false;
+  const double cost = csp.regrasp_cost(assignment);
+  if (result.best && cost >= result.regrasp_cost) return false;
   result.best = assignment;
   result.regrasps = regrasps;
+  result.regrasp_cost = cost;
   result.status = PlannerResult::Status::kPlanFound;
   const plan::TracePoint point{seconds(), regrasps, transfers_imposed};
   result.trace.push_back(point);
   if (progress_) progress_->record_best(regrasps, progress_->seconds());
   if (observer_) observer_->on_new_best(point, assignment);
   return true;
+}
+
+void Planner::Run::replace_best(const csp::Assignment& assignment, int transfers_imposed) {
+  if (offer(assignment, transfers_imposed) || !result.best) return;
+  if (csp.regrasp_cost(assignment) > result.regrasp_cost) {
+    throw Error("planner: a replacement plan costs more than the best");
+  }
+  result.best = assignment;
+  result.regrasps = csp.regrasps(assignment);
+}
+
+void Planner::Run::raise_lower_bound(double bound) {
+  if (result.lower_bound && bound <= *result.lower_bound) return;
+  result.lower_bound = bound;
+  if (observer_) observer_->on_lower_bound(bound, seconds());
 }
 
 void Planner::Run::progress(int transfers_imposed) {
@@ -98,7 +115,10 @@ PlannerResult Planner::solve(GraspCsp& csp, const PlannerOptions& options,
     result.transfer_via = csp.transfers(*result.best);
     result.transfers = csp.transfer_count(*result.best);
     result.regrasps = result.potential_transfers - result.transfers;
-    if (result.regrasps == 0) result.optimal = true;  // nothing can be better than no regrasp
+    result.regrasp_cost = csp.regrasp_cost(*result.best);
+    // Nothing is cheaper than no cost (costs are never negative).
+    if (result.regrasp_cost == 0.0) result.optimal = true;
+    if (result.optimal) result.lower_bound = result.regrasp_cost;
   }
   return result;
 }

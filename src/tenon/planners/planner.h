@@ -29,6 +29,9 @@ struct PlannerResult {
   Status status = Status::kNoPlan;
   std::optional<csp::Assignment> best;
   int regrasps = -1;
+  double regrasp_cost = -1.0;  // the sum the planners minimize (the regrasps when every cost is 1)
+  // Proven: no plan costs less. Set by planners that prove bounds (exact), also when stopped.
+  std::optional<double> lower_bound;
   int transfers = 0;
   int potential_transfers = 0;
   TransferVia transfer_via;  // per slot: the candidate that holds, or none (a regrasp)
@@ -47,6 +50,8 @@ class PlannerObserver {
   virtual void on_new_best(const plan::TracePoint& /*point*/, const csp::Assignment& /*best*/) {}
   // Periodic: the transfers being imposed now, and seconds since start.
   virtual void on_progress(int /*best_regrasps*/, int /*transfers_imposed*/, double /*seconds*/) {}
+  // A planner that proves bounds has proven that no plan costs less than `bound`.
+  virtual void on_lower_bound(double /*bound*/, double /*seconds*/) {}
 };
 
 // Shared, thread-safe view of a run's progress, for stop conditions that depend on it (target
@@ -137,8 +142,12 @@ class Planner {
     [[nodiscard]] const StopConditionPtr& stop() const { return stop_; }
     [[nodiscard]] StopReason stop_reason() const { return stop_->check(); }
     [[nodiscard]] double seconds() const { return clock_.seconds(); }
-    // Offers a full assignment; becomes the best when it has fewer regrasps. Returns true then.
+    // Offers a full assignment; becomes the best when its regrasp cost is less. Returns true then.
     bool offer(const csp::Assignment& assignment, int transfers_imposed);
+    // Makes the assignment the best even when it costs the same as the best (never more).
+    void replace_best(const csp::Assignment& assignment, int transfers_imposed);
+    // Records a proven lower bound on the regrasp cost, when higher than the last.
+    void raise_lower_bound(double bound);
     void progress(int transfers_imposed);
     // Counts one finished solver call (PlannerResult::solver_calls and the shared progress).
     void count_solver_call(std::uint64_t nodes);

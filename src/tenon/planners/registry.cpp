@@ -13,7 +13,7 @@ bool PlannerInfo::reads(std::string_view parameter) const {
 
 const std::vector<std::reference_wrapper<const PlannerInfo>>& planner_registry() {
   static const std::vector<std::reference_wrapper<const PlannerInfo>> registry{
-      anytime_planner_info(), naive_planner_info()};
+      anytime_planner_info(), naive_planner_info(), exact_planner_info()};
   return registry;
 }
 

@@ -15,6 +15,7 @@ class Planner;
 // The names of the planners, written here once; everything else asks the registry.
 inline constexpr std::string_view kAnytimePlanner = "anytime";
 inline constexpr std::string_view kNaivePlanner = "naive";
+inline constexpr std::string_view kExactPlanner = "exact";
 
 // What a planner is and can do, declared by the planner itself (anytime.cpp, naive.cpp).
 struct PlannerInfo {
@@ -47,5 +48,6 @@ bool is_anytime_planner(std::string_view name);
 // Declared by the planners; listed by the registry.
 const PlannerInfo& anytime_planner_info();
 const PlannerInfo& naive_planner_info();
+const PlannerInfo& exact_planner_info();
 
 }  // namespace tenon::planners

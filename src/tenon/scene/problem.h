@@ -79,6 +79,9 @@ struct Assembly {
 struct OperationInput {
   AssemblyId assembly;
   Pose X_OI = Pose::Identity();
+  // The regrasp cost of the sequential pair that brings this input, as the problem gave it
+  // (SequentialPair::regrasp_cost holds the value used, 1 when not given).
+  std::optional<double> regrasp_cost{};
 };
 
 // o = (A_in, a_out, p): robots hold every input at its pose in a_out, with a_out at X_WO.
@@ -106,6 +109,9 @@ struct SequentialPair {
   OperationId producer;
   OperationId consumer;
   InputIndex consumer_input;
+  // What a regrasp between the two costs (finite, zero or more; 1 unless the problem says): every
+  // planner minimizes the sum over the pairs that need one.
+  double regrasp_cost = 1.0;
 };
 
 // Sampling resolution of the grasping-configuration domains.

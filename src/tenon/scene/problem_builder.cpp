@@ -488,7 +488,9 @@ class ProblemModelling {
     for (const InputSpec& input : spec.inputs) {
       const AssemblyId input_id = assembly_by_name.at(input.assembly);
       problem.assemblies[input_id.index()].consumer = id;
-      op.inputs.push_back({.assembly = input_id, .X_OI = input.X_OI});
+      check_regrasp_cost(spec, input, problem.assemblies[input_id.index()].producer.valid());
+      op.inputs.push_back(
+          {.assembly = input_id, .X_OI = input.X_OI, .regrasp_cost = input.regrasp_cost});
       for (const PartPlacement& placement : problem.assemblies[input_id.index()].parts) {
         output.parts.push_back({.part = placement.part, .X_AP = input.X_OI * placement.X_AP});
       }
@@ -497,6 +499,22 @@ class ProblemModelling {
     assembly_by_name.emplace(output.name, op.output);
     problem.assemblies.push_back(std::move(output));
     problem.operations.push_back(std::move(op));
+  }
+
+  static void check_regrasp_cost(const AssemblyOperationSpec& spec, const InputSpec& input,
+                                 bool produced) {
+    if (!input.regrasp_cost) return;
+    const SourceLocation& where = at(input.regrasp_cost_where, spec.where);
+    const std::string what = "regrasp_cost of input " + in_quotes(input.assembly) +
+                             " of operation " + in_quotes(spec.name);
+    if (!std::isfinite(*input.regrasp_cost) || *input.regrasp_cost < 0.0) {
+      fail(where, what + " must be a finite number, zero or more, got " +
+                      number_text(*input.regrasp_cost));
+    }
+    if (!produced) {
+      fail(where, what + ": no operation produces " + in_quotes(input.assembly) +
+                      ", so there is no regrasp to cost; pick the part first or drop the key");
+    }
   }
 
   static void add_sequential_pairs(Problem& problem) {
@@ -508,7 +526,10 @@ class ProblemModelling {
         const OperationId producer = problem.assembly(op.inputs[k].assembly).producer;
         if (producer.valid()) {
           problem.sequential_pairs.push_back(
-              {.producer = producer, .consumer = OperationId(o), .consumer_input = InputIndex(k)});
+              {.producer = producer,
+               .consumer = OperationId(o),
+               .consumer_input = InputIndex(k),
+               .regrasp_cost = op.inputs[k].regrasp_cost.value_or(1.0)});
         }
       }
     }

@@ -51,6 +51,10 @@ struct InputSpec {
   std::string assembly{};        // a part, or the output of an assembly operation
   Pose X_OI = Pose::Identity();  // the input assembly's frame I in the output frame O
   SourceLocation assembly_where{};
+  // What a regrasp of this input after the operation that made it costs (1 when not given):
+  // finite, zero or more, and only for an input some operation produces.
+  std::optional<double> regrasp_cost{};
+  SourceLocation regrasp_cost_where{};
 };
 
 // Robots hold every input at X_WO * X_OI; the output is a new assembly of all their parts.

@@ -1,5 +1,6 @@
 #include "tenon/validate/validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -290,6 +291,7 @@ class Validator {
 
   void check_transfers() {
     int claimed = 0;
+    double regrasp_cost = 0.0;
     std::map<std::pair<std::string, std::string>, const plan::PlannedPair*> by_names;
     for (const auto& pair : plan_.pairs) by_names[{pair.producer, pair.consumer}] = &pair;
     for (const auto& pair : problem_.sequential_pairs) {
@@ -305,7 +307,10 @@ class Validator {
         continue;
       }
       const auto& planned = *it->second;
-      if (!planned.transfer) continue;
+      if (!planned.transfer) {
+        regrasp_cost += pair.regrasp_cost;
+        continue;
+      }
       ++claimed;
       ++report_.transfers_checked;
       const auto* kept = find_input(producer.name, planned.via_input);
@@ -343,6 +348,27 @@ class Validator {
           "regrasps is " + std::to_string(plan_.regrasps) + ", but " + std::to_string(potential) +
               " potential transfers with " + std::to_string(claimed) + " transfers leave " +
               std::to_string(potential - claimed));
+    }
+    check_costs(regrasp_cost);
+  }
+
+  // The plan's regrasp cost against the problem's costs of the pairs it regrasps (summed in
+  // another order, hence the tolerance), and a lower bound no more than it.
+  void check_costs(double regrasp_cost) {
+    const auto close = [](double a, double b) {
+      return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+    };
+    if (plan_.regrasp_cost && !close(*plan_.regrasp_cost, regrasp_cost)) {
+      add("count", "", "",
+          "regrasp_cost is " + std::to_string(*plan_.regrasp_cost) +
+              ", but the problem's costs of the regrasped pairs sum to " +
+              std::to_string(regrasp_cost));
+    }
+    if (plan_.lower_bound && *plan_.lower_bound > regrasp_cost &&
+        !close(*plan_.lower_bound, regrasp_cost)) {
+      add("count", "", "",
+          "lower_bound " + std::to_string(*plan_.lower_bound) +
+              " is more than the plan's own regrasp cost " + std::to_string(regrasp_cost));
     }
   }
 

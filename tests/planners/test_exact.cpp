@@ -1,0 +1,83 @@
+// The exact planner: the same plan with any thread count, a proven lower bound when stopped early,
+// and the regrasp-cost minimum of the weighted problems checked against the naive planner.
+
+#include <gtest/gtest.h>
+
+#include "planners/budget.h"
+#include "planners/small_problems.h"
+#include "tenon/planners/grasp_csp.h"
+#include "tenon/planners/planner.h"
+
+namespace tenon::planners {
+namespace {
+
+using tenon::testing::data_file;
+using tenon::testing::loaded;
+using tenon::testing::solve_within;
+
+constexpr std::uint64_t kFinishCalls = 100000;
+
+std::vector<std::string> problems() {
+  auto names = tenon::testing::small_problem_names();
+  names.push_back("small_tight_weighted");
+  names.push_back("small_chain_weighted");
+  return names;
+}
+
+class Exact : public ::testing::TestWithParam<std::string> {
+ protected:
+  const tenon::testing::LoadedProblem& p() const { return loaded(data_file(GetParam() + ".yaml")); }
+
+  PlannerResult solve(int threads, PlannerBudget budget = {.solver_calls = kFinishCalls}) const {
+    GraspCsp csp(p().problem, p().domains);
+    return solve_within(*make_planner(kExactPlanner), csp, {.threads = threads},
+                        {.budget = budget});
+  }
+};
+
+TEST_P(Exact, ThreadsDoNotChangeThePlan) {
+  const PlannerResult one = solve(1);
+  const PlannerResult two = solve(2);
+  const PlannerResult four = solve(4);
+  ASSERT_TRUE(one.best.has_value());
+  EXPECT_TRUE(one.optimal);
+  EXPECT_EQ(one.best, two.best);
+  EXPECT_EQ(one.best, four.best);
+  EXPECT_EQ(one.regrasp_cost, four.regrasp_cost);
+  EXPECT_EQ(one.lower_bound, one.regrasp_cost);
+}
+
+TEST_P(Exact, EqualsTheNaivePlannersCost) {
+  const PlannerResult exact = solve(1);
+  GraspCsp csp(p().problem, p().domains);
+  const PlannerResult naive = solve_within(*make_planner(kNaivePlanner), csp, {.seed = 1},
+                                           {.budget = {.solver_calls = kFinishCalls}});
+  ASSERT_EQ(naive.stopped_by, StopReason::kCompleted);
+  EXPECT_EQ(exact.regrasp_cost, naive.regrasp_cost);
+  EXPECT_EQ(exact.regrasps, naive.regrasps);
+}
+
+// Stopped after each number of searches in turn: the plan (once there is one) costs at least the
+// optimum and the lower bound at most, and `optimal` is set only on a finished run.
+TEST_P(Exact, StoppedEarlyTheBoundIsProven) {
+  const PlannerResult full = solve(1);
+  ASSERT_TRUE(full.optimal);
+  const double optimum = full.regrasp_cost;
+  int stopped = 0;
+  for (std::uint64_t calls = 1; calls < full.solver_calls; calls += 1 + calls / 4) {
+    SCOPED_TRACE("stopped after " + std::to_string(calls) + " searches");
+    const PlannerResult run = solve(1, {.solver_calls = calls});
+    if (run.stopped_by != StopReason::kBudget) continue;
+    ++stopped;
+    if (run.regrasp_cost != 0.0) EXPECT_FALSE(run.optimal);
+    if (run.lower_bound) EXPECT_LE(*run.lower_bound, optimum);
+    if (run.best) EXPECT_GE(run.regrasp_cost, optimum);
+  }
+  EXPECT_GT(stopped, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(SmallProblems, Exact, ::testing::ValuesIn(problems()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace tenon::planners
