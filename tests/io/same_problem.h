@@ -134,6 +134,7 @@ inline void expect_same_operations(const scene::Problem& expected, const scene::
     EXPECT_EQ(expected.sequential_pairs[i].consumer, actual.sequential_pairs[i].consumer);
     EXPECT_EQ(expected.sequential_pairs[i].consumer_input,
               actual.sequential_pairs[i].consumer_input);
+    EXPECT_EQ(expected.sequential_pairs[i].regrasp_cost, actual.sequential_pairs[i].regrasp_cost);
   }
 }
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,51 @@ TEST(ProblemWriter, ChairReadsBackEqual) {
   const std::string examples = std::string(TENON_SOURCE_DIR) + "/examples/";
   const scene::Problem loaded = load_problem(examples + "chair.yaml");
   expect_same_problem(loaded, round_trip(loaded, examples));
+}
+
+TEST(ProblemWriter, RegraspCostsReadBackEqualAndOnlyWhereGiven) {
+  const scene::Problem loaded = load_problem(kData + "small_tight_weighted.yaml");
+  const std::string text = to_yaml(loaded);
+  EXPECT_EQ(count(text, "regrasp_cost: "), 3u);
+  EXPECT_NE(text.find("regrasp_cost: 0.75"), std::string::npos);
+  const scene::Problem back = round_trip(loaded, kData);
+  expect_same_problem(loaded, back);
+  ASSERT_EQ(back.sequential_pairs.size(), 3u);
+  EXPECT_EQ(back.sequential_pairs[1].regrasp_cost, 0.75);
+  EXPECT_EQ(count(to_yaml(load_problem(kData + "small_tight.yaml")), "regrasp_cost"), 0u);
+}
+
+// A cost that is negative, not finite, or on an input no operation produces is refused at its
+// line, naming the input and the operation.
+TEST(ProblemReader, RefusesBadRegraspCosts) {
+  const std::string chain = kData + "small_chain_weighted.yaml";
+  std::ifstream in(chain);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string good = buffer.str();
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  const auto message = [&](const std::string& text) -> std::string {
+    try {
+      (void)load_problem_from_string(text, kData + "bad.yaml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_NE(message(with("regrasp_cost: 4", "regrasp_cost: -1")).find("zero or more"),
+            std::string::npos);
+  EXPECT_NE(message(with("regrasp_cost: 4", "regrasp_cost: .inf")).find("regrasp_cost"),
+            std::string::npos);
+  const std::string unproduced =
+      message(with("{assembly: rod_b, pose: {xyz: [0, 0, 0.26]}}",
+                   "{assembly: rod_b, pose: {xyz: [0, 0, 0.26]}, regrasp_cost: 2}"));
+  EXPECT_NE(unproduced.find("no operation produces 'rod_b'"), std::string::npos) << unproduced;
+  EXPECT_NE(unproduced.find("bad.yaml:"), std::string::npos) << unproduced;
 }
 
 TEST(ProblemWriter, WritingWhatWasWrittenGivesTheSameText) {

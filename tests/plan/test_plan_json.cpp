@@ -98,6 +98,27 @@ TEST(PlanJson, WhatIsWrittenIsReadBack) {
   EXPECT_EQ(read.trace[1].transfers_imposed, 1);
 }
 
+TEST(PlanJson, RegraspCostAndLowerBoundAreReadBackAndOptional) {
+  PlanDocument plan = sample_plan();
+  EXPECT_FALSE(parse_plan(to_json(plan), "plan.json").regrasp_cost.has_value());
+  EXPECT_FALSE(parse_plan(to_json(plan), "plan.json").lower_bound.has_value());
+  plan.regrasp_cost = 2.5;
+  plan.lower_bound = 1.25;
+  const PlanDocument read = parse_plan(to_json(plan), "plan.json");
+  EXPECT_EQ(read.regrasp_cost, 2.5);
+  EXPECT_EQ(read.lower_bound, 1.25);
+  const auto document = nlohmann::ordered_json::parse(to_json(plan));
+  std::vector<std::string> keys;
+  for (const auto& item : document.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "problem", "planner", "operations",
+                                            "sequential_pairs", "regrasps", "regrasp_cost",
+                                            "transfers", "potential_transfers", "optimal",
+                                            "lower_bound", "stopped_by", "seconds", "trace"}));
+  auto negative = nlohmann::json::parse(to_json(plan));
+  negative["lower_bound"] = -1;
+  EXPECT_THROW(parse_plan(negative.dump(), "bad.json"), InputError);
+}
+
 TEST(PlanJson, OptionsAreWrittenAsGiven) {
   const auto document = nlohmann::json::parse(to_json(sample_plan()));
   EXPECT_EQ(document["planner"]["options"]["local_search"], "min-conflicts");
