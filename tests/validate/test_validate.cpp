@@ -257,6 +257,8 @@ TEST_F(CorruptedChairPlan, ClaimedTransferThatChangesTheGrasp) {
   it->via_input = "side_a";
   ++plan_.transfers;
   --plan_.regrasps;
+  if (plan_.regrasp_cost) *plan_.regrasp_cost -= 1.0;
+  plan_.lower_bound.reset();  // the planner's proof is of the plan with the regrasp
   const auto report = expect_rejected("transfer");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
   EXPECT_TRUE(has(report, "transfer", "attach_back", "side_a"));
@@ -266,6 +268,25 @@ TEST_F(CorruptedChairPlan, WrongRegraspCount) {
   ++plan_.regrasps;
   const auto report = expect_rejected("count");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, WrongRegraspCost) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps) + 0.5;
+  const auto report = expect_rejected("count");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, LowerBoundAboveThePlansCost) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps);
+  plan_.lower_bound = static_cast<double>(plan_.regrasps) + 1.0;
+  const auto report = expect_rejected("count");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, RegraspCostAndALowerBoundBelowItAreValid) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps);
+  plan_.lower_bound = 0.0;
+  EXPECT_TRUE(validate_plan(chair().problem, plan_).valid());
 }
 
 TEST_F(CorruptedChairPlan, WrongGraspPose) {
