@@ -54,7 +54,8 @@ TEST_P(Exact, EqualsTheNaivePlannersCost) {
                                            {.budget = {.solver_calls = kFinishCalls}});
   ASSERT_EQ(naive.stopped_by, StopReason::kCompleted);
   EXPECT_EQ(exact.regrasp_cost, naive.regrasp_cost);
-  EXPECT_EQ(exact.regrasps, naive.regrasps);
+  // With unequal costs (a free regrasp) plans of the least cost may differ in their count.
+  if (csp.uniform_costs()) EXPECT_EQ(exact.regrasps, naive.regrasps);
 }
 
 // Stopped after each number of searches in turn: the plan (once there is one) costs at least the

@@ -106,10 +106,9 @@ class TreeSolver {
   bool query_label(std::size_t c, std::int64_t label, RowCache& rows, const ClusterCosts& costs,
                    std::mutex& lock);
 
-  void offer_read_off(bool deterministic);
-  void read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan,
-                bool deterministic);
-  std::vector<std::size_t> child_values(std::size_t child, std::int64_t label, bool deterministic);
+  void offer_read_off();
+  void read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan);
+  std::vector<std::size_t> child_values(std::size_t child, std::int64_t label);
   std::optional<std::vector<std::size_t>> resolve_label(std::size_t c, std::int64_t label,
                                                         double cost);
   void raise_lower_bound();
@@ -122,6 +121,8 @@ class TreeSolver {
   std::vector<ClusterTable> tables_;
   Assignment alone_;                  // every cluster solved alone
   std::vector<std::int64_t> wanted_;  // of the cluster being eliminated, sorted
+  // Per (cluster, label): the assignment read off for it, searched again in one thread.
+  std::map<std::pair<std::size_t, std::int64_t>, std::vector<std::size_t>> read_off_values_;
   TreeOutcome outcome_;
   std::mutex search_lock_;
 };
@@ -207,10 +208,9 @@ TreeOutcome TreeSolver::solve() {
         break;
       }
       raise_lower_bound();
-      offer_read_off(/*deterministic=*/false);
+      offer_read_off();
     }
     if (complete) {
-      offer_read_off(/*deterministic=*/true);
       outcome_.status = TreeStatus::kOptimal;
       outcome_.lower_bound = outcome_.cost;
       outcome_.stop_reason = StopReason::kCompleted;
@@ -444,45 +444,44 @@ bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
 }
 
 // The best plan known: solved subtrees read off from their roots down, the rest as solved alone.
-void TreeSolver::offer_read_off(bool deterministic) {
+void TreeSolver::offer_read_off() {
   Assignment plan = alone_;
   for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
     const auto& link = tree_.links[c];
     const bool top = !link || !tables_[link->parent].solved;
-    if (tables_[c].solved && top) read_off(c, tables_[c].least_values, plan, deterministic);
+    if (tables_[c].solved && top) read_off(c, tables_[c].least_values, plan);
   }
   const double cost = tree_cost(tree_, plan);
-  const bool better = !outcome_.best || cost < outcome_.cost;
-  if (better || deterministic) {
-    outcome_.best = plan;
-    outcome_.cost = cost;
-  }
-  if (better && options_.on_improvement) options_.on_improvement(plan, cost);
+  if (outcome_.best && cost >= outcome_.cost) return;
+  outcome_.best = plan;
+  outcome_.cost = cost;
+  if (options_.on_improvement) options_.on_improvement(plan, cost);
 }
 
-void TreeSolver::read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan,
-                          bool deterministic) {
+void TreeSolver::read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     plan.assign(tree_.clusters[c][i], ValueId(values[i]));
   }
   for (const std::size_t child : children_[c]) {
     const VariableId x = tree_.links[child]->variable;
     const std::int64_t label = model_.label(x, plan.value(x));
-    read_off(child, child_values(child, label, deterministic), plan, deterministic);
+    read_off(child, child_values(child, label), plan);
   }
 }
 
 // The child's assignment under a parent whose link variable has `label`: one keeping the label
-// when that is cheaper than breaking the link, else the child's best.
-std::vector<std::size_t> TreeSolver::child_values(std::size_t child, std::int64_t label,
-                                                  bool deterministic) {
+// when that is cheaper than breaking the link, else the child's best. Threads find the label's
+// assignments in any order, so it is searched again, in one thread, once per label: the plan
+// does not depend on the thread count.
+std::vector<std::size_t> TreeSolver::child_values(std::size_t child, std::int64_t label) {
   const ClusterTable& table = tables_[child];
   const auto it = table.by_label.find(label);
   if (it == table.by_label.end()) return table.least_values;
-  if (!deterministic) return it->second.values;
-  // Threads find the label's assignments in any order; search again for one that does not
-  // depend on them.
-  return resolve_label(child, label, it->second.cost).value_or(it->second.values);
+  auto [cached, fresh] = read_off_values_.try_emplace({child, label});
+  if (fresh) {
+    cached->second = resolve_label(child, label, it->second.cost).value_or(it->second.values);
+  }
+  return cached->second;
 }
 
 std::optional<std::vector<std::size_t>> TreeSolver::resolve_label(std::size_t c, std::int64_t label,

@@ -68,7 +68,11 @@ class ExactPlanner final : public Planner {
       run.offer(plan, run.csp.transfer_count(plan));
     };
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
-    options.on_search = [&run](std::uint64_t nodes) { run.count_solver_call(nodes); };
+    // One search at a time (the tree solver serializes these calls), from any of its threads.
+    options.on_search = [&run](std::uint64_t nodes) {
+      run.count_solver_call(nodes);
+      run.progress(run.best() ? run.csp.transfer_count(*run.best()) : 0);
+    };
     const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
     finish(run, outcome);
   }
@@ -77,9 +81,6 @@ class ExactPlanner final : public Planner {
   static void finish(Run& run, const csp::TreeOutcome& outcome) {
     switch (outcome.status) {
       case csp::TreeStatus::kOptimal:
-        // The final plan does not depend on the thread count; an earlier one of the same cost
-        // might.
-        run.replace_best(*outcome.best, run.csp.transfer_count(*outcome.best));
         run.raise_lower_bound(outcome.lower_bound);
         run.result.optimal = true;
         return;

@@ -74,7 +74,7 @@ plan::PlanDocument make_plan_document(const GraspCsp& csp, const PlannerResult& 
   document.transfers = result.transfers;
   document.potential_transfers = result.potential_transfers;
   document.regrasps = result.regrasps;
-  document.regrasp_cost = result.regrasp_cost;
+  document.regrasp_cost = csp.regrasp_cost(best);
   document.optimal = result.optimal;
   document.lower_bound = result.lower_bound;
   document.stopped_by = std::string(to_string(result.stopped_by));

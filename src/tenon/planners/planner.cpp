@@ -72,15 +72,6 @@ bool Planner::Run::offer(const csp::Assignment& assignment, int transfers_impose
   return true;
 }
 
-void Planner::Run::replace_best(const csp::Assignment& assignment, int transfers_imposed) {
-  if (offer(assignment, transfers_imposed) || !result.best) return;
-  if (csp.regrasp_cost(assignment) > result.regrasp_cost) {
-    throw Error("planner: a replacement plan costs more than the best");
-  }
-  result.best = assignment;
-  result.regrasps = csp.regrasps(assignment);
-}
-
 void Planner::Run::raise_lower_bound(double bound) {
   if (result.lower_bound && bound <= *result.lower_bound) return;
   result.lower_bound = bound;

@@ -144,8 +144,6 @@ class Planner {
     [[nodiscard]] double seconds() const { return clock_.seconds(); }
     // Offers a full assignment; becomes the best when its regrasp cost is less. Returns true then.
     bool offer(const csp::Assignment& assignment, int transfers_imposed);
-    // Makes the assignment the best even when it costs the same as the best (never more).
-    void replace_best(const csp::Assignment& assignment, int transfers_imposed);
     // Records a proven lower bound on the regrasp cost, when higher than the last.
     void raise_lower_bound(double bound);
     void progress(int transfers_imposed);
