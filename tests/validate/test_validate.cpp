@@ -258,6 +258,8 @@ TEST_F(CorruptedChairPlan, ClaimedTransferThatChangesTheGrasp) {
   ++plan_.transfers;
   --plan_.regrasps;
   plan_.trace.clear();  // the reader refuses a trace that does not end at the plan's regrasps
+  if (plan_.regrasp_cost) *plan_.regrasp_cost -= 1.0;
+  plan_.lower_bound.reset();  // the planner's proof is of the plan with the regrasp
   const auto report = expect_rejected("transfer");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"transfer"}) << describe(report);
   EXPECT_TRUE(has(report, "transfer", "attach_back", "side_a"));
@@ -268,6 +270,25 @@ TEST_F(CorruptedChairPlan, WrongRegraspCount) {
   plan_.trace.clear();  // the reader refuses a trace that does not end at the plan's regrasps
   const auto report = expect_rejected("count");
   EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, WrongRegraspCost) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps) + 0.5;
+  const auto report = expect_rejected("count");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, LowerBoundAboveThePlansCost) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps);
+  plan_.lower_bound = static_cast<double>(plan_.regrasps) + 1.0;
+  const auto report = expect_rejected("count");
+  EXPECT_EQ(kinds(report), std::vector<std::string>{"count"}) << describe(report);
+}
+
+TEST_F(CorruptedChairPlan, RegraspCostAndALowerBoundBelowItAreValid) {
+  plan_.regrasp_cost = static_cast<double>(plan_.regrasps);
+  plan_.lower_bound = 0.0;
+  EXPECT_TRUE(validate_plan(chair().problem, plan_).valid());
 }
 
 TEST_F(CorruptedChairPlan, WrongGraspPose) {
