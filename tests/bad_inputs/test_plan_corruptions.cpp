@@ -117,7 +117,8 @@ class PlanCorruptions : public ::testing::Test {
   static void SetUpTestSuite() {
     folder_ = new TempFolder();
     const std::string fresh = folder_->file("fresh.json");
-    const auto planned = run_tenon({"plan", kProblem, "--seed", "1", "--out", fresh, "--quiet"});
+    const auto planned = run_tenon(
+        {"plan", kProblem, "--planner", "exact", "--seed", "1", "--out", fresh, "--quiet"});
     ASSERT_EQ(planned.exit_code, 0) << planned.err;
     plan_ = new json(json::parse(slurp(fresh)));
     collect(*plan_, json::json_pointer(), *fields_);

@@ -1,10 +1,12 @@
 #include "tenon/exchange/cost_network.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
 #include "tenon/core/error.h"
+#include "tenon/core/text.h"
 
 namespace tenon::exchange {
 namespace {
@@ -126,8 +128,18 @@ std::size_t CostNetwork::tuple_count() const {
   return count;
 }
 
-Cost regrasp_cost(const scene::Problem& /*problem*/, const scene::SequentialPair& /*pair*/) {
-  return 1;
+// toulbar2's costs are whole numbers, so a fractional regrasp cost cannot be written exactly.
+Cost regrasp_cost(const scene::Problem& problem, const scene::SequentialPair& pair) {
+  const double cost = pair.regrasp_cost;
+  if (cost != std::floor(cost) || cost > 1e12) {
+    throw Error("the regrasp cost of the pair " + in_quotes(problem.operation(pair.producer).name) +
+                    " -> " + in_quotes(problem.operation(pair.consumer).name) + " is " +
+                    number_text(cost) +
+                    "; toulbar2 takes whole costs, so scale every regrasp_cost of the "
+                    "problem to whole numbers before exporting",
+                ErrorKind::kInput);
+  }
+  return static_cast<Cost>(cost);
 }
 
 CostNetwork build_cost_network(planners::GraspCsp& csp) {
