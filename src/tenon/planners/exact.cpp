@@ -46,9 +46,11 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
   return tree;
 }
 
+// One thread unless asked for more: the label queries of one operation run in parallel give the
+// same plan, but how many searches they take depends on which finishes first, so a work budget
+// would stop them at different points from run to run.
 int thread_count(const PlannerOptions& options) {
-  if (options.threads > 0) return options.threads;
-  return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  return options.threads > 0 ? options.threads : 1;
 }
 
 class ExactPlanner final : public Planner {
