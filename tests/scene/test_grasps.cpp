@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/test_parts.h"
 #include "tenon/core/error.h"
 #include "tenon/geometry/collision.h"
 #include "tenon/robot/youbot.h"
@@ -13,28 +14,15 @@
 namespace tenon::scene {
 namespace {
 
+using testing::make_part;
+using testing::TestPart;
+using testing::youbot_gripper;
+
 using geometry::Box;
 using geometry::CollisionBody;
 using geometry::CompositeShape;
 using geometry::Cylinder;
 using geometry::Primitive;
-
-const robot::GripperGeometry& youbot_gripper() {
-  static const auto model = robot::make_youbot();
-  return model->gripper();
-}
-
-struct TestPart {
-  CompositeShape shape;
-  CollisionBody body;
-};
-
-TestPart make_part(std::vector<Primitive> primitives) {
-  TestPart part;
-  part.shape.primitives = primitives;
-  part.body = CollisionBody("part", std::move(primitives));
-  return part;
-}
 
 TestPart panel() {  // the chair back: 0.30 m wide, 0.012 m thick, 0.25 m tall
   return make_part({{Box{Vec3(0.30, 0.012, 0.25)}, Pose::Identity(), "panel"}});

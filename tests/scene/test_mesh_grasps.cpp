@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/box_mesh.h"
+#include "scene/test_parts.h"
 #include "tenon/geometry/collision.h"
 #include "tenon/robot/youbot.h"
 #include "tenon/scene/grasps.h"
@@ -12,6 +14,10 @@
 namespace tenon::scene {
 namespace {
 
+using testing::make_part;
+using testing::TestPart;
+using testing::youbot_gripper;
+
 using geometry::Box;
 using geometry::CollisionBody;
 using geometry::CompositeShape;
@@ -19,36 +25,7 @@ using geometry::Primitive;
 using geometry::TriangleMesh;
 using MeshPtr = std::shared_ptr<const TriangleMesh>;
 
-const robot::GripperGeometry& youbot_gripper() {
-  static const auto model = robot::make_youbot();
-  return model->gripper();
-}
-
-struct TestPart {
-  CompositeShape shape;
-  CollisionBody body;
-};
-
-TestPart make_part(std::vector<Primitive> primitives) {
-  TestPart part;
-  part.shape.primitives = primitives;
-  part.body = CollisionBody("part", std::move(primitives));
-  return part;
-}
-
-// A box centred on its frame as 12 triangles, counter-clockwise seen from outside.
-MeshPtr box_mesh(const Vec3& size) {
-  auto mesh = std::make_shared<TriangleMesh>();
-  for (int i = 0; i < 8; ++i) {
-    mesh->vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
-                                (i & 4 ? 0.5 : -0.5) * size.z());
-  }
-  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  for (const auto& f : faces) mesh->triangles.emplace_back(f[0], f[1], f[2]);
-  mesh->source = "box mesh";
-  return mesh;
-}
+using tenon::testing::box_mesh;
 
 // A prism along z of the given length over the trapezoid with corners (+-bottom/2, 0) and
 // (+-top/2, height): its two slanted sides lean toward each other.
