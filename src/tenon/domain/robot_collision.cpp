@@ -20,6 +20,7 @@ RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::Ro
     : domains_(domains),
       model_(model),
       bodies_(domains.bodies_per_robot),
+      world_(robot::RobotInWorld::on_floor(model, domains.floor_height)),
       poses_(domains, model, posed_values),
       tables_(domains.variables.size() * domains.variables.size()) {}
 
@@ -81,7 +82,11 @@ void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool colli
 }
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
-  return robots_overlap(x, u, y, v) && narrow_phase(x, u, y, v);
+  if (!robots_overlap(x, u, y, v)) return false;
+  robot::WorldBodies posed_u, posed_v;
+  world_.world_bodies(domains_.variable(x).values.at(u.index()).q, posed_u);
+  world_.world_bodies(domains_.variable(y).values.at(v.index()).q, posed_v);
+  return bodies_collide(posed_u, posed_v);
 }
 
 bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const {
@@ -91,7 +96,11 @@ bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, 
 
 bool RobotCollisionQuery::narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const {
   const robot::WorldBodies& posed_u = poses_.bodies(x, u);
-  const robot::WorldBodies& posed_v = poses_.bodies(y, v);
+  return bodies_collide(posed_u, poses_.bodies(y, v));
+}
+
+bool RobotCollisionQuery::bodies_collide(const robot::WorldBodies& posed_u,
+                                         const robot::WorldBodies& posed_v) const {
   const auto bodies = model_.bodies();
   for (std::size_t i = 0; i < bodies_; ++i) {
     const auto& box_i = posed_u.body_aabbs[i];

@@ -26,7 +26,8 @@ class RobotCollisionQuery {
                       std::size_t posed_values = BodyPoseCache::kDefaultCapacity);
 
   [[nodiscard]] bool collide(VariableId x, ValueId u, VariableId y, ValueId v);
-  // The same answer without the memo (for tests). The validator does not use it: it tests robot
+  // The same answer without the memo and without the shared pose cache, so that several threads
+  // may ask at once (the exact planner does). The validator does not use it: it tests robot
   // against robot with its own code on purpose (N-version checking, validate/validate.cpp).
   [[nodiscard]] bool collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const;
 
@@ -55,10 +56,13 @@ class RobotCollisionQuery {
   [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
   // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
   [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
+  [[nodiscard]] bool bodies_collide(const robot::WorldBodies& posed_u,
+                                    const robot::WorldBodies& posed_v) const;
 
   const Domains& domains_;
   const robot::RobotModel& model_;
   std::size_t bodies_;
+  robot::RobotInWorld world_;                       // for poses outside the cache
   mutable BodyPoseCache poses_;                     // posing a value changes no answer
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
   std::size_t dense_bytes_ = 0;                     // of the dense tables
