@@ -23,8 +23,8 @@ RobotTeam youbots(int count) {
           .count = count};
 }
 
-// Two bars picked, then joined; the join is added first, as a file may list it.
-ProblemBuilder two_bars() {
+// Two bars joined with the rod `rod_y` beside the bar; nothing picked yet.
+ProblemBuilder bars_joined(double rod_y) {
   ProblemBuilder builder("two_bars");
   builder.set_team(youbots(2));
   builder.add_part({.name = "bar", .shape = bar_shape()});
@@ -32,8 +32,14 @@ ProblemBuilder two_bars() {
   builder.add_assembly_operation(
       {.name = "join",
        .output = "frame",
-       .inputs = {{.assembly = "bar"}, {.assembly = "rod", .X_OI = make_pose(Vec3(0, 0.1, 0))}},
+       .inputs = {{.assembly = "bar"}, {.assembly = "rod", .X_OI = make_pose(Vec3(0, rod_y, 0))}},
        .X_WO = make_pose(Vec3(1, 0, 0.3))});
+  return builder;
+}
+
+// Two bars picked, then joined; the join is added first, as a file may list it.
+ProblemBuilder two_bars() {
+  ProblemBuilder builder = bars_joined(0.1);
   builder.add_pick({.name = "pick_rod", .part = "rod", .X_WP = make_pose(Vec3(2, 0, 0.01))});
   builder.add_pick({.name = "pick_bar", .part = "bar", .X_WP = make_pose(Vec3(3, 0, 0.01))});
   return builder;
@@ -279,15 +285,7 @@ TEST(SceneCheck, APartInsideTheStandItIsPickedFromIsRefused) {
 }
 
 TEST(SceneCheck, InputsThatInterpenetrateAreRefused) {
-  ProblemBuilder builder("two_bars");
-  builder.set_team(youbots(2));
-  builder.add_part({.name = "bar", .shape = bar_shape()});
-  builder.add_part({.name = "rod", .shape = bar_shape()});
-  builder.add_assembly_operation(
-      {.name = "join",
-       .output = "frame",
-       .inputs = {{.assembly = "bar"}, {.assembly = "rod", .X_OI = make_pose(Vec3(0, 0.01, 0))}},
-       .X_WO = make_pose(Vec3(1, 0, 0.3))});
+  ProblemBuilder builder = bars_joined(0.01);
   expect_words(build_error(builder),
                {"operation 'join'", "part 'bar' penetrates part 'rod'", "by about 10 mm"});
 }
