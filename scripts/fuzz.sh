@@ -36,7 +36,9 @@ for file in tests/fuzz/corpus/plan/*; do
 done
 
 # Per input: 25 s at most (a problem with the finest default discretization loads in well under
-# a second here), 2 GB, 64 kB (the largest example is 17 kB).
+# a second here), 2 GB in all and 512 MB in one allocation (caught at once, with the allocation's
+# stack and the input kept, where the 2 GB limit is checked only once a second), 64 kB (the
+# largest example is 17 kB).
 # Allocation stacks of 8 frames: every distinct stack is kept for the whole run, and with the
 # default 30 the memory they take alone grows past the limit in a long run.
 export ASAN_OPTIONS="detect_leaks=1:malloc_context_size=8"
@@ -45,7 +47,8 @@ failed=()
 for target in problem plan; do
   log="build-fuzz/fuzz_$target.log"
   status=0
-  build-fuzz/fuzz_$target -runs="$runs" -timeout=25 -rss_limit_mb=2048 -max_len=65536 \
+  build-fuzz/fuzz_$target -runs="$runs" -timeout=25 -rss_limit_mb=2048 -malloc_limit_mb=512 \
+    -max_len=65536 \
     -dict="tests/fuzz/$target.dict" -artifact_prefix="build-fuzz/artifacts/$target-" \
     -print_final_stats=1 "build-fuzz/corpus/$target" "build-fuzz/seeds/$target" \
     >"$log" 2>&1 || status=$?

@@ -4,24 +4,23 @@
 #   2. the same sources built with AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-
 #      overflow added) into ./build-asan, running the tests labelled quick there
 #      (scripts/test-sanitized.sh; the slow ones have run in step 1);
-#   3. with --fuzz only: the libFuzzer targets (problem loader, plan reader) for FUZZ_RUNS inputs
-#      each, 20000 unless set (scripts/fuzz.sh, ./build-fuzz). Not in the default run while the
-#      problem loader has an open out-of-memory finding.
+#   3. the libFuzzer targets (problem loader, plan reader) for FUZZ_RUNS inputs each, 20000 unless
+#      set (scripts/fuzz.sh, ./build-fuzz).
 # Stops at the first step that fails. Options, for working on tenon rather than for CI:
 #   --quick          step 1 with the quick tests only (ctest -L quick), a few minutes
 #   --no-sanitizers  leave out step 2
-#   --fuzz           add step 3
+#   --no-fuzz        leave out step 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
 labels=()
 sanitizers=1
-fuzz=0
+fuzz=1
 for option in "$@"; do
   case "$option" in
     --quick) labels=(-L quick) sanitizers=0 fuzz=0 ;;
     --no-sanitizers) sanitizers=0 ;;
-    --fuzz) fuzz=1 ;;
-    *) echo "usage: scripts/test.sh [--quick] [--no-sanitizers] [--fuzz]" >&2; exit 2 ;;
+    --no-fuzz) fuzz=0 ;;
+    *) echo "usage: scripts/test.sh [--quick] [--no-sanitizers] [--no-fuzz]" >&2; exit 2 ;;
   esac
 done
 

@@ -1,6 +1,7 @@
 #include "tenon/io/problem_yaml.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -420,11 +421,19 @@ class ProblemLoader {
   }
 
  private:
-  // The file's one YAML document; a second one (after `---`) is an error, not ignored.
+  // The file's one YAML document; a second one (after `---`, or after a `%` directive line) is an
+  // error, not ignored. yaml-cpp's LoadAll is not used: on some malformed input (a `%` line inside
+  // a document) it returns empty documents forever, so the file is parsed for its first document
+  // and then asked once whether another follows.
   YAML::Node parse_one_document(const std::string& text) const {
-    std::vector<YAML::Node> documents;
+    YAML::Node document;
+    bool another_follows = false;
     try {
-      documents = YAML::LoadAll(text);
+      document = YAML::Load(text);
+      std::istringstream stream(text);
+      YAML::Parser parser(stream);
+      DocumentSkipper skipper;
+      if (parser.HandleNextDocument(skipper)) another_follows = parser.HandleNextDocument(skipper);
     } catch (const YAML::DeepRecursion& e) {
       throw InputError({source_.file(), e.mark.line + 1, e.mark.column + 1},
                        "the YAML nests " + std::to_string(e.depth()) +
@@ -434,16 +443,36 @@ class ProblemLoader {
       throw InputError({source_.file(), e.mark.line + 1, e.mark.column + 1},
                        "YAML syntax error: " + e.msg);
     }
-    if (documents.size() > 1) {
+    if (another_follows) {
       throw InputError({source_.file(), second_document_line(text), 1},
                        "the problem file holds more than one YAML document (a second one starts "
-                       "after '---'); give one problem per file");
+                       "after '---', or with a line beginning with '%', a YAML directive); give "
+                       "one problem per file");
     }
-    return documents.empty() ? YAML::Node() : documents.front();
+    return document;
   }
 
-  // The line of the second document start marker, or of the first when the file does not begin
-  // with one; 0 when there is none (a document ended with '...' and another begun without '---').
+  // Reads a document's events and keeps none of them: all the second parse needs to know is
+  // whether a document is there.
+  class DocumentSkipper final : public YAML::EventHandler {
+   public:
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  };
+
+  // The line of the second document start marker (or of the first when the file does not begin
+  // with one), or of a directive line after content; 0 when there is none (a document ended with
+  // '...' and another begun without '---').
   static int second_document_line(const std::string& text) {
     std::istringstream lines(text);
     std::string line;
@@ -454,6 +483,7 @@ class ProblemLoader {
       const bool marker = line.rfind("---", 0) == 0 && (line.size() == 3 || line[3] == ' ' ||
                                                         line[3] == '\t' || line[3] == '\r');
       if (marker && (++markers == 2 || content_seen)) return number;
+      if (content_seen && line.rfind('%', 0) == 0) return number;
       const auto first = line.find_first_not_of(" \t\r");
       if (!marker && first != std::string::npos && line[first] != '#') content_seen = true;
     }
