@@ -571,6 +571,21 @@ class ProblemModelling {
     }
   }
 
+  // With the work cap raised, a grasp step can still ask for more samples along one edge than
+  // an axis takes. That is the step's fault: the error names the part and points at the field.
+  std::vector<Grasp> generate_part_grasps(Part& part, const robot::GripperGeometry& gripper,
+                                          const GraspGenerationOptions& options) const {
+    try {
+      return generate_grasps(part.shape, part.body, gripper, options, &part.mesh_grasp_stats);
+    } catch (const InputError&) {
+      throw;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kInput) throw;
+      fail(at(spec_.discretization_fields_.grasp_step, spec_.discretization_where_),
+           "part " + in_quotes(part.name) + ": " + e.what());
+    }
+  }
+
   void attach_grasps(Problem& problem) const {
     const robot::GripperGeometry& gripper = problem.team.model->gripper();
     GraspGenerationOptions options;
@@ -580,8 +595,7 @@ class ProblemModelling {
       const PartSpec& spec = spec_.parts_[p];
       Part& part = problem.parts[p];
       if (spec.grasps.empty()) {
-        part.grasps =
-            generate_grasps(part.shape, part.body, gripper, options, &part.mesh_grasp_stats);
+        part.grasps = generate_part_grasps(part, gripper, options);
         if (part.grasps.empty()) fail_without_grasps(spec, part, gripper);
         continue;
       }
