@@ -38,3 +38,5 @@ install(FILES ${PROJECT_BINARY_DIR}/tenonConfig.cmake ${PROJECT_BINARY_DIR}/teno
 
 install(TARGETS tenon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tenon/examples)
+# The shipped robot descriptions (URDF), which examples name by relative path.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tenon/data/robots)

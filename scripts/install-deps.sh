@@ -15,6 +15,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
+  liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   gnuplot-nox python3
   toulbar2 time
   libjs-three chromium

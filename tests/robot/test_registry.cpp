@@ -34,7 +34,7 @@ bool same_limits(const RobotModel& a, const RobotModel& b) {
 
 TEST(RobotRegistry, DefaultRegistryShipsTheYouBot) {
   const RobotRegistry& registry = default_robot_registry();
-  EXPECT_EQ(registry.names(), std::vector<std::string>{"youbot"});
+  EXPECT_EQ(registry.names(), (std::vector<std::string>{"youbot", "urdf"}));
   EXPECT_EQ(&registry, &default_robot_registry());  // built once
   const RobotModelType* youbot = registry.find("youbot");
   ASSERT_NE(youbot, nullptr);
@@ -61,7 +61,7 @@ TEST(RobotRegistry, GivenOptionsReachTheModel) {
 
 TEST(RobotRegistry, UnknownModelListsTheKnownOnes) {
   const InputError error = make_error(default_robot_registry(), "pr2", {});
-  EXPECT_EQ(error.message(), "unknown robot model 'pr2'; known models: youbot");
+  EXPECT_EQ(error.message(), "unknown robot model 'pr2'; known models: youbot, urdf");
   EXPECT_EQ(error.where().line, 2);
 }
 

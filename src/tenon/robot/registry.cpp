@@ -135,6 +135,13 @@ const std::string& RobotOptionValues::text(std::string_view name) const {
   return std::get<std::string>(given);
 }
 
+SourceLocation RobotOptionValues::where(std::string_view name) const {
+  for (std::size_t i = 0; i < values_.size() && i < where_.size(); ++i) {
+    if (values_[i].first == name) return where_[i];
+  }
+  return {};
+}
+
 const RobotOptionSpec* RobotModelType::find_option(std::string_view option) const {
   for (const RobotOptionSpec& spec : options) {
     if (spec.name == option) return &spec;
@@ -189,7 +196,12 @@ std::vector<std::string> RobotRegistry::names() const {
 RobotModelPtr RobotRegistry::make(const std::string& name, const RobotModelOptions& options,
                                   const SourceLocation& where) const {
   const RobotModelType& type = require(name, where);
-  return type.make(RobotOptionValues(type.name, resolve(type, options)));
+  std::vector<SourceLocation> where_given;
+  for (const RobotOptionSpec& spec : type.options) {
+    const RobotOption* given = options.find(spec.name);
+    where_given.push_back(given != nullptr ? given->where : SourceLocation{});
+  }
+  return type.make(RobotOptionValues(type.name, resolve(type, options), std::move(where_given)));
 }
 
 RobotModelType youbot_model_type() {
@@ -228,6 +240,7 @@ const RobotRegistry& default_robot_registry() {
   static const RobotRegistry registry = [] {
     RobotRegistry built;
     built.add(youbot_model_type());
+    built.add(urdf_model_type());
     return built;
   }();
   return registry;

@@ -82,20 +82,25 @@ class RobotModelOptions {
 // What a factory receives: a value for every declared option, checked against its kind and bound.
 class RobotOptionValues {
  public:
-  RobotOptionValues(std::string model, std::vector<std::pair<std::string, OptionValue>> values)
-      : model_(std::move(model)), values_(std::move(values)) {}
+  RobotOptionValues(std::string model, std::vector<std::pair<std::string, OptionValue>> values,
+                    std::vector<SourceLocation> where = {})
+      : model_(std::move(model)), values_(std::move(values)), where_(std::move(where)) {}
 
   // The value of a declared option; asking for an undeclared one or the wrong kind is a bug in
   // the factory and throws Error.
   [[nodiscard]] double number(std::string_view name) const;
   [[nodiscard]] bool flag(std::string_view name) const;
   [[nodiscard]] const std::string& text(std::string_view name) const;
+  // Where the option was given (its file resolves paths relative to the problem file); unknown
+  // (empty file, line 0) for a default or an option given in code.
+  [[nodiscard]] SourceLocation where(std::string_view name) const;
 
  private:
   [[nodiscard]] const OptionValue& value(std::string_view name) const;
 
   std::string model_;
   std::vector<std::pair<std::string, OptionValue>> values_;
+  std::vector<SourceLocation> where_;  // parallel to values_, or empty
 };
 
 // A robot model as the registry knows it.
@@ -136,7 +141,12 @@ class RobotRegistry {
 // hardware_joint_limits and collision_padding (the fields of YouBotOptions).
 RobotModelType youbot_model_type();
 
-// The robot models tenon ships: "youbot". Built once.
+// A robot read from a URDF file (urdf.h, chain_robot.h; docs/robots.md): option urdf (the file,
+// relative to the problem file), base_link, tool_link, base, the grasp frame in the tool link,
+// the parametric gripper, the self-collision pairs and the IK's restarts and seed.
+RobotModelType urdf_model_type();
+
+// The robot models tenon ships: "youbot" and "urdf". Built once.
 const RobotRegistry& default_robot_registry();
 
 // "a number", "true or false", "a text": what an option of that kind expects.

@@ -1,0 +1,156 @@
+// The "urdf" robot model type: a URDF file read into the generic chain model.
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "tenon/core/error.h"
+#include "tenon/core/text.h"
+#include "tenon/robot/chain_robot.h"
+#include "tenon/robot/registry.h"
+#include "tenon/robot/urdf.h"
+#include "tenon/robot/youbot.h"
+
+namespace tenon::robot {
+namespace {
+
+RobotOptionSpec number(std::string name, std::string unit, OptionBound bound, double value,
+                       std::string help) {
+  return {.name = std::move(name),
+          .kind = OptionKind::kNumber,
+          .unit = std::move(unit),
+          .bound = bound,
+          .default_value = value,
+          .help = std::move(help)};
+}
+
+RobotOptionSpec text(std::string name, std::string value, std::string help) {
+  return {.name = std::move(name),
+          .kind = OptionKind::kText,
+          .unit = "",
+          .bound = OptionBound::kAny,
+          .default_value = std::move(value),
+          .help = std::move(help)};
+}
+
+std::vector<RobotOptionSpec> urdf_options() {
+  const ParametricGripper gripper;
+  return {
+      text("urdf", "", "The URDF file, relative to the problem file."),
+      text("base_link", "base_link", "The link the arm starts from; fixed to the URDF root."),
+      text("tool_link", "tool0", "The link the gripper is mounted on."),
+      text("base", "fixed", "fixed (an arm on its mount) or mobile (a base on the floor)."),
+      number("grasp_x", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: x."),
+      number("grasp_y", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: y."),
+      number("grasp_z", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: z."),
+      number("grasp_roll", "rad", OptionBound::kAny, 0, "Grasp frame G in the tool link: roll."),
+      number("grasp_pitch", "rad", OptionBound::kAny, 0, "Grasp frame G in the tool link: pitch."),
+      number("grasp_yaw", "rad", OptionBound::kAny, 0, "Grasp frame G in the tool link: yaw."),
+      number("max_gripper_opening", "m", OptionBound::kPositive, gripper.max_opening,
+             "Widest distance between the finger inner faces."),
+      number("finger_width", "m", OptionBound::kPositive, gripper.finger_size.x(),
+             "Finger box size along G's x."),
+      number("finger_thickness", "m", OptionBound::kPositive, gripper.finger_size.y(),
+             "Finger box size along the closing axis (G's y), outward from the inner face."),
+      number("finger_length", "m", OptionBound::kPositive, gripper.finger_size.z(),
+             "Finger box size along the approach (G's z)."),
+      number("finger_center_x", "m", OptionBound::kAny, 0, "Finger box centre along G's x."),
+      number("finger_center_z", "m", OptionBound::kAny, 0, "Finger box centre along G's z."),
+      text("self_collision_pairs", "",
+           "Body pairs to check, as 'a:b c:d'; replaces the pairs computed from the chain."),
+      number("self_collision_samples", "", OptionBound::kPositive, 100,
+             "Configurations sampled to find the body pairs that always collide."),
+      number("ik_restarts", "", OptionBound::kPositive, 24, "Starts of the numerical IK."),
+      number("ik_seed", "", OptionBound::kNonNegative, 1, "Seed of the IK starts and samples."),
+      text("analytic_ik", "", "youbot: the youBot's closed-form IK and base placements."),
+  };
+}
+
+int whole(const RobotOptionValues& values, const std::string& name) {
+  const double value = values.number(name);
+  if (value != std::floor(value) || value > 1e9) {
+    throw InputError(values.where(name),
+                     name + " must be a whole number, got " + number_text(value));
+  }
+  return static_cast<int>(value);
+}
+
+std::vector<std::pair<std::string, std::string>> body_pairs(const RobotOptionValues& values) {
+  std::string list = values.text("self_collision_pairs");
+  for (char& c : list) c = c == ',' ? ' ' : c;
+  std::istringstream in(list);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (std::string pair; in >> pair;) {
+    const std::size_t colon = pair.find(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == pair.size()) {
+      throw InputError(
+          values.where("self_collision_pairs"),
+          "self_collision_pairs: expected body pairs as 'a:b', got " + in_quotes(pair));
+    }
+    pairs.emplace_back(pair.substr(0, colon), pair.substr(colon + 1));
+  }
+  return pairs;
+}
+
+std::string urdf_path(const RobotOptionValues& values) {
+  const std::string& given = values.text("urdf");
+  if (given.empty()) {
+    throw InputError(values.where("urdf"),
+                     "robot model 'urdf' needs the option urdf: the URDF file, relative to the "
+                     "problem file");
+  }
+  const std::filesystem::path path(given);
+  const std::string& problem_file = values.where("urdf").file;
+  if (path.is_absolute() || problem_file.empty()) return given;
+  return (std::filesystem::path(problem_file).parent_path() / path).string();
+}
+
+ChainRobotOptions chain_options(const RobotOptionValues& values) {
+  ChainRobotOptions options;
+  const std::string& base = values.text("base");
+  if (base != "fixed" && base != "mobile") {
+    throw InputError(values.where("base"), "base must be fixed or mobile, got " + in_quotes(base));
+  }
+  options.base = base == "fixed" ? BaseMode::kFixed : BaseMode::kMobile;
+  options.X_TG = make_pose_xyz_rpy(values.number("grasp_x"), values.number("grasp_y"),
+                                   values.number("grasp_z"), values.number("grasp_roll"),
+                                   values.number("grasp_pitch"), values.number("grasp_yaw"));
+  options.gripper = {
+      .max_opening = values.number("max_gripper_opening"),
+      .finger_size = Vec3(values.number("finger_width"), values.number("finger_thickness"),
+                          values.number("finger_length")),
+      .finger_center_x = values.number("finger_center_x"),
+      .finger_center_z = values.number("finger_center_z")};
+  options.self_collision_pairs = body_pairs(values);
+  options.self_collision_samples = whole(values, "self_collision_samples");
+  options.ik_restarts = whole(values, "ik_restarts");
+  options.seed = static_cast<std::uint64_t>(whole(values, "ik_seed"));
+  const std::string& analytic = values.text("analytic_ik");
+  if (analytic == "youbot") {
+    options.analytic = make_youbot({.max_gripper_opening = options.gripper.max_opening});
+  } else if (!analytic.empty()) {
+    throw InputError(
+        values.where("analytic_ik"),
+        "analytic_ik: tenon has the closed form of youbot only, got " + in_quotes(analytic));
+  }
+  return options;
+}
+
+}  // namespace
+
+RobotModelType urdf_model_type() {
+  return {.name = "urdf",
+          .description =
+              "A robot read from a URDF file: a fixed arm or a mobile manipulator "
+              "(docs/robots.md)",
+          .options = urdf_options(),
+          .make = [](const RobotOptionValues& values) {
+            ChainRobotOptions options = chain_options(values);
+            const std::string path = urdf_path(values);
+            options.name = "urdf:" + std::filesystem::path(path).stem().string();
+            KinematicChain chain = read_urdf(path, {.base_link = values.text("base_link"),
+                                                    .tool_link = values.text("tool_link")});
+            return make_chain_robot(std::move(chain), options);
+          }};
+}
+
+}  // namespace tenon::robot
