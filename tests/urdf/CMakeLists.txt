@@ -1,2 +1,3 @@
-set(tenon_slow_cases_urdf "ChainIkSlow.*")
-tenon_test(urdf SOURCES test_urdf_reader.cpp test_chain_robot.cpp DEPENDS tenon::robot)
+set(tenon_slow_cases_urdf "ChainIkSlow.*:ChairUrdf.Reaches*:CellArms.*")
+tenon_test(urdf SOURCES test_urdf_reader.cpp test_chain_robot.cpp test_urdf_examples.cpp
+           DEPENDS tenon::robot tenon::planners tenon::io tenon::validate)

@@ -1,0 +1,3 @@
+robot name="broken"
+  <link name="base_link">
+</robot>
