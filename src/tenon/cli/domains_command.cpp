@@ -33,8 +33,11 @@ GraspSet grasps_of(const domain::Variable& variable) {
   return seen;
 }
 
+// The grasps of the part a variable realizes, whichever arm realizes them.
 std::size_t distinct_grasps(const domain::Variable& variable) {
-  return grasps_of(variable).size();
+  GraspSet seen;
+  for (const auto& value : variable.values) seen.insert({value.part, value.grasp});
+  return seen.size();
 }
 
 // For a sequential pair: how many grasp identities the consumer's variable shares with each input

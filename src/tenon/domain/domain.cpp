@@ -124,7 +124,7 @@ class VariableBuilder {
               ++stats.held_assembly;
               continue;
           }
-          variable.values.push_back({q, grasp.part, grasp.grasp});
+          variable.values.push_back({q, grasp.part, grasp.grasp, model_.arm_of(q.base)});
           variable.robot_aabbs.push_back(posed.robot_aabb);
         }
       }

@@ -21,8 +21,9 @@ struct Value {
   robot::RobotConfiguration q;
   PartId part;    // the part of the input assembly the gripper holds
   GraspId grasp;  // index into that part's grasps
+  int arm = -1;   // the fixed arm whose mount q.base is (RobotModel::arm_of); -1 for mobile robots
 
-  [[nodiscard]] scene::GraspIdentity identity() const { return {part, grasp}; }
+  [[nodiscard]] scene::GraspIdentity identity() const { return {part, grasp, arm}; }
 };
 
 // Why candidate configurations were rejected. A candidate is counted once, under the first check

@@ -524,6 +524,14 @@ class ProblemLoader {
       }
     }
     team.model = robots_.make(type.name, team.options);
+    // Fixed-base arms: the team is the arms on their mounts, one robot per mount.
+    const auto mounts = team.model->fixed_mounts().size();
+    if (mounts > 0 && static_cast<std::size_t>(team.count) != mounts) {
+      throw InputError(source_.where(map.require("count")),
+                       "robot count " + std::to_string(team.count) + " but " +
+                           std::to_string(mounts) +
+                           " mounts: fixed-base arms need one mount each (option mounts)");
+    }
     builder.set_team(std::move(team), source_.where(node));
   }
 

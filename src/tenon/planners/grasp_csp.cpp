@@ -23,7 +23,10 @@ class RobotCollisionOracle final : public csp::ConflictOracle {
 }  // namespace
 
 std::int64_t GraspCsp::grasp_label(const scene::GraspIdentity& identity) {
-  return (static_cast<std::int64_t>(identity.part.value()) << 32) |
+  // The arm (fixed-base robots only) above the part; -1, every mobile robot, leaves the label as
+  // it was before arms existed.
+  const auto arm = static_cast<std::int64_t>(identity.arm + 1);
+  return (arm << 48) + (static_cast<std::int64_t>(identity.part.value()) << 32) +
          static_cast<std::uint32_t>(identity.grasp.value());
 }
 

@@ -53,7 +53,10 @@ class ChainRobot final : public RobotModel {
 
   std::string_view name() const override { return options_.name; }
   std::span<const JointLimit> joint_limits() const override { return limits_; }
-  double base_height() const override { return chain_.X_RootBase.translation().z(); }
+  double base_height() const override {
+    return options_.mount_height + chain_.X_RootBase.translation().z();
+  }
+  std::span<const PlanarPose> fixed_mounts() const override { return options_.mounts; }
   const GripperGeometry& gripper() const override { return gripper_; }
   std::span<const RobotBody> bodies() const override { return bodies_; }
   void body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB) const override;
@@ -90,6 +93,12 @@ ChainRobot::ChainRobot(KinematicChain chain, const ChainRobotOptions& options)
   const Pose& X = chain_.X_RootBase;
   lift_only_ =
       X.linear() == Mat3::Identity() && X.translation().x() == 0 && X.translation().y() == 0;
+  if (options_.base == BaseMode::kFixed && options_.mounts.empty()) {
+    options_.mounts.push_back({});
+  }
+  if (options_.base == BaseMode::kMobile && !options_.mounts.empty()) {
+    throw InputError({chain_.source, 0, 0}, "mounts are for base: fixed; a mobile base has none");
+  }
   if (options_.base == BaseMode::kMobile && options_.analytic == nullptr) {
     throw InputError({chain_.source, 0, 0},
                      "base: mobile needs base placements, which tenon has so far only for the "
@@ -106,10 +115,9 @@ ChainRobot::ChainRobot(KinematicChain chain, const ChainRobotOptions& options)
 }
 
 Pose ChainRobot::base_link_pose(const PlanarPose& base) const {
-  if (lift_only_) {
-    return make_pose(Vec3(base.x, base.y, chain_.X_RootBase.translation().z()), rot_z(base.yaw));
-  }
-  return make_pose(Vec3(base.x, base.y, 0.0), rot_z(base.yaw)) * chain_.X_RootBase;
+  if (lift_only_) return make_pose(Vec3(base.x, base.y, base_height()), rot_z(base.yaw));
+  return make_pose(Vec3(base.x, base.y, options_.mount_height), rot_z(base.yaw)) *
+         chain_.X_RootBase;
 }
 
 void ChainRobot::add_bodies() {
@@ -271,14 +279,16 @@ std::vector<IkSolution> ChainRobot::inverse_kinematics(const Pose& X_WG,
 std::vector<PlanarPose> ChainRobot::base_placements(
     const Pose& X_WG, const BasePlacementResolution& resolution) const {
   if (options_.analytic != nullptr) return options_.analytic->base_placements(X_WG, resolution);
-  const PlanarPose mount{};
-  if (inverse_kinematics(X_WG, mount).empty()) return {};
-  return {mount};
+  std::vector<PlanarPose> reachable;
+  for (const PlanarPose& mount : options_.mounts) {
+    if (!inverse_kinematics(X_WG, mount).empty()) reachable.push_back(mount);
+  }
+  return reachable;
 }
 
 double ChainRobot::base_placement_work_bound(const BasePlacementResolution& resolution) const {
   if (options_.analytic != nullptr) return options_.analytic->base_placement_work_bound(resolution);
-  return 1.0;
+  return static_cast<double>(options_.mounts.size());
 }
 
 }  // namespace

@@ -12,8 +12,9 @@
 namespace tenon::robot {
 
 // How the robot's root frame R stands in the world.
-//   kFixed: R is the mount; the base pose is always (0, 0, 0) and base_placements() offers it
-//   alone, when the gripper pose is reachable from it.
+//   kFixed: arms on mounts; the base pose of a configuration is one of `mounts` (x, y, yaw of the
+//   URDF root on the floor, lifted by mount_height) and base_placements() offers every mount from
+//   which the gripper pose is reachable. With no mounts given, the one mount is (0, 0, 0).
 //   kMobile: R is the floor under a planar base (like the youBot); the base pose (x, y, yaw) moves
 //   the URDF root on the floor. Base placements come from an analytic model (analytic_ik).
 enum class BaseMode { kFixed, kMobile };
@@ -30,7 +31,9 @@ struct ParametricGripper {
 struct ChainRobotOptions {
   std::string name = "urdf";
   BaseMode base = BaseMode::kFixed;
-  Pose X_TG = Pose::Identity();  // the grasp frame G in the tool link
+  std::vector<PlanarPose> mounts;  // kFixed: one per arm
+  double mount_height = 0.0;       // kFixed: the mounting surface above the floor (m)
+  Pose X_TG = Pose::Identity();    // the grasp frame G in the tool link
   ParametricGripper gripper;
   // Self-collision pairs by body name; when given, they replace the computed ones.
   std::vector<std::pair<std::string, std::string>> self_collision_pairs;

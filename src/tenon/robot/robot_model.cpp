@@ -1,5 +1,7 @@
 #include "tenon/robot/robot_model.h"
 
+#include <cmath>
+
 namespace tenon::robot {
 
 std::vector<geometry::Primitive> GripperGeometry::fingers(double opening) const {
@@ -36,6 +38,19 @@ bool RobotModel::self_collides(const RobotConfiguration& q) const {
     }
   }
   return false;
+}
+
+int RobotModel::arm_of(const PlanarPose& base) const {
+  const auto mounts = fixed_mounts();
+  for (std::size_t i = 0; i < mounts.size(); ++i) {
+    // A tolerance, as a plan file's numbers may come back rounded.
+    constexpr double kSame = 1e-9;
+    if (std::abs(mounts[i].x - base.x) <= kSame && std::abs(mounts[i].y - base.y) <= kSame &&
+        std::abs(wrap_angle(mounts[i].yaw - base.yaw)) <= kSame) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
 }
 
 }  // namespace tenon::robot

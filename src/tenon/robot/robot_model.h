@@ -117,6 +117,13 @@ class RobotModel {
 
   // True if the configuration collides with itself.
   [[nodiscard]] bool self_collides(const RobotConfiguration& q) const;
+
+  // The mounting poses of a team of fixed-base arms, one per arm, in the order of the problem
+  // file; empty for a mobile robot. A fixed arm's base pose is always one of them, so the base pose
+  // says which arm a configuration belongs to; mobile robots are interchangeable.
+  [[nodiscard]] virtual std::span<const PlanarPose> fixed_mounts() const { return {}; }
+  // The arm whose mount is `base` (within 1e-9), or -1 for a mobile robot or another pose.
+  [[nodiscard]] int arm_of(const PlanarPose& base) const;
 };
 
 using RobotModelPtr = std::shared_ptr<const RobotModel>;

@@ -38,7 +38,11 @@ std::vector<RobotOptionSpec> urdf_options() {
       text("urdf", "", "The URDF file, relative to the problem file."),
       text("base_link", "base_link", "The link the arm starts from; fixed to the URDF root."),
       text("tool_link", "tool0", "The link the gripper is mounted on."),
-      text("base", "fixed", "fixed (an arm on its mount) or mobile (a base on the floor)."),
+      text("base", "fixed", "fixed (arms on mounts) or mobile (a base on the floor)."),
+      text("mounts", "",
+           "base: fixed: one mount per arm, 'x y yaw_deg' (m, m, degrees), separated by ';'."),
+      number("mount_height", "m", OptionBound::kNonNegative, 0,
+             "base: fixed: height of the mounting surface above the floor."),
       number("grasp_x", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: x."),
       number("grasp_y", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: y."),
       number("grasp_z", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: z."),
@@ -91,6 +95,24 @@ std::vector<std::pair<std::string, std::string>> body_pairs(const RobotOptionVal
   return pairs;
 }
 
+std::vector<PlanarPose> mounts(const RobotOptionValues& values) {
+  std::vector<PlanarPose> poses;
+  std::istringstream list(values.text("mounts"));
+  for (std::string item; std::getline(list, item, ';');) {
+    if (item.find_first_not_of(" \t\n") == std::string::npos) continue;
+    std::istringstream in(item);
+    double x = 0, y = 0, yaw_deg = 0;
+    std::string rest;
+    if (!(in >> x >> y >> yaw_deg) || (in >> rest)) {
+      throw InputError(
+          values.where("mounts"),
+          "mounts: expected 'x y yaw_deg' per arm, separated by ';', got " + in_quotes(item));
+    }
+    poses.push_back({x, y, yaw_deg * kPi / 180});
+  }
+  return poses;
+}
+
 std::string urdf_path(const RobotOptionValues& values) {
   const std::string& given = values.text("urdf");
   if (given.empty()) {
@@ -111,6 +133,8 @@ ChainRobotOptions chain_options(const RobotOptionValues& values) {
     throw InputError(values.where("base"), "base must be fixed or mobile, got " + in_quotes(base));
   }
   options.base = base == "fixed" ? BaseMode::kFixed : BaseMode::kMobile;
+  options.mounts = mounts(values);
+  options.mount_height = values.number("mount_height");
   options.X_TG = make_pose_xyz_rpy(values.number("grasp_x"), values.number("grasp_y"),
                                    values.number("grasp_z"), values.number("grasp_roll"),
                                    values.number("grasp_pitch"), values.number("grasp_yaw"));

@@ -25,15 +25,19 @@ struct Grasp {
   bool explicit_grasp = false;  // given in the problem file rather than generated
 };
 
-// Which grasp of which part. Two robots hold an assembly the same way when they hold the same
-// grasp identity, so transfer constraints compare these.
+// Which grasp of which part, and for fixed-base arms by which arm. Two robots hold an assembly the
+// same way when they hold the same grasp identity, so transfer constraints compare these: a fixed
+// arm keeps a grasp only by staying the same arm, while mobile robots are interchangeable (arm -1).
 struct GraspIdentity {
   PartId part;
   GraspId grasp;  // into the part's grasps
+  int arm = -1;   // robot::RobotModel::arm_of the base pose; -1 for mobile robots
 
   friend auto operator<=>(const GraspIdentity&, const GraspIdentity&) = default;
   friend std::ostream& operator<<(std::ostream& out, const GraspIdentity& identity) {
-    return out << "part " << identity.part << " grasp " << identity.grasp;
+    out << "part " << identity.part << " grasp " << identity.grasp;
+    if (identity.arm >= 0) out << " arm " << identity.arm;
+    return out;
   }
 };
 

@@ -113,6 +113,7 @@ class Validator {
         continue;
       }
       ++report_.configurations_checked;
+      check_arm(name, held);
       PlacedRobot robot{assembly.name, &held, {}};
       world_.body_poses(held.q, robot.X_WB);
       check_grasp(name, id, InputIndex(i), held);
@@ -120,6 +121,31 @@ class Validator {
       robots.push_back(std::move(robot));
     }
     check_robot_pairs(name, robots);
+    check_distinct_arms(name, planned);
+  }
+
+  // Fixed-base arms: every base pose is one arm's mount (arms are numbered from 1 in messages, in
+  // the order of the problem's mounts).
+  void check_arm(const std::string& operation_name, const plan::PlannedInput& held) {
+    if (model_.fixed_mounts().empty() || model_.arm_of(held.q.base) >= 0) return;
+    add("structure", operation_name, held.assembly,
+        "the robot holding '" + held.assembly + "' stands at no mount of the problem's arms");
+  }
+
+  // Two inputs of one operation need two arms. The robot-robot check finds this too (two copies
+  // of one arm's base collide); this says it in terms of arms.
+  void check_distinct_arms(const std::string& operation_name,
+                           const plan::PlannedOperation& planned) {
+    if (model_.fixed_mounts().empty()) return;
+    for (std::size_t a = 0; a < planned.inputs.size(); ++a) {
+      for (std::size_t b = a + 1; b < planned.inputs.size(); ++b) {
+        const int arm = model_.arm_of(planned.inputs[a].q.base);
+        if (arm < 0 || arm != model_.arm_of(planned.inputs[b].q.base)) continue;
+        add("robot_robot", operation_name, planned.inputs[a].assembly,
+            "arm " + std::to_string(arm + 1) + " holds both '" + planned.inputs[a].assembly +
+                "' and '" + planned.inputs[b].assembly + "'");
+      }
+    }
   }
 
   // Every body of every robot against every body of every other robot: the validator's own test,
@@ -330,6 +356,13 @@ class Validator {
                 "' changes the grasp: part '" + kept->part + "' grasp " +
                 std::to_string(kept->grasp_index.value()) + " becomes part '" + taken->part +
                 "' grasp " + std::to_string(taken->grasp_index.value()));
+      }
+      const int kept_arm = model_.arm_of(kept->q.base), taken_arm = model_.arm_of(taken->q.base);
+      if (kept_arm != taken_arm) {
+        add("transfer", consumer.name, moved,
+            "claimed transfer from '" + producer.name + "' via '" + planned.via_input +
+                "' changes the arm: arm " + std::to_string(kept_arm + 1) + " becomes arm " +
+                std::to_string(taken_arm + 1));
       }
     }
     const int potential = static_cast<int>(problem_.sequential_pairs.size());
