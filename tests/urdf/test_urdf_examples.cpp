@@ -8,6 +8,8 @@
 
 #include "planners/budget.h"
 #include "planners/small_problems.h"
+#include "tenon/io/problem_writer.h"
+#include "tenon/io/problem_yaml.h"
 #include "tenon/planners/plan_export.h"
 #include "tenon/planners/registry.h"
 #include "tenon/robot/robot_in_world.h"
@@ -149,6 +151,22 @@ TEST(CellArms, GraspIdentityIncludesTheArm) {
   EXPECT_NE(planners::GraspCsp::grasp_label(one), planners::GraspCsp::grasp_label(other));
   const scene::GraspIdentity mobile{PartId(1), GraspId(3)};
   EXPECT_EQ(planners::GraspCsp::grasp_label(mobile), (std::int64_t{1} << 32) | 3);
+}
+
+// The writer writes the urdf options back as given; read back next to the example, they give the
+// same robots.
+TEST(CellArms, ReadsBackEqual) {
+  for (const char* example : {"cell-arms.yaml", "chair-urdf.yaml"}) {
+    const scene::Problem loaded = io::load_problem(kExamples + example);
+    const scene::Problem back =
+        io::load_problem_from_string(io::to_yaml(loaded), kExamples + "written.yaml");
+    EXPECT_EQ(back.team.options, loaded.team.options) << example;
+    EXPECT_EQ(back.team.count, loaded.team.count) << example;
+    EXPECT_EQ(back.team.model->bodies().size(), loaded.team.model->bodies().size()) << example;
+    EXPECT_EQ(back.team.model->self_collision_pairs().size(),
+              loaded.team.model->self_collision_pairs().size())
+        << example;
+  }
 }
 
 TEST(CellArms, CountMustMatchTheMounts) {

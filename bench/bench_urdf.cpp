@@ -1,0 +1,96 @@
+// Robots from URDF files: the numerical IK per solve (and the solutions it finds per reachable
+// pose) against the youBot's closed form, and domain building for the cell of fixed arms against
+// the chair.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "tenon/core/random.h"
+#include "tenon/domain/domain.h"
+#include "tenon/io/problem_yaml.h"
+#include "tenon/robot/chain_robot.h"
+#include "tenon/robot/urdf.h"
+#include "tenon/robot/youbot.h"
+
+namespace {
+
+using namespace tenon;
+using namespace tenon::robot;
+
+const std::string kSource = TENON_SOURCE_DIR;
+
+std::shared_ptr<const RobotModel> ur5e() {
+  ChainRobotOptions options;
+  options.X_TG = make_pose(Vec3(0, 0, 0.095));
+  return make_chain_robot(
+      read_urdf(kSource + "/data/robots/ur5e/ur5e.urdf", {"base_link", "tool0"}), options);
+}
+
+std::shared_ptr<const RobotModel> youbot_urdf() {
+  ChainRobotOptions options;
+  options.X_TG = make_pose(Vec3(0.004, 0, 0.0564));
+  options.gripper.max_opening = 0.023;
+  return make_chain_robot(
+      read_urdf(kSource + "/data/robots/youbot/youbot.urdf", {"base_link", "arm_link_5"}),
+      options);
+}
+
+// Reachable gripper poses: forward kinematics of random joint values, from the origin.
+std::vector<Pose> reachable_poses(const RobotModel& robot, int count) {
+  Rng rng(1234);
+  std::vector<Pose> poses;
+  for (int s = 0; s < count; ++s) {
+    RobotConfiguration q;
+    q.arm.size = robot.num_arm_joints();
+    for (int i = 0; i < q.arm.size; ++i) {
+      const JointLimit& limit = robot.joint_limits()[static_cast<std::size_t>(i)];
+      q.arm[i] = rng.uniform(limit.lower, limit.upper);
+    }
+    poses.push_back(robot.gripper_pose(q));
+  }
+  return poses;
+}
+
+void solve_all(benchmark::State& state, const RobotModel& robot) {
+  const std::vector<Pose> poses = reachable_poses(robot, 256);
+  std::size_t i = 0, solutions = 0, solves = 0;
+  for (auto _ : state) {
+    const auto found = robot.inverse_kinematics(poses[i], {});
+    solutions += found.size();
+    ++solves;
+    i = (i + 1) % poses.size();
+  }
+  state.counters["solutions_per_pose"] =
+      static_cast<double>(solutions) / static_cast<double>(solves);
+}
+
+void BM_IkUr5eNumerical(benchmark::State& state) { solve_all(state, *ur5e()); }
+BENCHMARK(BM_IkUr5eNumerical)->Unit(benchmark::kMicrosecond);
+
+void BM_IkYouBotNumerical(benchmark::State& state) { solve_all(state, *youbot_urdf()); }
+BENCHMARK(BM_IkYouBotNumerical)->Unit(benchmark::kMicrosecond);
+
+void BM_IkYouBotClosedForm(benchmark::State& state) { solve_all(state, *make_youbot()); }
+BENCHMARK(BM_IkYouBotClosedForm)->Unit(benchmark::kMicrosecond);
+
+void build_domains_of(benchmark::State& state, const std::string& example) {
+  const scene::Problem problem = io::load_problem(kSource + "/examples/" + example);
+  domain::DomainOptions options;
+  options.discretization = problem.discretization;
+  options.threads = 1;
+  for (auto _ : state) {
+    const domain::Domains domains = domain::build_domains(problem, options);
+    benchmark::DoNotOptimize(domains.variables.data());
+  }
+}
+
+void BM_DomainsCellArms(benchmark::State& state) { build_domains_of(state, "cell-arms.yaml"); }
+BENCHMARK(BM_DomainsCellArms)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_DomainsChair(benchmark::State& state) { build_domains_of(state, "chair.yaml"); }
+BENCHMARK(BM_DomainsChair)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
