@@ -32,8 +32,7 @@ std::shared_ptr<const RobotModel> youbot_urdf() {
   options.X_TG = make_pose(Vec3(0.004, 0, 0.0564));
   options.gripper.max_opening = 0.023;
   return make_chain_robot(
-      read_urdf(kSource + "/data/robots/youbot/youbot.urdf", {"base_link", "arm_link_5"}),
-      options);
+      read_urdf(kSource + "/data/robots/youbot/youbot.urdf", {"base_link", "arm_link_5"}), options);
 }
 
 // Reachable gripper poses: forward kinematics of random joint values, from the origin.
@@ -65,13 +64,19 @@ void solve_all(benchmark::State& state, const RobotModel& robot) {
       static_cast<double>(solutions) / static_cast<double>(solves);
 }
 
-void BM_IkUr5eNumerical(benchmark::State& state) { solve_all(state, *ur5e()); }
+void BM_IkUr5eNumerical(benchmark::State& state) {
+  solve_all(state, *ur5e());
+}
 BENCHMARK(BM_IkUr5eNumerical)->Unit(benchmark::kMicrosecond);
 
-void BM_IkYouBotNumerical(benchmark::State& state) { solve_all(state, *youbot_urdf()); }
+void BM_IkYouBotNumerical(benchmark::State& state) {
+  solve_all(state, *youbot_urdf());
+}
 BENCHMARK(BM_IkYouBotNumerical)->Unit(benchmark::kMicrosecond);
 
-void BM_IkYouBotClosedForm(benchmark::State& state) { solve_all(state, *make_youbot()); }
+void BM_IkYouBotClosedForm(benchmark::State& state) {
+  solve_all(state, *make_youbot());
+}
 BENCHMARK(BM_IkYouBotClosedForm)->Unit(benchmark::kMicrosecond);
 
 void build_domains_of(benchmark::State& state, const std::string& example) {
@@ -85,10 +90,14 @@ void build_domains_of(benchmark::State& state, const std::string& example) {
   }
 }
 
-void BM_DomainsCellArms(benchmark::State& state) { build_domains_of(state, "cell-arms.yaml"); }
+void BM_DomainsCellArms(benchmark::State& state) {
+  build_domains_of(state, "cell-arms.yaml");
+}
 BENCHMARK(BM_DomainsCellArms)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-void BM_DomainsChair(benchmark::State& state) { build_domains_of(state, "chair.yaml"); }
+void BM_DomainsChair(benchmark::State& state) {
+  build_domains_of(state, "chair.yaml");
+}
 BENCHMARK(BM_DomainsChair)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
