@@ -10,6 +10,7 @@
 #include "planners/small_problems.h"
 #include "tenon/io/problem_writer.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/plan_json.h"
 #include "tenon/planners/plan_export.h"
 #include "tenon/planners/registry.h"
 #include "tenon/robot/robot_in_world.h"
@@ -91,8 +92,21 @@ TEST(CellArms, ExactOptimum) {
       const int arm = model.arm_of(input.q.base);
       EXPECT_GE(arm, 0) << operation.name;
       EXPECT_TRUE(arms.insert(arm).second) << operation.name << " uses arm " << arm + 1 << " twice";
+      EXPECT_EQ(input.arm, arm + 1) << operation.name;  // the plan names the arm
     }
   }
+  // The plan file names the arm and reads back with it.
+  const std::string json = plan::to_json(document);
+  EXPECT_NE(json.find("\"arm\": "), std::string::npos);
+  const plan::PlanDocument read = plan::parse_plan(json, "cell.json");
+  EXPECT_EQ(read.operations[0].inputs[0].arm, document.operations[0].inputs[0].arm);
+  auto misnamed = document;
+  misnamed.operations[0].inputs[0].arm = misnamed.operations[0].inputs[0].arm % 4 + 1;
+  std::string misnamed_messages;
+  for (const auto& v : validate::validate_plan(p.problem, misnamed).violations) {
+    misnamed_messages += v.message + "\n";
+  }
+  EXPECT_NE(misnamed_messages.find("the plan names arm"), std::string::npos) << misnamed_messages;
   std::printf("[ figures  ] cell-arms, exact: %d regrasps, optimal %d, %d transfers\n",
               result.regrasps, result.optimal ? 1 : 0, result.transfers);
 

@@ -17,8 +17,11 @@ namespace tenon::plan {
 // by names only, so that the validator can check it against the problem file alone, and it holds
 // no solver state.
 struct PlannedInput {
-  std::string assembly;          // the input assembly held
-  robot::RobotConfiguration q;   // base pose, arm joints, gripper opening
+  std::string assembly;         // the input assembly held
+  robot::RobotConfiguration q;  // base pose, arm joints, gripper opening
+  // Fixed-base arms: the arm holding the input, from 1 in the order of the problem's mounts (its
+  // base pose is that arm's mount); 0 for mobile robots, which are interchangeable.
+  int arm = 0;
   std::string part;              // the part the gripper holds
   GraspId grasp_index;           // into that part's grasps
   Pose X_PG = Pose::Identity();  // the grasp: gripper frame in the part frame

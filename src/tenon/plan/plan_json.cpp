@@ -151,12 +151,13 @@ ordered operations_json(const std::vector<PlannedOperation>& planned) {
   for (const auto& operation : planned) {
     ordered inputs = ordered::array();
     for (const auto& input : operation.inputs) {
-      inputs.push_back({{"assembly", input.assembly},
-                        {"configuration", configuration_json(input.q)},
-                        {"grasp",
-                         {{"part", input.part},
-                          {"index", input.grasp_index.value()},
-                          {"X_PG", pose_json(input.X_PG)}}}});
+      ordered entry = {{"assembly", input.assembly}};
+      if (input.arm > 0) entry["arm"] = input.arm;  // fixed-base arms only: old plans unchanged
+      entry["configuration"] = configuration_json(input.q);
+      entry["grasp"] = {{"part", input.part},
+                        {"index", input.grasp_index.value()},
+                        {"X_PG", pose_json(input.X_PG)}};
+      inputs.push_back(std::move(entry));
     }
     operations.push_back({{"name", operation.name}, {"inputs", inputs}});
   }
@@ -224,8 +225,11 @@ void read_header(const Reader& r, const json& document, PlanDocument& plan) {
 
 PlannedInput read_input(const Reader& r, const json& value, const std::string& path) {
   PlannedInput input;
-  r.only_fields(value, path, {"assembly", "configuration", "grasp"});
+  r.only_fields(value, path, {"assembly", "arm", "configuration", "grasp"});
   input.assembly = r.text(r.member(value, "assembly", path), path + ".assembly");
+  if (value.contains("arm")) {
+    input.arm = r.integer(value.at("arm"), path + ".arm", 1);
+  }
   input.q = r.configuration(r.member(value, "configuration", path), path + ".configuration");
   const json& grasp = r.member(value, "grasp", path);
   r.only_fields(grasp, path + ".grasp", {"part", "index", "X_PG"});

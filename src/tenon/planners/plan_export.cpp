@@ -21,6 +21,7 @@ plan::PlannedOperation planned_operation(const GraspCsp& csp, const csp::Assignm
     plan::PlannedInput input;
     input.assembly = problem.assembly(variable.assembly).name;
     input.q = value.q;
+    input.arm = value.arm + 1;  // 0 for mobile robots (arm -1)
     input.part = part.name;
     input.grasp_index = value.grasp;
     input.X_PG = part.grasps.at(value.grasp.index()).X_PG;

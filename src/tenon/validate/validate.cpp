@@ -126,10 +126,24 @@ class Validator {
 
   // Fixed-base arms: every base pose is one arm's mount (arms are numbered from 1 in messages, in
   // the order of the problem's mounts).
+  // A plan may name the arm ("arm", from 1); it must be the one whose mount the base pose is.
   void check_arm(const std::string& operation_name, const plan::PlannedInput& held) {
-    if (model_.fixed_mounts().empty() || model_.arm_of(held.q.base) >= 0) return;
-    add("structure", operation_name, held.assembly,
-        "the robot holding '" + held.assembly + "' stands at no mount of the problem's arms");
+    if (model_.fixed_mounts().empty()) {
+      if (held.arm != 0) {
+        add("structure", operation_name, held.assembly,
+            "the plan names arm " + std::to_string(held.arm) + ", but the robots are mobile");
+      }
+      return;
+    }
+    const int arm = model_.arm_of(held.q.base) + 1;
+    if (arm == 0) {
+      add("structure", operation_name, held.assembly,
+          "the robot holding '" + held.assembly + "' stands at no mount of the problem's arms");
+    } else if (held.arm != 0 && held.arm != arm) {
+      add("structure", operation_name, held.assembly,
+          "the plan names arm " + std::to_string(held.arm) + " for '" + held.assembly +
+              "', but its base pose is the mount of arm " + std::to_string(arm));
+    }
   }
 
   // Two inputs of one operation need two arms. The robot-robot check finds this too (two copies
