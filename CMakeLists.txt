@@ -70,7 +70,7 @@ if(TENON_BUILD_FUZZERS)
 endif()
 
 # Modules in dependency order: each may use only the ones above it.
-set(TENON_MODULES core geometry robot scene plan domain csp planners exchange io validate viewer experiments cli)
+set(TENON_MODULES core geometry robot scene plan domain csp planners execution exchange io validate viewer experiments cli)
 foreach(module ${TENON_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/tenon/${module}/CMakeLists.txt)
     add_subdirectory(src/tenon/${module})

@@ -26,6 +26,7 @@ void stop_plan_on_signals();
 Command add_domains_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
+Command add_execute_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_view_command(CLI::App& app);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   commands.push_back(tenon::cli::add_domains_command(app));
   commands.push_back(tenon::cli::add_plan_command(app));
   commands.push_back(tenon::cli::add_validate_command(app));
+  commands.push_back(tenon::cli::add_execute_command(app));
   commands.push_back(tenon::cli::add_generate_command(app));
   commands.push_back(tenon::cli::add_bench_command(app));
   commands.push_back(tenon::cli::add_view_command(app));

@@ -292,6 +292,15 @@ void write_settings(const scene::Problem& problem, std::ostringstream& out) {
   for (const robot::RobotOption& option : problem.team.options.given()) {
     out << ", " << text(option.name) << ": " << option_value(option.value);
   }
+  if (!problem.team.start.empty()) {
+    out << ", start: [";
+    for (std::size_t r = 0; r < problem.team.start.size(); ++r) {
+      const PlanarPose& pose = problem.team.start[r];
+      out << (r == 0 ? "" : ", ") << "{x: " << number(pose.x) << ", y: " << number(pose.y)
+          << ", yaw: " << number(pose.yaw) << "}";
+    }
+    out << "]";
+  }
   out << "}\n";
   out << "floor: {height: " << number(problem.floor_height) << "}\n";
   const scene::Discretization& d = problem.discretization;

@@ -510,7 +510,7 @@ class ProblemLoader {
 
   void read_robots(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     const robot::RobotModelType& type = robot_model(node);
-    std::vector<std::string> keys{"model", "count"};
+    std::vector<std::string> keys{"model", "count", "start"};
     for (const std::string& option : type.option_names()) keys.push_back(option);
     const MapView map(source_, node, "robots", keys);
 
@@ -523,8 +523,38 @@ class ProblemLoader {
                          source_.where(it->second));
       }
     }
+    if (auto start = map.get("start")) team.start = read_start_poses(*start, team.count);
     team.model = robots_.make(type.name, team.options);
     builder.set_team(std::move(team), source_.where(node));
+  }
+
+  // One planar pose per robot: {x, y (m), and yaw (rad) or yaw_deg}.
+  std::vector<PlanarPose> read_start_poses(const YAML::Node& node, int count) const {
+    require_list(source_, node, "robots start");
+    if (static_cast<int>(node.size()) != count) {
+      source_.fail(node, "robots start lists " + std::to_string(node.size()) +
+                             " poses for a team of " + std::to_string(count) +
+                             " robots; give one {x, y, yaw} per robot, or leave start out for "
+                             "the default parking row");
+    }
+    std::vector<PlanarPose> poses;
+    for (std::size_t r = 0; r < node.size(); ++r) {
+      const std::string what = "start pose of robot " + std::to_string(r);
+      const MapView map(source_, node[r], what, {"x", "y", "yaw", "yaw_deg"});
+      if (map.has("yaw") && map.has("yaw_deg")) {
+        source_.fail(node[r], what + " gives both yaw (rad) and yaw_deg; use only one");
+      }
+      PlanarPose pose;
+      pose.x = read_number(source_, map.require("x"), "x of " + what);
+      pose.y = read_number(source_, map.require("y"), "y of " + what);
+      if (auto yaw = map.get("yaw")) pose.yaw = read_number(source_, *yaw, "yaw of " + what);
+      if (auto yaw = map.get("yaw_deg")) {
+        pose.yaw =
+            problem_text::radians_from_degrees(read_number(source_, *yaw, "yaw_deg of " + what));
+      }
+      poses.push_back(pose);
+    }
+    return poses;
   }
 
   void read_floor(const YAML::Node& node, scene::ProblemBuilder& builder) const {

@@ -72,6 +72,14 @@ struct BasePlacementResolution {
   double yaw_step = 10.0 * kPi / 180;  // base heading (rad)
 };
 
+// How fast the robot may move, for timing its motions: the base's speed along the floor (m/s) and
+// turning rate (rad/s), and each arm joint's speed (rad/s, in joint_limits() order).
+struct VelocityLimits {
+  double base_speed = 0.0;
+  double base_yaw_rate = 0.0;
+  JointVector joint_speed;
+};
+
 struct IkSolution {
   JointVector arm;
   int branch = 0;  // robot-specific branch code, for messages and tests
@@ -91,6 +99,7 @@ class RobotModel {
   // Height of base_link above the floor (m).
   [[nodiscard]] virtual double base_height() const = 0;
   [[nodiscard]] virtual const GripperGeometry& gripper() const = 0;
+  [[nodiscard]] virtual VelocityLimits velocity_limits() const = 0;
 
   // Collision bodies, in a fixed order; body_poses() fills X_WB in the same order.
   [[nodiscard]] virtual std::span<const RobotBody> bodies() const = 0;

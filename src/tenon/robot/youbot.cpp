@@ -106,6 +106,7 @@ class YouBot final : public RobotModel {
   std::span<const JointLimit> joint_limits() const override { return limits_; }
   double base_height() const override { return kBaseHeight; }
   const GripperGeometry& gripper() const override { return gripper_; }
+  VelocityLimits velocity_limits() const override;
   std::span<const RobotBody> bodies() const override { return bodies_; }
   void body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB) const override;
   std::span<const std::pair<int, int>> self_collision_pairs() const override { return pairs_; }
@@ -291,6 +292,18 @@ void YouBot::body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB) co
   X_WB[kFingerLeft].translation() += half_opening;
   X_WB[kFingerRight] = X_WG;
   X_WB[kFingerRight].translation() -= half_opening;
+}
+
+// KUKA youBot datasheet: the omnidirectional base drives at up to 0.8 m/s and the arm joints turn
+// at up to 90 deg/s. The datasheet gives no turning rate; 1 rad/s is our conservative choice, below
+// what 0.8 m/s at the wheels allows about the base centre (about 2 rad/s).
+VelocityLimits YouBot::velocity_limits() const {
+  VelocityLimits limits;
+  limits.base_speed = 0.8;
+  limits.base_yaw_rate = 1.0;
+  limits.joint_speed.size = static_cast<int>(limits_.size());
+  for (int j = 0; j < limits.joint_speed.size; ++j) limits.joint_speed[j] = kPi / 2;
+  return limits;
 }
 
 Pose YouBot::gripper_pose(const RobotConfiguration& q) const {

@@ -170,6 +170,9 @@ struct RobotTeam {
   std::string model_name{};
   int count = 0;
   robot::RobotModelOptions options{};
+  // Where each robot stands before the plan runs (base poses on the floor), one per robot, or
+  // empty for the default parking row (execution/team.h).
+  std::vector<PlanarPose> start{};
 };
 
 // A problem, consistent only when made by ProblemBuilder (problem_builder.h): names unique,

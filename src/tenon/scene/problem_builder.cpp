@@ -151,6 +151,11 @@ class ProblemModelling {
       fail(spec_.team_where_,
            "robot count must be a positive whole number, got " + std::to_string(team.count));
     }
+    if (!team.start.empty() && static_cast<int>(team.start.size()) != team.count) {
+      fail(spec_.team_where_, "the team's start poses list " + std::to_string(team.start.size()) +
+                                  " poses for " + std::to_string(team.count) +
+                                  " robots; give one per robot or none");
+    }
     if (!std::isfinite(spec_.floor_height_)) {
       fail(spec_.floor_where_, "floor height must be a finite number (m)");
     }

@@ -1,0 +1,407 @@
+#include "tenon/execution/execute.h"
+
+#include <algorithm>
+#include <optional>
+#include <set>
+
+#include "tenon/core/error.h"
+#include "tenon/execution/world.h"
+#include "tenon/robot/robot_in_world.h"
+
+namespace tenon::execution {
+
+int ExecutionDocument::unplanned() const {
+  return static_cast<int>(
+      std::count_if(motions.begin(), motions.end(), [](const auto& m) { return !m.planned; }));
+}
+
+namespace {
+
+using robot::RobotConfiguration;
+
+// What a motion is for, for its record and its exemptions.
+struct MotionGoal {
+  int robot = -1;
+  RobotConfiguration q;
+  std::string purpose;
+  std::string operation;
+  std::string input;
+  int exempt_item = -1;  // the item grasped at the goal or released at the start
+  Pose X_WG_exempt = Pose::Identity();
+};
+
+class Executor {
+ public:
+  Executor(const scene::Problem& problem, const plan::PlanDocument& plan,
+           const ExecutionOptions& options)
+      : problem_(problem),
+        plan_(plan),
+        options_(options),
+        world_(robot::RobotInWorld::on_floor(*problem.team.model, problem.floor_height)),
+        open_(problem.team.model->gripper().max_opening) {}
+
+  ExecutionDocument run() {
+    const TeamSchedule schedule = assign_team(problem_, plan_);
+    start(schedule);
+    for (const OperationStep& step : schedule.steps) execute(step);
+    document_.makespan = now_;
+    return std::move(document_);
+  }
+
+ private:
+  void start(const TeamSchedule& schedule);
+  void place_raw_inputs();
+  void execute(const OperationStep& step);
+  void bring(const scene::Operation& op, OperationId operation, const InputTask& task);
+  void assemble(const OperationStep& step);
+  void release(const OperationStep& step, int robot);
+  void move(const MotionGoal& goal);
+  void grasp(int robot, int item, const std::string& operation, const std::string& input,
+             const plan::PlannedInput& planned, double opening);
+  void hand_off(const OperationStep& step);
+  struct HandOffPlace {
+    Pose X_WA;  // where the assembly is handed over
+    RobotConfiguration giver;
+    RobotConfiguration receiver;
+  };
+  std::optional<HandOffPlace> hand_off_place(int giver, int receiver, int item,
+                                             const plan::PlannedInput& taken,
+                                             const Pose& X_WA_consumer);
+  std::vector<Pose> hand_off_candidates(const WorldItem& item, const Pose& X_WA_consumer) const;
+  std::optional<RobotConfiguration> grasping_configuration(const WorldState& state, int robot,
+                                                           int item, const Pose& X_WG,
+                                                           double opening) const;
+  void record_waypoint(int robot) {
+    document_.robots[static_cast<std::size_t>(robot)].waypoints.push_back(
+        {now_, state_.robots[static_cast<std::size_t>(robot)].q});
+  }
+  RobotState& robot_state(int robot) { return state_.robots[static_cast<std::size_t>(robot)]; }
+  const std::string& input_name(const scene::Operation& op, InputIndex input) const {
+    return problem_.assembly(op.input(input).assembly).name;
+  }
+  int item_of(const std::string& assembly) const {
+    for (std::size_t i = 0; i < state_.items.size(); ++i) {
+      if (state_.items[i].assembly == assembly && !state_.items[i].parts.empty()) {
+        return static_cast<int>(i);
+      }
+    }
+    throw Error("internal: assembly '" + assembly + "' is nowhere in the world");
+  }
+
+  const scene::Problem& problem_;
+  const plan::PlanDocument& plan_;
+  const ExecutionOptions& options_;
+  const robot::RobotInWorld world_;
+  const double open_;
+  WorldState state_;
+  DriveArea area_;
+  std::vector<PlanarPose> start_;
+  ExecutionDocument document_;
+  double now_ = 0.0;
+  std::uint64_t motions_ = 0;
+  std::vector<int> placed_items_;  // the items already brought to the current operation
+};
+
+void Executor::start(const TeamSchedule& schedule) {
+  start_ = schedule.start;
+  document_.seed = options_.seed;
+  document_.problem_name = problem_.name;
+  document_.problem_sha256 = plan_.problem_sha256;
+  document_.velocity_limits = problem_.team.model->velocity_limits();
+  geometry::Aabb box;
+  for (const auto& pose : start_) {
+    state_.robots.push_back({stow_configuration(*problem_.team.model, pose), -1});
+    document_.robots.push_back({pose, {}});
+    record_waypoint(static_cast<int>(state_.robots.size()) - 1);
+    box.extend(Vec3(pose.x, pose.y, 0));
+  }
+  for (const auto& obstacle : problem_.obstacles) {
+    box.extend(obstacle.body.local_aabb().transformed(obstacle.X_WB));
+  }
+  for (const auto& planned : plan_.operations) {
+    for (const auto& input : planned.inputs) box.extend(Vec3(input.q.base.x, input.q.base.y, 0));
+  }
+  const double margin = 2.0;  // m: room to drive around everything
+  area_ = {box.min.x() - margin, box.max.x() + margin, box.min.y() - margin, box.max.y() + margin};
+  place_raw_inputs();
+}
+
+// Every input no operation produces lies at its place from the start: a part at its pick pose.
+void Executor::place_raw_inputs() {
+  std::set<std::pair<std::size_t, std::size_t>> produced;  // (operation, input)
+  for (const auto& pair : problem_.sequential_pairs) {
+    produced.insert({pair.consumer.index(), pair.consumer_input.index()});
+  }
+  for (std::size_t o = 0; o < problem_.operations.size(); ++o) {
+    const scene::Operation& op = problem_.operations[o];
+    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
+      if (produced.count({o, i}) != 0) continue;
+      const scene::OperationInput& input = op.inputs[i];
+      const scene::Assembly& assembly = problem_.assembly(input.assembly);
+      WorldItem item{assembly.name, {}, {}};
+      for (const auto& placed : assembly.parts) {
+        item.parts.emplace_back(placed.part, op.X_WO * input.X_OI * placed.X_AP);
+      }
+      state_.items.push_back(std::move(item));
+    }
+  }
+}
+
+void Executor::execute(const OperationStep& step) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  for (const InputTask& task : step.inputs) bring(op, step.operation, task);
+  assemble(step);
+  for (int robot : step.released) {
+    if (step.hand_off && step.hand_off->giver == robot) {
+      hand_off(step);
+    } else {
+      release(step, robot);
+    }
+  }
+}
+
+void Executor::bring(const scene::Operation& op, OperationId operation, const InputTask& task) {
+  const plan::PlannedInput& planned = planned_input(problem_, plan_, operation, task.input);
+  const std::string& input = input_name(op, task.input);
+  MotionGoal goal{task.robot, planned.q, "carry", op.name, input, -1, Pose::Identity()};
+  if (task.arrival == Arrival::kPicked) {
+    const int item = item_of(input);
+    goal.purpose = "approach";
+    goal.q.gripper_opening = open_;
+    goal.exempt_item = item;
+    goal.X_WG_exempt = world_.gripper_pose(planned.q);
+    move(goal);
+    grasp(task.robot, item, op.name, input, planned, planned.q.gripper_opening);
+    return;
+  }
+  move(goal);
+  placed_items_.push_back(robot_state(task.robot).held_item);
+}
+
+void Executor::grasp(int robot, int item, const std::string& operation, const std::string& input,
+                     const plan::PlannedInput& planned, double opening) {
+  RobotState& state = robot_state(robot);
+  state.q.gripper_opening = opening;
+  state.held_item = item;
+  state_.items[static_cast<std::size_t>(item)].holders.push_back(robot);
+  record_waypoint(robot);
+  document_.events.push_back({now_, "grasp", robot, operation, input,
+                              state_.items[static_cast<std::size_t>(item)].assembly, planned.part,
+                              planned.grasp_index.value(), planned.X_PG});
+}
+
+void Executor::move(const MotionGoal& goal) {
+  RobotState& state = robot_state(goal.robot);
+  MotionChecker checker(problem_, world_, state_, goal.robot, goal.exempt_item, goal.X_WG_exempt);
+  if (goal.purpose == "carry" || goal.purpose == "hand_off_carry") {
+    checker.allow_contact_near(placed_items_, world_.gripper_pose(goal.q));
+    checker.allow_lift_off(world_.gripper_pose(state.q));
+  }
+  MotionOptions motion = options_.motion;
+  motion.seed = options_.seed * 0x100000001b3ULL + motions_++;
+  const MotionResult result = plan_motion(checker, area_, state.q, goal.q, motion);
+  const Pose X_WG_before = world_.gripper_pose(state.q);
+  MotionRecord record{goal.robot, goal.purpose, goal.operation, goal.input,        now_,
+                      now_,       true,         result.failure, result.iterations, 0};
+  RobotConfiguration target = goal.q;
+  target.gripper_opening = state.q.gripper_opening;
+  if (result.found()) {
+    const auto times = time_path(result.path, document_.velocity_limits, now_);
+    for (std::size_t k = 1; k < result.path.size(); ++k) {
+      document_.robots[static_cast<std::size_t>(goal.robot)].waypoints.push_back(
+          {times[k], result.path[k]});
+    }
+    now_ = times.back();
+    record.waypoints = result.path.size();
+  } else {
+    record.planned = false;
+  }
+  state.q = target;
+  if (!result.found()) record_waypoint(goal.robot);  // placed at the goal, so the rest goes on
+  record.end_time = now_;
+  document_.motions.push_back(record);
+  if (state.held_item >= 0) {
+    const Pose X_GW_move = world_.gripper_pose(state.q) * X_WG_before.inverse();
+    for (auto& entry : state_.items[static_cast<std::size_t>(state.held_item)].parts) {
+      entry.second = X_GW_move * entry.second;
+    }
+  }
+}
+
+void Executor::assemble(const OperationStep& step) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  WorldItem output{problem_.assembly(op.output).name, {}, {}};
+  for (const InputTask& task : step.inputs) {
+    const scene::OperationInput& input = op.input(task.input);
+    for (const auto& placed : problem_.assembly(input.assembly).parts) {
+      output.parts.emplace_back(placed.part, op.X_WO * input.X_OI * placed.X_AP);
+    }
+    RobotState& holder = robot_state(task.robot);
+    WorldItem& held = state_.items[static_cast<std::size_t>(holder.held_item)];
+    held.parts.clear();
+    held.holders.clear();
+    output.holders.push_back(task.robot);
+  }
+  state_.items.push_back(std::move(output));
+  for (const InputTask& task : step.inputs) {
+    robot_state(task.robot).held_item = static_cast<int>(state_.items.size()) - 1;
+  }
+  placed_items_.clear();
+  document_.events.push_back(
+      {now_, "assemble", -1, op.name, "", problem_.assembly(op.output).name, "", -1, {}});
+}
+
+void Executor::release(const OperationStep& step, int robot) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  RobotState& state = robot_state(robot);
+  const int item = state.held_item;
+  auto& holders = state_.items[static_cast<std::size_t>(item)].holders;
+  holders.erase(std::remove(holders.begin(), holders.end(), robot), holders.end());
+  state.held_item = -1;
+  state.q.gripper_opening = open_;
+  record_waypoint(robot);
+  std::string input;
+  for (const InputTask& task : step.inputs) {
+    if (task.robot == robot) input = input_name(op, task.input);
+  }
+  document_.events.push_back({now_,
+                              "release",
+                              robot,
+                              op.name,
+                              input,
+                              state_.items[static_cast<std::size_t>(item)].assembly,
+                              "",
+                              -1,
+                              {}});
+  const RobotConfiguration home =
+      stow_configuration(*problem_.team.model, start_[static_cast<std::size_t>(robot)]);
+  move({robot, home, "depart", op.name, input, item, world_.gripper_pose(state.q)});
+}
+
+void Executor::hand_off(const OperationStep& step) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  const scene::Assembly& output = problem_.assembly(op.output);
+  const scene::Operation& next = problem_.operation(output.consumer);
+  InputIndex input;
+  for (std::size_t i = 0; i < next.inputs.size(); ++i) {
+    if (next.inputs[i].assembly == op.output) input = InputIndex(i);
+  }
+  const plan::PlannedInput& taken = planned_input(problem_, plan_, output.consumer, input);
+  const auto [giver, receiver] = *step.hand_off;
+  const int item = robot_state(giver).held_item;
+  // Where the item's frame (its first part) will be at the consumer.
+  const auto& first = state_.items[static_cast<std::size_t>(item)].parts.front().first;
+  Pose X_WA_consumer = next.X_WO * next.input(input).X_OI;
+  for (const auto& placed : output.parts) {
+    if (placed.part == first) X_WA_consumer = X_WA_consumer * placed.X_AP;
+  }
+  if (auto place = hand_off_place(giver, receiver, item, taken, X_WA_consumer)) {
+    move({giver, place->giver, "hand_off_carry", op.name, output.name, -1, Pose::Identity()});
+    RobotConfiguration approach = place->receiver;
+    approach.gripper_opening = open_;
+    move({receiver, approach, "hand_off_approach", op.name, output.name, item,
+          world_.gripper_pose(approach)});
+  } else {
+    document_.motions.push_back(
+        {receiver, "hand_off_approach", op.name, output.name, now_, now_, false,
+         "no hand-off found for the regrasp of '" + output.name + "' between '" + op.name +
+             "' and '" + next.name + "': no pose tried lets robot " + std::to_string(giver) +
+             " hold it with its grasp while robot " + std::to_string(receiver) +
+             " takes it with the grasp '" + next.name + "' needs",
+         0, 0});
+    robot_state(receiver).q = taken.q;  // placed holding it at the consumer, so the rest goes on
+    record_waypoint(receiver);
+    auto& parts = state_.items[static_cast<std::size_t>(item)].parts;
+    parts.clear();
+    for (const auto& placed : output.parts) {
+      parts.emplace_back(placed.part, next.X_WO * next.input(input).X_OI * placed.X_AP);
+    }
+  }
+  grasp(receiver, item, next.name, output.name, taken, taken.q.gripper_opening);
+  release(step, giver);
+}
+
+std::optional<Executor::HandOffPlace> Executor::hand_off_place(int giver, int receiver, int item,
+                                                               const plan::PlannedInput& taken,
+                                                               const Pose& X_WA_consumer) {
+  const WorldItem& held = state_.items[static_cast<std::size_t>(item)];
+  const auto part = problem_.find_part(taken.part);
+  const Pose X_WA = held.parts.front().second;  // the item's frame: its first part
+  const Pose X_WG_giver = world_.gripper_pose(robot_state(giver).q);
+  for (const Pose& X_WA_new : hand_off_candidates(held, X_WA_consumer)) {
+    const Pose X_moved = X_WA_new * X_WA.inverse();
+    const auto q_giver = grasping_configuration(state_, giver, -1, X_moved * X_WG_giver,
+                                                robot_state(giver).q.gripper_opening);
+    if (!q_giver) continue;
+    WorldState there = state_;
+    there.robots[static_cast<std::size_t>(giver)].q = *q_giver;
+    Pose X_WG_receiver = Pose::Identity();
+    for (auto& [id, X_WP] : there.items[static_cast<std::size_t>(item)].parts) {
+      X_WP = X_moved * X_WP;
+      if (part && id == *part) X_WG_receiver = X_WP * taken.X_PG;
+    }
+    if (auto q = grasping_configuration(there, receiver, item, X_WG_receiver, open_)) {
+      q->gripper_opening = taken.q.gripper_opening;
+      return HandOffPlace{X_WA_new, *q_giver, *q};
+    }
+  }
+  return std::nullopt;
+}
+
+// Poses of the item's frame to try: beside where it is and where it stands, its lowest point a
+// little above the floor, as it is now or as the consumer holds it (turned about the vertical in
+// quarter turns).
+std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
+                                                const Pose& X_WA_consumer) const {
+  const Pose X_WA = item.parts.front().second;
+  std::vector<Mat3> rotations{X_WA.linear()};
+  for (int k = 0; k < 4; ++k) rotations.push_back(rot_z(k * kPi / 2) * X_WA_consumer.linear());
+  std::vector<Pose> poses;
+  for (const Mat3& rotation : rotations) {
+    double bottom = 1e300;  // of the turned item, relative to its frame's height
+    for (const auto& [id, X_WP] : item.parts) {
+      const Pose X_AP = X_WA.inverse() * X_WP;
+      const Pose X_turned = make_pose(Vec3::Zero(), rotation) * X_AP;
+      bottom = std::min(bottom, problem_.part(id).body.local_aabb().transformed(X_turned).min.z());
+    }
+    for (const double clearance : {0.05, 0.15, 0.25}) {
+      for (const double distance : {0.0, 0.8, 1.4}) {
+        for (int k = 0; k < (distance == 0.0 ? 1 : 8); ++k) {
+          const double angle = k * kPi / 4;
+          const Vec3 at(X_WA.translation().x() + distance * std::cos(angle),
+                        X_WA.translation().y() + distance * std::sin(angle),
+                        problem_.floor_height + clearance - bottom);
+          poses.push_back(make_pose(at, rotation));
+        }
+      }
+    }
+  }
+  return poses;
+}
+
+std::optional<RobotConfiguration> Executor::grasping_configuration(const WorldState& state,
+                                                                   int robot, int item,
+                                                                   const Pose& X_WG,
+                                                                   double opening) const {
+  const robot::RobotModel& model = *problem_.team.model;
+  const Pose X_RG = world_.X_RW() * X_WG;
+  const MotionChecker checker(problem_, world_, state, robot, item, X_WG);
+  const robot::BasePlacementResolution resolution{problem_.discretization.base_distance_step,
+                                                  problem_.discretization.base_yaw_step};
+  for (const PlanarPose& base : model.base_placements(X_RG, resolution)) {
+    for (const robot::IkSolution& solution : model.inverse_kinematics(X_RG, base)) {
+      const RobotConfiguration q{base, solution.arm, opening};
+      if (checker.free(q)) return q;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+ExecutionDocument plan_execution(const scene::Problem& problem, const plan::PlanDocument& plan,
+                                 const ExecutionOptions& options) {
+  return Executor(problem, plan, options).run();
+}
+
+}  // namespace tenon::execution
