@@ -10,7 +10,7 @@ set(tenon_slow_cases_planners "Chair.*:ChairMesh.*")
 set(tenon_slow_cases_cli "Interrupt.*")
 set(tenon_slow_cases_experiments "SmallInstance*:Bench.ShortRun*")
 set(tenon_slow_cases_exchange "CoarseChair.*")
-set(tenon_slow_cases_execution "ExecutionSlow.*")
+set(tenon_slow_cases_execution "ExecutionSlow.*:ExecutionCheckSlow.*")
 
 function(tenon_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;DEPENDS" ${ARGN})

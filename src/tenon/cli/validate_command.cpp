@@ -1,5 +1,7 @@
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "tenon/cli/commands.h"
 #include "tenon/cli/exit_codes.h"
@@ -7,6 +9,7 @@
 #include "tenon/core/error.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
+#include "tenon/validate/execution_check.h"
 #include "tenon/validate/validate.h"
 
 namespace tenon::cli {
@@ -15,30 +18,53 @@ namespace {
 struct ValidateOptions {
   std::string problem_file;
   std::string plan_file;
+  std::string execution_file;                   // optional
   std::shared_ptr<ResolutionFlags> resolution;  // the steps the plan was made at
 };
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read the " + what + " " + path, ErrorKind::kInput);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void print_violations(const std::vector<validate::Violation>& violations) {
+  std::cout << "invalid: " << violations.size()
+            << (violations.size() == 1 ? " violation\n" : " violations\n");
+  for (const auto& v : violations) {
+    std::cout << "  [" << v.kind << "]";
+    if (!v.operation.empty()) std::cout << " operation " << v.operation;
+    if (!v.input.empty()) std::cout << ", input " << v.input;
+    std::cout << ": " << v.message << "\n";
+  }
+}
 
 int run_validate(const ValidateOptions& options) {
   const scene::Problem problem =
       io::load_problem(options.problem_file, options.resolution->given());
   const plan::PlanDocument plan = plan::read_plan_file(options.plan_file);
   const auto report = validate::validate_plan(problem, plan);
-  if (report.valid()) {
-    std::cout << "valid: " << plan.operations.size() << " operations, "
-              << report.configurations_checked << " configurations and " << report.transfers_checked
-              << " transfers checked; " << plan.regrasps
-              << (plan.regrasps == 1 ? " regrasp\n" : " regrasps\n");
-    return 0;
+  if (!report.valid()) {
+    print_violations(report.violations);
+    return status(ExitCode::kInvalidPlan);
   }
-  std::cout << "invalid: " << report.violations.size()
-            << (report.violations.size() == 1 ? " violation\n" : " violations\n");
-  for (const auto& v : report.violations) {
-    std::cout << "  [" << v.kind << "]";
-    if (!v.operation.empty()) std::cout << " operation " << v.operation;
-    if (!v.input.empty()) std::cout << ", input " << v.input;
-    std::cout << ": " << v.message << "\n";
+  std::cout << "valid: " << plan.operations.size() << " operations, "
+            << report.configurations_checked << " configurations and " << report.transfers_checked
+            << " transfers checked; " << plan.regrasps
+            << (plan.regrasps == 1 ? " regrasp\n" : " regrasps\n");
+  if (options.execution_file.empty()) return 0;
+  const auto execution = validate::validate_execution(
+      problem, plan, read_text_file(options.execution_file, "execution file"));
+  if (!execution.valid()) {
+    print_violations(execution.violations);
+    return status(ExitCode::kInvalidPlan);
   }
-  return status(ExitCode::kInvalidPlan);
+  std::cout << "valid execution: " << execution.motions << " path segments, "
+            << execution.states_checked << " states checked, makespan " << execution.makespan
+            << " s\n";
+  return 0;
 }
 
 }  // namespace
@@ -51,6 +77,8 @@ Command add_validate_command(CLI::App& app) {
       "violation listed when it is not valid)");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
+  sub->add_option("--execution", options->execution_file,
+                  "also check this execution file (tenon execute) against the problem and plan");
   // A plan made with --grasp-step names grasps generated at that step.
   options->resolution = std::make_shared<ResolutionFlags>(*sub);
   return {sub, [options] { return run_validate(*options); }};

@@ -205,6 +205,10 @@ void Executor::move(const MotionGoal& goal) {
                       now_,       true,         result.failure, result.iterations, 0};
   RobotConfiguration target = goal.q;
   target.gripper_opening = state.q.gripper_opening;
+  // It stood still since its last waypoint: say so, for the motion starts now.
+  if (document_.robots[static_cast<std::size_t>(goal.robot)].waypoints.back().t < now_) {
+    record_waypoint(goal.robot);
+  }
   if (result.found()) {
     const auto times = time_path(result.path, document_.velocity_limits, now_);
     for (std::size_t k = 1; k < result.path.size(); ++k) {

@@ -1,0 +1,193 @@
+// The independent execution check (validate/execution_check.h) on real executions: a valid one
+// passes, and each way of corrupting it is caught with its kind.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+#include "cli/run_tenon.h"
+#include "tenon/io/problem_yaml.h"
+#include "tenon/plan/plan_json.h"
+#include "tenon/validate/execution_check.h"
+
+namespace tenon::validate {
+namespace {
+
+using nlohmann::json;
+using tenon::testing::run_tenon;
+using tenon::testing::slurp;
+using tenon::testing::TempFolder;
+
+const std::string kSource = TENON_SOURCE_DIR;
+
+// small_pair: two picks and a join, one transfer and one regrasp (a hand-off), two robots.
+class SmallPairExecution : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new TempFolder;
+    problem_file_ = kSource + "/tests/data/small_pair.yaml";
+    plan_file_ = (folder_->path() / "plan.json").string();
+    execution_file_ = (folder_->path() / "execution.json").string();
+    ASSERT_EQ(run_tenon({"plan", problem_file_, "--out", plan_file_}).exit_code, 0);
+    const auto result = run_tenon({"execute", problem_file_, plan_file_, "--out", execution_file_});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  static void TearDownTestSuite() { delete folder_; }
+
+  static ExecutionReport check(const json& execution) {
+    return validate_execution(io::load_problem(problem_file_), plan::read_plan_file(plan_file_),
+                              execution.dump());
+  }
+  static json execution() { return json::parse(slurp(execution_file_)); }
+  static bool has_kind(const ExecutionReport& report, const std::string& kind) {
+    return std::any_of(report.violations.begin(), report.violations.end(),
+                       [&](const Violation& v) { return v.kind == kind; });
+  }
+  static std::string listing(const ExecutionReport& report) {
+    std::string text;
+    for (const auto& v : report.violations) text += "[" + v.kind + "] " + v.message + "\n";
+    return text;
+  }
+
+  static TempFolder* folder_;
+  static std::string problem_file_, plan_file_, execution_file_;
+};
+TempFolder* SmallPairExecution::folder_ = nullptr;
+std::string SmallPairExecution::problem_file_, SmallPairExecution::plan_file_,
+    SmallPairExecution::execution_file_;
+
+// A waypoint of a robot's that lies strictly inside one of its motions.
+std::pair<std::size_t, std::size_t> inner_waypoint(const json& execution) {
+  for (std::size_t r = 0; r < execution["robots"].size(); ++r) {
+    const json& waypoints = execution["robots"][r]["waypoints"];
+    for (std::size_t k = waypoints.size() / 2; k + 1 < waypoints.size(); ++k) {
+      const double t0 = waypoints[k - 1]["t"], t = waypoints[k]["t"], t1 = waypoints[k + 1]["t"];
+      if (t0 < t && t < t1) return {r, k};
+    }
+  }
+  return {0, 0};
+}
+
+TEST_F(SmallPairExecution, ValidAsWritten) {
+  const auto report = check(execution());
+  EXPECT_TRUE(report.valid()) << listing(report);
+  EXPECT_GT(report.states_checked, 100);
+  const auto cli =
+      run_tenon({"validate", problem_file_, plan_file_, "--execution", execution_file_});
+  EXPECT_EQ(cli.exit_code, 0) << cli.out << cli.err;
+  EXPECT_NE(cli.out.find("valid execution"), std::string::npos) << cli.out;
+}
+
+TEST_F(SmallPairExecution, PathThroughAnObstacleIsCaught) {
+  json corrupted = execution();
+  const auto [r, k] = inner_waypoint(corrupted);
+  ASSERT_GT(k, 0u);
+  // The rod stand of small_pair.yaml stands at (2.0, -2.0).
+  corrupted["robots"][r]["waypoints"][k]["base"]["x"] = 2.0;
+  corrupted["robots"][r]["waypoints"][k]["base"]["y"] = -2.0;
+  const auto report = check(corrupted);
+  EXPECT_TRUE(has_kind(report, "obstacle")) << listing(report);
+}
+
+TEST_F(SmallPairExecution, TeleportIsCaught) {
+  json corrupted = execution();
+  const auto [r, k] = inner_waypoint(corrupted);
+  ASSERT_GT(k, 0u);
+  json& waypoints = corrupted["robots"][r]["waypoints"];
+  waypoints[k]["t"] = waypoints[k - 1]["t"];
+  const auto report = check(corrupted);
+  EXPECT_TRUE(has_kind(report, "continuity")) << listing(report);
+}
+
+TEST_F(SmallPairExecution, RobotInTwoPlacesIsCaught) {
+  json corrupted = execution();
+  // The first grasp made while another robot holds something is given to that robot.
+  std::map<int, bool> holds;
+  bool changed = false;
+  for (json& event : corrupted["events"]) {
+    if (event["kind"] == "assemble") continue;
+    const int robot = event["robot"];
+    if (event["kind"] == "release") holds[robot] = false;
+    if (event["kind"] != "grasp") continue;
+    for (const auto& [other, holding] : holds) {
+      if (other != robot && holding) {
+        event["robot"] = other;
+        changed = true;
+        break;
+      }
+    }
+    if (changed) break;
+    holds[robot] = true;
+  }
+  ASSERT_TRUE(changed);
+  const auto report = check(corrupted);
+  EXPECT_TRUE(has_kind(report, "team")) << listing(report);
+}
+
+TEST_F(SmallPairExecution, ReleaseAtTheWrongPlaceIsCaught) {
+  json corrupted = execution();
+  // The first release after a carry happens halfway through that carry instead.
+  const json* carry = nullptr;
+  for (const json& motion : corrupted["motions"]) {
+    if (motion["purpose"] == "carry" && motion["end"].get<double>() > motion["start"]) {
+      carry = &motion;
+      break;
+    }
+  }
+  ASSERT_NE(carry, nullptr);
+  const int robot = (*carry)["robot"];
+  const double middle = 0.5 * ((*carry)["start"].get<double>() + (*carry)["end"].get<double>());
+  bool moved = false;
+  for (json& event : corrupted["events"]) {
+    if (event["kind"] == "release" && event["robot"] == robot &&
+        event["t"].get<double>() >= (*carry)["end"].get<double>()) {
+      event["t"] = middle;
+      moved = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(moved);
+  const auto report = check(corrupted);
+  EXPECT_TRUE(has_kind(report, "release")) << listing(report);
+  const std::string bad = (folder_->path() / "bad.json").string();
+  std::ofstream(bad) << corrupted.dump();
+  EXPECT_EQ(run_tenon({"validate", problem_file_, plan_file_, "--execution", bad}).exit_code, 4);
+}
+
+TEST_F(SmallPairExecution, TwoRobotsMovingAtOnceIsCaught) {
+  json corrupted = execution();
+  // Every time of the second robot's waypoints moves earlier, into the first robot's motions.
+  for (json& waypoint : corrupted["robots"][1]["waypoints"]) {
+    waypoint["t"] = std::max(0.0, waypoint["t"].get<double>() - 3.0);
+  }
+  const auto report = check(corrupted);
+  EXPECT_TRUE(has_kind(report, "semantics")) << listing(report);
+}
+
+TEST_F(SmallPairExecution, NotAnExecutionFileIsRefused) {
+  EXPECT_THROW(check(json{{"format", "tenon-plan"}}), Error);
+  EXPECT_EQ(run_tenon({"validate", problem_file_, plan_file_, "--execution", plan_file_}).exit_code,
+            2);
+}
+
+TEST(ExecutionCheckSlow, ChairExecutesEndToEndAndValidates) {
+  TempFolder folder;
+  const std::string problem = kSource + "/examples/chair.yaml";
+  const std::string plan = (folder.path() / "plan.json").string();
+  const std::string execution = (folder.path() / "execution.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem, "--out", plan}).exit_code, 0);
+  const auto executed = run_tenon({"execute", problem, plan, "--out", execution});
+  ASSERT_EQ(executed.exit_code, 0) << executed.err;
+  const auto validated = run_tenon({"validate", problem, plan, "--execution", execution});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+  const std::string again = (folder.path() / "again.json").string();
+  ASSERT_EQ(run_tenon({"execute", problem, plan, "--out", again}).exit_code, 0);
+  EXPECT_EQ(slurp(execution), slurp(again));
+}
+
+}  // namespace
+}  // namespace tenon::validate
