@@ -13,6 +13,7 @@
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/validate/execution_check.h"
+#include "tenon/validate/reachability.h"
 
 namespace tenon::validate {
 namespace {
@@ -187,6 +188,59 @@ TEST(ExecutionCheckSlow, ChairExecutesEndToEndAndValidates) {
   const std::string again = (folder.path() / "again.json").string();
   ASSERT_EQ(run_tenon({"execute", problem, plan, "--out", again}).exit_code, 0);
   EXPECT_EQ(slurp(execution), slurp(again));
+}
+
+}  // namespace
+}  // namespace tenon::validate
+
+namespace tenon::validate {
+namespace {
+
+// tests/data/trapped_pen.yaml: a robot enclosed by the pen whose gate it helps close (Fig. 7).
+TEST(Reachability, TrappedRobotIsReportedByOperationInputAndReason) {
+  TempFolder folder;
+  const std::string problem = kSource + "/tests/data/trapped_pen.yaml";
+  const std::string plan = (folder.path() / "plan.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem, "--out", plan}).exit_code, 0);
+  // Every configuration is valid: the plan validator alone finds nothing.
+  EXPECT_EQ(run_tenon({"validate", problem, plan}).exit_code, 0);
+  const auto report = check_reachability(io::load_problem(problem), plan::read_plan_file(plan));
+  ASSERT_FALSE(report.reachable());
+  for (const auto& trapped : report.trapped) {
+    EXPECT_EQ(trapped.operation, "close_pen");
+    EXPECT_EQ(trapped.input, "latch");  // the robot inside the pen; the gate's robot is outside
+    EXPECT_NE(trapped.reason.find("no collision-free way out"), std::string::npos);
+  }
+  const auto cli = run_tenon({"validate", problem, plan, "--reachability"});
+  EXPECT_EQ(cli.exit_code, 4) << cli.out;
+  EXPECT_NE(cli.out.find("[trapped] operation close_pen, input latch (departure)"),
+            std::string::npos)
+      << cli.out;
+  // And the execution planner cannot bring it in or out either.
+  const std::string execution = (folder.path() / "execution.json").string();
+  const auto executed =
+      run_tenon({"execute", problem, plan, "--out", execution, "--motion-iterations", "500"});
+  EXPECT_EQ(executed.exit_code, 3) << executed.err;
+  EXPECT_NE(executed.err.find("input latch"), std::string::npos) << executed.err;
+}
+
+TEST(Reachability, SmallPairHasNoTrappedRobot) {
+  TempFolder folder;
+  const std::string problem = kSource + "/tests/data/small_pair.yaml";
+  const std::string plan = (folder.path() / "plan.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem, "--out", plan}).exit_code, 0);
+  const auto report = check_reachability(io::load_problem(problem), plan::read_plan_file(plan));
+  EXPECT_TRUE(report.reachable());
+  EXPECT_EQ(report.configurations_checked, 8);  // 4 arrivals and 4 departures
+}
+
+TEST(ExecutionCheckSlow, ChairHasNoTrappedRobot) {
+  TempFolder folder;
+  const std::string problem = kSource + "/examples/chair.yaml";
+  const std::string plan = (folder.path() / "plan.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem, "--out", plan}).exit_code, 0);
+  const auto cli = run_tenon({"validate", problem, plan, "--reachability"});
+  EXPECT_EQ(cli.exit_code, 0) << cli.out;
 }
 
 }  // namespace

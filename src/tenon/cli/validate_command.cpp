@@ -10,6 +10,7 @@
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/validate/execution_check.h"
+#include "tenon/validate/reachability.h"
 #include "tenon/validate/validate.h"
 
 namespace tenon::cli {
@@ -19,6 +20,7 @@ struct ValidateOptions {
   std::string problem_file;
   std::string plan_file;
   std::string execution_file;                   // optional
+  bool reachability = false;
   std::shared_ptr<ResolutionFlags> resolution;  // the steps the plan was made at
 };
 
@@ -54,6 +56,20 @@ int run_validate(const ValidateOptions& options) {
             << report.configurations_checked << " configurations and " << report.transfers_checked
             << " transfers checked; " << plan.regrasps
             << (plan.regrasps == 1 ? " regrasp\n" : " regrasps\n");
+  if (options.reachability) {
+    const auto reachability = validate::check_reachability(problem, plan);
+    if (!reachability.reachable()) {
+      std::cout << "trapped: " << reachability.trapped.size()
+                << (reachability.trapped.size() == 1 ? " robot\n" : " robots\n");
+      for (const auto& trapped : reachability.trapped) {
+        std::cout << "  [trapped] operation " << trapped.operation << ", input " << trapped.input
+                  << " (" << trapped.when << "): " << trapped.reason << "\n";
+      }
+      return status(ExitCode::kInvalidPlan);
+    }
+    std::cout << "reachable: " << reachability.configurations_checked
+              << " arrivals and departures checked\n";
+  }
   if (options.execution_file.empty()) return 0;
   const auto execution = validate::validate_execution(
       problem, plan, read_text_file(options.execution_file, "execution file"));
@@ -77,6 +93,9 @@ Command add_validate_command(CLI::App& app) {
       "violation listed when it is not valid)");
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
+  sub->add_flag("--reachability", options->reachability,
+                "also report every robot trapped on its way to or from its configuration "
+                "(docs/execution-format.md, Reachability)");
   sub->add_option("--execution", options->execution_file,
                   "also check this execution file (tenon execute) against the problem and plan");
   // A plan made with --grasp-step names grasps generated at that step.

@@ -2,6 +2,6 @@
 # collision layer and the plan document, and nothing of the solvers (domain, csp, planners). Its
 # execution check reads the execution file itself and shares nothing with the execution module.
 tenon_module(validate
-  SOURCES validate.cpp execution_check.cpp
+  SOURCES validate.cpp execution_check.cpp reachability.cpp
   DEPENDS tenon::scene tenon::plan
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
