@@ -224,6 +224,24 @@ TEST(Reachability, TrappedRobotIsReportedByOperationInputAndReason) {
   EXPECT_NE(executed.err.find("input latch"), std::string::npos) << executed.err;
 }
 
+// With --reachability the planner strikes the trapped configurations and plans again: the latch
+// is then held from outside the pen, and the whole plan executes and validates.
+TEST(Reachability, PlanWithReachabilityHasNoTrappedRobotAndExecutes) {
+  TempFolder folder;
+  const std::string problem = kSource + "/tests/data/trapped_pen.yaml";
+  const std::string plan = (folder.path() / "plan.json").string();
+  const auto planned = run_tenon({"plan", problem, "--reachability", "--out", plan});
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  EXPECT_NE(planned.err.find("striking the configuration"), std::string::npos) << planned.err;
+  const auto checked = run_tenon({"validate", problem, plan, "--reachability"});
+  EXPECT_EQ(checked.exit_code, 0) << checked.out;
+  const std::string execution = (folder.path() / "execution.json").string();
+  const auto executed = run_tenon({"execute", problem, plan, "--out", execution});
+  ASSERT_EQ(executed.exit_code, 0) << executed.err;
+  const auto validated = run_tenon({"validate", problem, plan, "--execution", execution});
+  EXPECT_EQ(validated.exit_code, 0) << validated.out;
+}
+
 TEST(Reachability, SmallPairHasNoTrappedRobot) {
   TempFolder folder;
   const std::string problem = kSource + "/tests/data/small_pair.yaml";

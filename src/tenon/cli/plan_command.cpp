@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "tenon/cli/commands.h"
@@ -23,6 +24,7 @@
 #include "tenon/planners/parameters.h"
 #include "tenon/planners/plan_export.h"
 #include "tenon/planners/planner.h"
+#include "tenon/validate/reachability.h"
 
 namespace tenon::cli {
 namespace {
@@ -32,6 +34,7 @@ struct PlanOptions {
   std::string options_from;  // a plan file whose recorded options are the defaults
   std::string out;
   bool quiet = false;
+  bool reachability = false;
   int threads = 0;
   std::shared_ptr<ParameterFlags> flags;  // every run and planner parameter
   std::shared_ptr<ResolutionFlags> resolution;
@@ -240,6 +243,79 @@ int finish(const PlanOptions& options, const planners::RunOptions& run,
   return 0;
 }
 
+// Strikes a trapped robot's configuration from its variable's domain (once, though it may be
+// trapped both ways); false when that leaves the domain empty.
+bool strike(domain::Domains& domains, const scene::Problem& problem, const plan::PlanDocument& plan,
+            const validate::TrappedRobot& trapped) {
+  const auto operation = problem.find_operation(trapped.operation);
+  if (!operation) return true;
+  for (const auto& planned : plan.operations) {
+    if (planned.name != trapped.operation) continue;
+    for (std::size_t i = 0; i < planned.inputs.size(); ++i) {
+      if (planned.inputs[i].assembly != trapped.input) continue;
+      auto& variable = domains.variables[domains.variable_of(*operation, InputIndex(i)).index()];
+      const auto& q = planned.inputs[i].q;
+      for (std::size_t v = 0; v < variable.values.size(); ++v) {
+        const auto& value = variable.values[v].q;
+        bool same = value.base.x == q.base.x && value.base.y == q.base.y &&
+                    value.base.yaw == q.base.yaw && value.arm.size == q.arm.size;
+        for (int j = 0; same && j < q.arm.size; ++j) same = value.arm[j] == q.arm[j];
+        if (!same) continue;
+        variable.values.erase(variable.values.begin() + static_cast<std::ptrdiff_t>(v));
+        variable.robot_aabbs.erase(variable.robot_aabbs.begin() + static_cast<std::ptrdiff_t>(v));
+        break;
+      }
+      return !variable.values.empty();
+    }
+  }
+  return true;
+}
+
+// --reachability: plan, check the plan's reachability (validate/reachability.h), strike every
+// trapped configuration from its domain, and plan again, until a plan has no trapped robot.
+int plan_reachable(const PlanOptions& options, const planners::RunOptions& run,
+                   planners::Planner& planner, const scene::Problem& problem,
+                   domain::Domains domains) {
+  planners::PlannerOptions planner_options = run.planner_options;
+  planner_options.threads = options.threads;
+  const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
+  for (int round = 1, struck = 0;; ++round) {
+    auto progress = std::make_shared<planners::PlannerProgress>();
+    planners::GraspCsp csp(problem, domains);
+    ProgressLine line(options.quiet);
+    const planners::PlannerResult result = planner.solve(
+        csp, planner_options, planners::run_stop(run, progress, {interrupt}), &line, progress);
+    line.finish();
+    if (!result.best) return finish(options, run, csp, result);
+    const auto plan = planners::make_plan_document(
+        csp, result, run.planner, run.planner_options.seed, recorded_options(run, csp.problem()));
+    const auto report = validate::check_reachability(problem, plan);
+    if (report.reachable()) {
+      if (!options.quiet) {
+        std::cerr << "tenon: reachability: no trapped robot after " << count(round, "round") << ", "
+                  << count(struck, "configuration") << " struck\n";
+      }
+      return finish(options, run, csp, result);
+    }
+    std::set<std::pair<std::string, std::string>> seen;
+    for (const auto& trapped : report.trapped) {
+      if (!seen.insert({trapped.operation, trapped.input}).second) continue;
+      if (!options.quiet) {
+        std::cerr << "tenon: reachability: round " << round << ": trapped in operation "
+                  << trapped.operation << ", input " << trapped.input << " (" << trapped.when
+                  << "); striking the configuration\n";
+      }
+      ++struck;
+      if (!strike(domains, problem, plan, trapped)) {
+        std::cerr << "tenon: infeasible: every configuration of input " << trapped.input
+                  << " of operation " << trapped.operation
+                  << " that a plan used traps its robot, and none is left\n";
+        return status(ExitCode::kInfeasible);
+      }
+    }
+  }
+}
+
 int run_plan(const PlanOptions& options) {
   stop_plan_on_signals();  // main has done so already; a plan command run in-process has not
   const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
@@ -265,6 +341,7 @@ int run_plan(const PlanOptions& options) {
               << clock.seconds() << " s); planning with " << planner->name() << "\n";
   }
 
+  if (options.reachability) return plan_reachable(options, run, *planner, problem, domains);
   auto progress = std::make_shared<planners::PlannerProgress>();
   planners::GraspCsp csp(problem, domains);
   ProgressLine line(options.quiet);
@@ -293,6 +370,10 @@ Command add_plan_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--out", options->out, "plan file to write (JSON); standard output if omitted");
   sub->add_flag("--quiet", options->quiet, "no progress line");
+  sub->add_flag("--reachability", options->reachability,
+                "return only a plan without trapped robots: check each plan found for robots "
+                "trapped on their way in or out (docs/execution-format.md), strike their "
+                "configurations and plan again");
   sub->add_option("--threads", options->threads,
                   "threads for building domains (0: all cores) and for the exact planner's "
                   "searches (0: one); the plan does not depend on it")

@@ -32,8 +32,10 @@ struct WorldState {
 
 // The gripper may touch the assembly it is about to grasp, or has just released, while its grasp
 // frame is within this distance (m) of the grasp pose: the last of the approach and the first of
-// the retreat are the fingers' business. Everything else of the robot is checked against it.
-inline constexpr double kGraspZone = 0.05;
+// the retreat are the fingers' business. Everything else of the robot is checked against it. The
+// documented zone, which `tenon validate` allows, is 0.05 m; motions keep 1 cm inside it, so that
+// the validator's own samples near the zone's edge fall where the planner checked too.
+inline constexpr double kGraspZone = 0.04;
 
 // Which states of one moving robot collide, with the rest of the world standing still: the floor,
 // the obstacles, every item not carried, every other robot as it stands. The item the robot
