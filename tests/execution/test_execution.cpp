@@ -12,6 +12,7 @@
 #include "tenon/execution/execute.h"
 #include "tenon/execution/execution_json.h"
 #include "tenon/execution/team.h"
+#include "tenon/io/problem_writer.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/robot/robot_in_world.h"
@@ -68,6 +69,11 @@ TEST(StartPoses, ProblemFileGivesThem) {
   EXPECT_DOUBLE_EQ(poses[0].y, 2.0);
   EXPECT_NEAR(poses[0].yaw, kPi / 2, 1e-12);
   EXPECT_DOUBLE_EQ(poses[1].x, -1.0);
+  // The writer keeps them.
+  const auto again = io::load_problem_from_string(io::to_yaml(problem), "again.yaml");
+  ASSERT_EQ(again.team.start.size(), 2u);
+  EXPECT_DOUBLE_EQ(again.team.start[0].yaw, poses[0].yaw);
+  EXPECT_DOUBLE_EQ(again.team.start[1].y, 0.0);
 }
 
 TEST(StartPoses, WrongCountIsRefusedAtItsLine) {
