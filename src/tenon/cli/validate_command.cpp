@@ -19,7 +19,7 @@ namespace {
 struct ValidateOptions {
   std::string problem_file;
   std::string plan_file;
-  std::string execution_file;                   // optional
+  std::string execution_file;  // optional
   bool reachability = false;
   std::shared_ptr<ResolutionFlags> resolution;  // the steps the plan was made at
 };
