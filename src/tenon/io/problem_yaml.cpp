@@ -510,8 +510,9 @@ class ProblemLoader {
 
   void read_robots(const YAML::Node& node, scene::ProblemBuilder& builder) const {
     const robot::RobotModelType& type = robot_model(node);
-    std::vector<std::string> keys{"model", "count", "start"};
+    std::vector<std::string> keys{"model", "count"};
     for (const std::string& option : type.option_names()) keys.push_back(option);
+    keys.push_back("start");
     const MapView map(source_, node, "robots", keys);
 
     scene::RobotTeam team;
