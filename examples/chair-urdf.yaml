@@ -25,6 +25,10 @@ robots:
   urdf: ../data/robots/youbot/youbot.urdf
   base: mobile
   analytic_ik: youbot
+  # The built-in youBot's base speeds, for timing motions (tenon execute); the arm joints' speeds
+  # are the URDF's.
+  base_speed: 0.8
+  base_yaw_rate: 1.0
   base_link: base_link
   tool_link: arm_link_5
   grasp_x: 0.004

@@ -58,6 +58,7 @@ class ChainRobot final : public RobotModel {
   }
   std::span<const PlanarPose> fixed_mounts() const override { return options_.mounts; }
   const GripperGeometry& gripper() const override { return gripper_; }
+  VelocityLimits velocity_limits() const override;
   std::span<const RobotBody> bodies() const override { return bodies_; }
   void body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB) const override;
   std::span<const std::pair<int, int>> self_collision_pairs() const override { return pairs_; }
@@ -261,6 +262,20 @@ void ChainRobot::body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB
   X_WB[num_links].translation() += half_opening;
   X_WB[num_links + 1] = X_WG;
   X_WB[num_links + 1].translation() -= half_opening;
+}
+
+// The arm joints' speeds are the URDF's <limit velocity>; a fixed base does not move.
+VelocityLimits ChainRobot::velocity_limits() const {
+  VelocityLimits limits;
+  if (options_.base == BaseMode::kMobile) {
+    limits.base_speed = options_.base_speed;
+    limits.base_yaw_rate = options_.base_yaw_rate;
+  }
+  limits.joint_speed.size = static_cast<int>(chain_.arm_joints.size());
+  for (int j = 0; j < limits.joint_speed.size; ++j) {
+    limits.joint_speed[j] = chain_.joints[static_cast<std::size_t>(chain_.arm_joints[j])].velocity;
+  }
+  return limits;
 }
 
 Pose ChainRobot::gripper_pose(const RobotConfiguration& q) const {

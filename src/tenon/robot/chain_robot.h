@@ -41,6 +41,10 @@ struct ChainRobotOptions {
   int self_collision_samples = 100;
   std::uint64_t seed = 1;  // of the self-collision samples and the IK restarts
   int ik_restarts = 24;
+  // base: mobile: the base's top speed (m/s) and turning rate (rad/s), for timing motions; 0 when
+  // not given (tenon execute then refuses the robot).
+  double base_speed = 0.0;
+  double base_yaw_rate = 0.0;
   // When set, inverse_kinematics() and base_placements() are this model's (the youBot's closed
   // form); its forward kinematics must agree with the chain's (checked, else InputError).
   std::shared_ptr<const RobotModel> analytic;

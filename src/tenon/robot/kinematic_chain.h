@@ -29,6 +29,7 @@ struct ChainJoint {
   Vec3 axis = Vec3::UnitZ();
   double lower = 0.0;  // rad or m; a URDF continuous joint gets [-2 pi, 2 pi]
   double upper = 0.0;
+  double velocity = 0.0;  // the URDF limit's velocity (rad/s or m/s); 0 when it gives none
 };
 
 // A robot's kinematic tree below its base link, with the arm: the movable joints from the base

@@ -166,6 +166,7 @@ ChainJoint to_joint(const urdf::Joint& joint, const UrdfText& text) {
       out.type = JointType::kRevolute;
       out.lower = -2 * kPi;
       out.upper = 2 * kPi;
+      if (joint.limits != nullptr) out.velocity = joint.limits->velocity;
       break;
     case urdf::Joint::REVOLUTE:
     case urdf::Joint::PRISMATIC:
@@ -173,6 +174,7 @@ ChainJoint to_joint(const urdf::Joint& joint, const UrdfText& text) {
       if (joint.limits == nullptr) throw text.error(joint.name, what + "has no <limit>");
       out.lower = joint.limits->lower;
       out.upper = joint.limits->upper;
+      out.velocity = joint.limits->velocity;
       if (!(out.lower <= out.upper)) {
         throw text.error(joint.name, what + "lower limit " + number_text(out.lower) +
                                          " is above upper limit " + number_text(out.upper));

@@ -66,6 +66,10 @@ std::vector<RobotOptionSpec> urdf_options() {
       number("ik_restarts", "", OptionBound::kPositive, 24, "Starts of the numerical IK."),
       number("ik_seed", "", OptionBound::kNonNegative, 1, "Seed of the IK starts and samples."),
       text("analytic_ik", "", "youbot: the youBot's closed-form IK and base placements."),
+      number("base_speed", "m/s", OptionBound::kNonNegative, 0,
+             "base: mobile: top speed of the base, for timing motions (tenon execute)."),
+      number("base_yaw_rate", "rad/s", OptionBound::kNonNegative, 0,
+             "base: mobile: top turning rate of the base, for timing motions (tenon execute)."),
   };
 }
 
@@ -147,6 +151,8 @@ ChainRobotOptions chain_options(const RobotOptionValues& values) {
   options.self_collision_pairs = body_pairs(values);
   options.self_collision_samples = whole(values, "self_collision_samples");
   options.ik_restarts = whole(values, "ik_restarts");
+  options.base_speed = values.number("base_speed");
+  options.base_yaw_rate = values.number("base_yaw_rate");
   options.seed = static_cast<std::uint64_t>(whole(values, "ik_seed"));
   const std::string& analytic = values.text("analytic_ik");
   if (analytic == "youbot") {
