@@ -45,6 +45,26 @@ TEST_P(Exact, ThreadsDoNotChangeThePlan) {
   EXPECT_EQ(one.best, four.best);
   EXPECT_EQ(one.regrasp_cost, four.regrasp_cost);
   EXPECT_EQ(one.lower_bound, one.regrasp_cost);
+  // The label queries run in fixed batches: the work does not depend on the threads either.
+  EXPECT_EQ(one.solver_calls, two.solver_calls);
+  EXPECT_EQ(one.solver_calls, four.solver_calls);
+}
+
+// The robot-robot questions the planner asks through its compatibility rows join the collision
+// query's statistics, so that benchmarks compare them with the other planners'.
+TEST_P(Exact, CountsItsCollisionQueries) {
+  GraspCsp csp(p().problem, p().domains);
+  const PlannerResult result = solve_within(*make_planner(kExactPlanner), csp, {.threads = 1},
+                                            {.budget = {.solver_calls = kFinishCalls}});
+  ASSERT_TRUE(result.optimal);
+  const auto& statistics = csp.collision_query().statistics();
+  bool joined = false;  // whether some operation has two robots to compare
+  for (std::size_t o = 0; o < p().problem.operations.size(); ++o) {
+    joined = joined || csp.operation_variables(OperationId(o)).size() > 1;
+  }
+  if (joined) EXPECT_GT(statistics.queries, 0U);
+  EXPECT_EQ(statistics.queries, statistics.broad_phase_rejects + statistics.narrow_phase_queries +
+                                    statistics.memo_hits);
 }
 
 TEST_P(Exact, EqualsTheNaivePlannersCost) {

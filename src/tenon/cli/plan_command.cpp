@@ -295,7 +295,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_flag("--quiet", options->quiet, "no progress line");
   sub->add_option("--threads", options->threads,
                   "threads for building domains (0: all cores) and for the exact planner's "
-                  "searches (0: one); the plan does not depend on it")
+                  "searches (0: all cores); the plan does not depend on it")
       ->check(non_negative_number());
   return {sub, [options] { return run_plan(*options); }};
 }

@@ -66,6 +66,14 @@ class Bitset {
     return (k << 6) + static_cast<std::size_t>(std::countr_zero(w));
   }
   [[nodiscard]] std::size_t first() const { return next(0); }
+  // The first value in both, or npos.
+  [[nodiscard]] std::size_t first_common(const Bitset& other) const {
+    for (std::size_t k = 0; k < words_.size(); ++k) {
+      const std::uint64_t w = words_[k] & other.words_[k];
+      if (w != 0) return (k << 6) + static_cast<std::size_t>(std::countr_zero(w));
+    }
+    return npos;
+  }
 
   friend bool operator==(const Bitset&, const Bitset&) = default;
 

@@ -38,42 +38,96 @@ bool RowCache::ask(std::size_t i, std::size_t u, std::size_t j, std::size_t v) {
   return model_.consistent(constraint_[i * size() + j], x, ValueId(u), ValueId(v));
 }
 
-bool RowCache::restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& domain) {
-  std::lock_guard guard(stripe(i, u, j));
-  Row& r = row(i, u, j);
-  Bitset unknown = domain;
-  unknown.remove(r.known);
-  for (std::size_t v = unknown.first(); v != Bitset::npos; v = unknown.next(v + 1)) {
-    r.known.set(v);
-    if (ask(i, u, j, v)) r.consistent.set(v);
+// Asks about the values of `unknown` in one call to the compatibility, which can pose u once;
+// returns the values answered.
+Bitset RowCache::ask_row(std::size_t i, std::size_t u, std::size_t j, const Bitset& unknown,
+                         bool stop_at_first, Row& r) {
+  Bitset before = r.known;
+  if (compatibility_ == nullptr) {
+    for (std::size_t v = unknown.first(); v != Bitset::npos; v = unknown.next(v + 1)) {
+      r.known.set(v);
+      if (ask(i, u, j, v)) {
+        r.consistent.set(v);
+        if (stop_at_first) break;
+      }
+    }
+  } else {
+    compatibility_->answer_row(variables_[i], ValueId(u), variables_[j], unknown, stop_at_first,
+                               r.known, r.consistent);
   }
-  return domain.intersect(r.consistent);
+  Bitset fresh = r.known;
+  fresh.remove(before);
+  if (compatibility_ != nullptr) checks_.fetch_add(fresh.count(), std::memory_order_relaxed);
+  return fresh;
+}
+
+// The constraint is symmetric: what row (i, u, j) learnt about the values in `fresh` goes into
+// their rows towards i, so the reverse question is never asked. Called without any row's lock
+// held, so that two threads mirroring in opposite directions cannot wait on each other.
+void RowCache::mirror(std::size_t i, std::size_t u, std::size_t j, const Bitset& fresh,
+                      const Bitset& consistent) {
+  for (std::size_t v = fresh.first(); v != Bitset::npos; v = fresh.next(v + 1)) {
+    std::lock_guard guard(stripe(j, v, i));
+    Row& r = row(j, v, i);
+    r.known.set(u);
+    if (consistent.test(v)) r.consistent.set(u);
+  }
+}
+
+bool RowCache::restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& domain) {
+  Bitset fresh, consistent;
+  bool left = false;
+  {
+    std::lock_guard guard(stripe(i, u, j));
+    Row& r = row(i, u, j);
+    Bitset unknown = domain;
+    unknown.remove(r.known);
+    if (unknown.any()) {
+      fresh = ask_row(i, u, j, unknown, false, r);
+      consistent = r.consistent;
+    }
+    left = domain.intersect(r.consistent);
+  }
+  if (fresh.size() != 0) mirror(i, u, j, fresh, consistent);
+  return left;
 }
 
 bool RowCache::supported(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain) {
-  std::lock_guard guard(stripe(i, u, j));
-  Row& r = row(i, u, j);
-  if (r.consistent.intersects(domain)) return true;
-  Bitset unknown = domain;
-  unknown.remove(r.known);
-  for (std::size_t v = unknown.first(); v != Bitset::npos; v = unknown.next(v + 1)) {
-    r.known.set(v);
-    if (ask(i, u, j, v)) {
-      r.consistent.set(v);
-      return true;
-    }
+  Bitset fresh, consistent;
+  bool found = false;
+  {
+    std::lock_guard guard(stripe(i, u, j));
+    Row& r = row(i, u, j);
+    if (r.residue != Bitset::npos && domain.test(r.residue)) return true;
+    r.residue = r.consistent.first_common(domain);
+    if (r.residue != Bitset::npos) return true;
+    Bitset unknown = domain;
+    unknown.remove(r.known);
+    if (!unknown.any()) return false;
+    fresh = ask_row(i, u, j, unknown, true, r);
+    consistent = r.consistent;
+    r.residue = r.consistent.first_common(domain);
+    found = r.residue != Bitset::npos;
   }
-  return false;
+  mirror(i, u, j, fresh, consistent);
+  return found;
 }
 
 bool RowCache::consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v) {
-  std::lock_guard guard(stripe(i, u, j));
-  Row& r = row(i, u, j);
-  if (!r.known.test(v)) {
+  bool answer = false;
+  {
+    std::lock_guard guard(stripe(i, u, j));
+    Row& r = row(i, u, j);
+    if (r.known.test(v)) return r.consistent.test(v);
     r.known.set(v);
-    if (ask(i, u, j, v)) r.consistent.set(v);
+    answer = ask(i, u, j, v);
+    if (answer) r.consistent.set(v);
   }
-  return r.consistent.test(v);
+  std::lock_guard guard(stripe(j, v, i));
+  Row& r = row(j, v, i);
+  r.known.set(u);
+  if (answer) r.consistent.set(u);
+  return answer;
 }
 
 ClusterCosts ClusterCosts::from_values(std::vector<std::vector<double>> costs) {
@@ -106,8 +160,8 @@ double ClusterCosts::total(const std::vector<std::size_t>& values) const {
 }
 
 ClusterSearch::ClusterSearch(RowCache& rows, const ClusterCosts& costs,
-                             const StopConditionPtr& stop)
-    : rows_(rows), costs_(costs), stop_(stop) {}
+                             const StopConditionPtr& stop, std::size_t revise_limit)
+    : revise_limit_(revise_limit), rows_(rows), costs_(costs), stop_(stop) {}
 
 bool ClusterSearch::run(std::vector<Bitset> domains, double upper_bound, bool first_only,
                         const std::function<void(const ClusterSolution&)>& on_solution) {
@@ -236,9 +290,10 @@ bool ClusterSearch::prune_by_cost(std::vector<Bitset>& domains, double assigned_
 
 bool ClusterSearch::revise_small(std::vector<Bitset>& domains, bool& changed) {
   for (std::size_t a = 0; a < rows_.size(); ++a) {
-    if (assigned_[a] || domains[a].count() > kReviseLimit) continue;
+    if (assigned_[a] || domains[a].count() > revise_limit_) continue;
     for (std::size_t b = 0; b < rows_.size(); ++b) {
       if (b == a || assigned_[b] || !rows_.joined(a, b)) continue;
+      if (poll_stop()) return false;  // revising large domains can take long
       for (std::size_t u = domains[a].first(); u != Bitset::npos; u = domains[a].next(u + 1)) {
         if (rows_.supported(a, u, b, domains[b])) continue;
         domains[a].reset(u);

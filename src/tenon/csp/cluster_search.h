@@ -22,8 +22,10 @@ namespace tenon::csp::detail {
 // The compatibility rows of one cluster: for value u of its i-th variable and its j-th variable,
 // which of j's values are consistent with u. A row is filled in lazily, only for the values a
 // search asks about (the live values of a domain), and kept: later questions about the same value
-// ask the compatibility only about values not asked before. Thread-safe when the compatibility is
-// (rows are guarded by striped locks). Hard constraints with variables outside the cluster are
+// ask the compatibility only about values not asked before, one row per call (the collision query
+// poses u once for the row). Each answer also goes into the reverse row (v of j towards i), as the
+// constraints are symmetric. Thread-safe when the compatibility is (rows are guarded by striped
+// locks). Hard constraints with variables outside the cluster are
 // not seen.
 class RowCache {
  public:
@@ -46,13 +48,18 @@ class RowCache {
 
  private:
   struct Row {
-    Bitset known;       // the values of j asked about
-    Bitset consistent;  // those of them consistent with u
+    Bitset known;                        // the values of j asked about
+    Bitset consistent;                   // those of them consistent with u
+    std::size_t residue = Bitset::npos;  // the last support found, tried first
   };
   static constexpr std::size_t kStripes = 64;
 
   Row& row(std::size_t i, std::size_t u, std::size_t j);  // under the stripe's lock
   bool ask(std::size_t i, std::size_t u, std::size_t j, std::size_t v);
+  Bitset ask_row(std::size_t i, std::size_t u, std::size_t j, const Bitset& unknown,
+                 bool stop_at_first, Row& r);
+  void mirror(std::size_t i, std::size_t u, std::size_t j, const Bitset& fresh,
+              const Bitset& consistent);
   std::mutex& stripe(std::size_t i, std::size_t u, std::size_t j) {
     return stripes_[(u * 31 + i * size() + j) % kStripes];
   }
@@ -93,10 +100,15 @@ struct ClusterSolution {
 
 // Branch and bound over one cluster: MRV on bitset domains, forward checking with the cached
 // rows, values cheapest first, pruning by the sum of each free variable's cheapest value, and arc
-// consistency between variables whose domains are small enough to revise cheaply.
+// consistency (residual supports) on the domains up to a size.
 class ClusterSearch {
  public:
-  ClusterSearch(RowCache& rows, const ClusterCosts& costs, const StopConditionPtr& stop);
+  // Arc consistency revises the domains of at most revise_limit values (npos: all, maintained
+  // arc consistency), which pays where a proof of no solution needs it and costs where a
+  // solution is found by forward checking alone.
+  static constexpr std::size_t kSmallDomain = 64;
+  ClusterSearch(RowCache& rows, const ClusterCosts& costs, const StopConditionPtr& stop,
+                std::size_t revise_limit = kSmallDomain);
 
   // Searches assignments within `domains` that cost less than upper_bound, calling on_solution
   // for each better one found. first_only: stops at the first. False when stopped.
@@ -115,8 +127,6 @@ class ClusterSearch {
   [[nodiscard]] StopReason stop_reason() const { return stop_reason_; }
 
  private:
-  static constexpr std::size_t kReviseLimit = 64;  // domains revised by arc consistency
-
   bool poll_stop();
   bool dive(const std::vector<Bitset>& domains, const std::vector<std::size_t>& order,
             const std::vector<double>& rest, std::size_t depth, double cost, Rng* rng);
@@ -132,6 +142,7 @@ class ClusterSearch {
       const std::vector<Bitset>& domains) const;
   [[nodiscard]] bool finished() const { return stopped_ || (first_only_ && best_); }
 
+  std::size_t revise_limit_;
   RowCache& rows_;
   const ClusterCosts& costs_;
   const StopConditionPtr& stop_;

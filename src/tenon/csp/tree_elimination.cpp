@@ -1,6 +1,7 @@
 #include "tenon/csp/tree_elimination.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -24,6 +25,8 @@ constexpr std::uint64_t kProbeNodes = 20000;
 // Cluster alone: dives from 1000 values on, doubling, before branch and bound.
 constexpr std::uint64_t kFirstProbeNodes = 1000;
 constexpr int kProbeRestarts = 8;
+// Label queries run in parallel per batch; fixed, so that the work does not depend on threads.
+constexpr std::size_t kLabelBatch = 8;
 
 // The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
 // depends on nothing else (not on threads).
@@ -87,9 +90,20 @@ class TreeSolver {
     return false;
   }
   std::vector<Bitset> full_domains(const RowCache& rows) const;
+  void release(std::size_t c) const {
+    if (tree_.compatibility != nullptr) tree_.compatibility->release(tree_.clusters[c]);
+  }
 
+  struct AloneOutcome {
+    std::optional<ClusterSolution> found;
+    StopReason stop_reason = StopReason::kNone;
+  };
   bool solve_alone();
-  bool solve_alone(std::size_t c);
+  AloneOutcome search_alone(std::size_t c);
+  void count_checks(const RowCache& rows) {
+    std::lock_guard guard(search_lock_);
+    outcome_.compatibility_checks += rows.checks();
+  }
   std::optional<ClusterSolution> probe_with_restarts(std::size_t c, ClusterSearch& search,
                                                      const std::vector<Bitset>& domains);
   std::vector<VariableId> explain_infeasible(std::size_t c);
@@ -104,7 +118,7 @@ class TreeSolver {
   void record(std::size_t c, const ClusterSolution& solution, double cap, std::mutex* lock);
   bool query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs);
   bool query_label(std::size_t c, std::int64_t label, RowCache& rows, const ClusterCosts& costs,
-                   std::mutex& lock);
+                   std::vector<ClusterSolution>& found);
 
   void offer_read_off();
   void read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan);
@@ -219,11 +233,24 @@ TreeOutcome TreeSolver::solve() {
   return outcome_;
 }
 
-// Phase 1: every cluster alone, in cluster order; the plan that breaks every link it must.
+// Phase 1: every cluster alone, in parallel, the outcomes read in cluster order; the plan that
+// breaks every link it must.
 bool TreeSolver::solve_alone() {
   alone_ = Assignment(model_.num_variables());
-  for (std::size_t c = 0; c < tree_.clusters.size(); ++c) {
-    if (!solve_alone(c)) return false;
+  std::vector<AloneOutcome> outcomes(tree_.clusters.size());
+  run_parallel(outcomes.size(), threads(), [&](std::size_t c) { outcomes[c] = search_alone(c); });
+  for (std::size_t c = 0; c < outcomes.size(); ++c) {
+    if (outcomes[c].stop_reason != StopReason::kNone) return note_stop(outcomes[c].stop_reason);
+    if (!outcomes[c].found) {
+      outcome_.status = TreeStatus::kInfeasible;
+      outcome_.stop_reason = StopReason::kCompleted;
+      outcome_.infeasible = TreeInfeasibility{c, explain_infeasible(c)};
+      return false;
+    }
+    const auto& values = outcomes[c].found->values;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      alone_.assign(tree_.clusters[c][i], ValueId(values[i]));
+    }
   }
   outcome_.best = alone_;
   outcome_.cost = tree_cost(tree_, alone_);
@@ -231,28 +258,22 @@ bool TreeSolver::solve_alone() {
   return true;
 }
 
-bool TreeSolver::solve_alone(std::size_t c) {
+// Some assignment of cluster c; from any thread.
+TreeSolver::AloneOutcome TreeSolver::search_alone(std::size_t c) {
   RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
   const ClusterCosts costs = zero_costs(rows);
   ClusterSearch search(rows, costs, options_.stop);
-  std::optional<ClusterSolution> found = probe_with_restarts(c, search, full_domains(rows));
-  if (!found && search.stop_reason() == StopReason::kNone) {
+  AloneOutcome result;
+  result.found = probe_with_restarts(c, search, full_domains(rows));
+  if (!result.found && search.stop_reason() == StopReason::kNone) {
     const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
     count_search(search.nodes());
-    if (finished) found = search.best();
+    if (finished) result.found = search.best();
   }
-  outcome_.compatibility_checks += rows.checks();
-  if (search.stop_reason() != StopReason::kNone) return note_stop(search.stop_reason());
-  if (!found) {
-    outcome_.status = TreeStatus::kInfeasible;
-    outcome_.stop_reason = StopReason::kCompleted;
-    outcome_.infeasible = TreeInfeasibility{c, explain_infeasible(c)};
-    return false;
-  }
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    alone_.assign(rows.variable(i), ValueId(found->values[i]));
-  }
-  return true;
+  count_checks(rows);
+  release(c);
+  result.stop_reason = search.stop_reason();
+  return result;
 }
 
 // Dives with a doubling node budget, the first in domain order and the others in random orders
@@ -308,7 +329,8 @@ bool TreeSolver::eliminate(std::size_t c) {
     std::erase_if(table.by_label, [cap](const auto& entry) { return entry.second.cost >= cap; });
     complete = query_labels(c, rows, costs);
   }
-  outcome_.compatibility_checks += rows.checks();
+  count_checks(rows);
+  release(c);
   table.solved = complete;
   return complete;
 }
@@ -394,48 +416,67 @@ void TreeSolver::record(std::size_t c, const ClusterSolution& solution, double c
   }
 }
 
+// The labels not settled yet go in batches of kLabelBatch: the queries of one batch run in
+// parallel, each bounded only by what was known before the batch and what it finds itself, and
+// their solutions are recorded after the batch in label order. So every search, its nodes and
+// the table do not depend on the thread count or on which query finishes first.
 bool TreeSolver::query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs) {
-  std::vector<std::int64_t> pending;
-  for (const std::int64_t label : wanted_) {
-    const auto it = tables_[c].by_label.find(label);
-    if (it == tables_[c].by_label.end() || it->second.cost > tables_[c].least) {
-      pending.push_back(label);
-    }
-  }
-  std::mutex lock;
-  std::atomic<bool> complete{true};
-  run_parallel(pending.size(), threads(), [&](std::size_t t) {
-    if (complete && !query_label(c, pending[t], rows, costs, lock)) complete = false;
-  });
-  return complete;
-}
-
-// f(c, label): for each variable that can take the label, the best assignment with it there. A
-// dive first: most labels that can be kept are kept by the first values it tries.
-bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
-                             const ClusterCosts& costs, std::mutex& lock) {
   const ClusterTable& table = tables_[c];
   const double cap = table.least + tree_.links[c]->cost;
-  const auto bound_now = [&] {
-    std::lock_guard guard(lock);
+  const auto settled = [&](std::int64_t label) {
     const auto it = table.by_label.find(label);
-    return it == table.by_label.end() ? cap : std::min(cap, it->second.cost);
+    return it != table.by_label.end() && it->second.cost <= table.least;
   };
-  const auto keep = [&](const ClusterSolution& s) { record(c, s, cap, &lock); };
-  ClusterSearch search(rows, costs, options_.stop);
+  std::size_t next = 0;
+  while (next < wanted_.size()) {
+    std::vector<std::int64_t> batch;
+    for (; next < wanted_.size() && batch.size() < kLabelBatch; ++next) {
+      if (!settled(wanted_[next])) batch.push_back(wanted_[next]);
+    }
+    std::vector<std::vector<ClusterSolution>> found(batch.size());
+    std::vector<char> finished(batch.size(), 0);
+    run_parallel(batch.size(), threads(), [&](std::size_t t) {
+      finished[t] = query_label(c, batch[t], rows, costs, found[t]) ? 1 : 0;
+    });
+    for (const auto& solutions : found) {
+      for (const ClusterSolution& solution : solutions) record(c, solution, cap, nullptr);
+    }
+    if (std::count(finished.begin(), finished.end(), 0) != 0) return false;
+  }
+  return true;
+}
+
+// f(c, label): for each variable that can take the label, the best assignment with it there,
+// each better one found appended to `found`. A dive first: most labels that can be kept are kept
+// by the first values it tries.
+bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
+                             const ClusterCosts& costs, std::vector<ClusterSolution>& found) {
+  const ClusterTable& table = tables_[c];
+  double bound = table.least + tree_.links[c]->cost;
+  if (const auto it = table.by_label.find(label); it != table.by_label.end()) {
+    bound = std::min(bound, it->second.cost);
+  }
+  const auto keep = [&](const ClusterSolution& s) {
+    if (s.cost >= bound) return;
+    bound = s.cost;
+    found.push_back(s);
+  };
+  // Maintained arc consistency: a label's queries are mostly proofs that no assignment keeps it,
+  // which forward checking alone took millions of nodes each to give on the grids.
+  ClusterSearch search(rows, costs, options_.stop, Bitset::npos);
   Rng rng = probe_rng(c, label);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::vector<Bitset> domains = full_domains(rows);
     if (!domains[i].intersect(label_values(rows, i, label))) continue;
-    if (bound_now() <= table.least) return true;
-    if (const auto found = search.probe(domains, bound_now(), kProbeNodes, &rng)) keep(*found);
+    if (bound <= table.least) return true;
+    if (const auto dived = search.probe(domains, bound, kProbeNodes, &rng)) keep(*dived);
     count_search(search.nodes());
-    if (search.stop_reason() == StopReason::kNone && bound_now() <= table.least) return true;
+    if (search.stop_reason() == StopReason::kNone && bound <= table.least) return true;
     const bool finished = search.stop_reason() == StopReason::kNone &&
-                          search.run(std::move(domains), bound_now(), false, keep);
+                          search.run(std::move(domains), bound, false, keep);
     count_search(search.nodes());
     if (!finished) {
-      std::lock_guard guard(lock);
+      std::lock_guard guard(search_lock_);
       note_stop(search.stop_reason());
       return false;
     }
@@ -502,7 +543,8 @@ std::optional<std::vector<std::size_t>> TreeSolver::resolve_label(std::size_t c,
     }
     count_search(search.nodes());
   }
-  outcome_.compatibility_checks += rows.checks();
+  count_checks(rows);
+  release(c);
   return found;
 }
 
@@ -519,6 +561,19 @@ void TreeSolver::raise_lower_bound() {
 }
 
 }  // namespace
+
+void ConcurrentCompatibility::answer_row(VariableId x, ValueId u, VariableId y, const Bitset& asked,
+                                         bool stop_at_first, Bitset& answered,
+                                         Bitset& consistent) const {
+  for (std::size_t v = asked.first(); v != Bitset::npos; v = asked.next(v + 1)) {
+    answered.set(v);
+    if (!this->consistent(x, u, y, ValueId(v))) continue;
+    consistent.set(v);
+    if (stop_at_first) return;
+  }
+}
+
+void ConcurrentCompatibility::release(const std::vector<VariableId>& /*variables*/) const {}
 
 double tree_cost(const TreeCsp& tree, const Assignment& assignment) {
   const Model& model = *tree.model;

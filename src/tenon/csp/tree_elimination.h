@@ -8,6 +8,7 @@
 
 #include "tenon/core/stop.h"
 #include "tenon/csp/assignment.h"
+#include "tenon/csp/bitset.h"
 #include "tenon/csp/model.h"
 
 namespace tenon::csp {
@@ -19,6 +20,14 @@ class ConcurrentCompatibility {
  public:
   virtual ~ConcurrentCompatibility() = default;
   [[nodiscard]] virtual bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const = 0;
+  // Value u of x against the values in `asked` (of y), in increasing order: marks each one
+  // answered in `answered` and the consistent ones in `consistent`; with stop_at_first, stops
+  // after the first consistent one. The default asks consistent() one value at a time; an
+  // implementation may share work along the row.
+  virtual void answer_row(VariableId x, ValueId u, VariableId y, const Bitset& asked,
+                          bool stop_at_first, Bitset& answered, Bitset& consistent) const;
+  // The solver will not ask about these variables for a while: a cache may let them go.
+  virtual void release(const std::vector<VariableId>& variables) const;
 };
 
 // A cluster's link to its parent: the cluster's output goes on in `variable` of the parent, and
@@ -46,7 +55,9 @@ struct TreeCsp {
 double tree_cost(const TreeCsp& tree, const Assignment& assignment);
 
 struct TreeSolveOptions {
-  int threads = 1;  // the label queries of one cluster run in parallel; the result is the same
+  // The clusters alone, and the label queries of one cluster, run in parallel; the result and
+  // the search nodes are the same for every count.
+  int threads = 1;
   StopConditionPtr stop;  // may be null
   // Each better complete assignment and its cost, from the calling thread.
   std::function<void(const Assignment&, double)> on_improvement;
@@ -86,7 +97,9 @@ struct TreeOutcome {
 // the parent's link variable, f(C, l) = the least cost when some variable of C takes label l; a
 // parent's variable then costs min(f(C, l), f*(C) + cost) per label. Each cluster's weighted CSP
 // is solved exactly by branch and bound over bitset domains, with compatibility rows computed on
-// demand and cached, forward checking, cost pruning and arc consistency on small domains. The
+// demand, cached and mirrored (the constraints are symmetric), forward checking, cost pruning, and
+// arc consistency with residual supports: on small domains while a first assignment is sought,
+// maintained on all domains while a label's f(C, l) is proven. The
 // best plan is read off from the root down after each cluster. The result does not depend on the
 // thread count. Throws Error when the tree is malformed.
 TreeOutcome solve_tree(const TreeCsp& tree, const TreeSolveOptions& options);

@@ -89,6 +89,17 @@ bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y
   return bodies_collide(posed_u, posed_v);
 }
 
+void RobotCollisionQuery::pose_uncached(VariableId x, ValueId u, robot::WorldBodies& posed) const {
+  world_.world_bodies(domains_.variable(x).values.at(u.index()).q, posed);
+}
+
+void RobotCollisionQuery::count_external(const Statistics& answered) {
+  statistics_.queries += answered.queries;
+  statistics_.memo_hits += answered.memo_hits;
+  statistics_.broad_phase_rejects += answered.broad_phase_rejects;
+  statistics_.narrow_phase_queries += answered.narrow_phase_queries;
+}
+
 bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const {
   return domains_.variable(x).robot_aabbs[u.index()].overlaps(
       domains_.variable(y).robot_aabbs[v.index()]);

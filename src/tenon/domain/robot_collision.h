@@ -31,6 +31,14 @@ class RobotCollisionQuery {
   // against robot with its own code on purpose (N-version checking, validate/validate.cpp).
   [[nodiscard]] bool collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const;
 
+  // The pieces of collide_uncached for a caller that poses each value once and asks many pairs
+  // (the exact planner's compatibility rows): the whole-robot box test, the posing of one value,
+  // and the narrow phase on two posed robots. Thread-safe.
+  [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
+  void pose_uncached(VariableId x, ValueId u, robot::WorldBodies& posed) const;
+  [[nodiscard]] bool bodies_collide(const robot::WorldBodies& posed_u,
+                                    const robot::WorldBodies& posed_v) const;
+
   struct Statistics {
     std::uint64_t queries = 0;
     std::uint64_t memo_hits = 0;
@@ -40,6 +48,8 @@ class RobotCollisionQuery {
   // The body poses of the values the narrow phase compared.
   [[nodiscard]] const BodyPoseCache& body_poses() const { return poses_; }
   [[nodiscard]] const Statistics& statistics() const { return statistics_; }
+  // Queries a caller answered with the pieces above join the statistics.
+  void count_external(const Statistics& answered);
   // Bytes held by the memo tables.
   [[nodiscard]] std::size_t memo_bytes() const;
 
@@ -53,11 +63,8 @@ class RobotCollisionQuery {
   };
   PairTable& table(VariableId x, VariableId y);
   static void remember(PairTable& memo, std::size_t cell, bool collide);
-  [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
   // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
   [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
-  [[nodiscard]] bool bodies_collide(const robot::WorldBodies& posed_u,
-                                    const robot::WorldBodies& posed_v) const;
 
   const Domains& domains_;
   const robot::RobotModel& model_;

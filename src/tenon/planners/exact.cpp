@@ -13,17 +13,124 @@
 namespace tenon::planners {
 namespace {
 
-// The robot-robot collision query without its memo, which is not thread-safe: the tree solver
-// keeps every answer it needs in its compatibility rows.
-class CollisionCompatibility final : public csp::ConcurrentCompatibility {
+// Robots posed on first use and kept for the variables of the operations being solved, at most
+// kCapacity values at once (about 2.3 KB each for the youBot); past that a value is posed again
+// for each row that needs it. Thread-safe: a slot is published once, by compare-and-swap.
+class PosedValues {
  public:
-  explicit CollisionCompatibility(const domain::RobotCollisionQuery& query) : query_(query) {}
-  bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const override {
-    return !query_.collide_uncached(x, u, y, v);
+  static constexpr std::size_t kCapacity = 131072;
+
+  PosedValues(const domain::RobotCollisionQuery& query, const domain::Domains& domains)
+      : query_(query), slots_(domains.variables.size()) {
+    for (std::size_t x = 0; x < slots_.size(); ++x) {
+      slots_[x] = std::vector<std::atomic<robot::WorldBodies*>>(domains.variables[x].values.size());
+    }
+  }
+  ~PosedValues() {
+    for (std::size_t x = 0; x < slots_.size(); ++x) release(VariableId(x));
+  }
+  PosedValues(const PosedValues&) = delete;
+  PosedValues& operator=(const PosedValues&) = delete;
+
+  // Value u of x posed: kept, or in `scratch` when the store is full.
+  const robot::WorldBodies& get(VariableId x, ValueId u, robot::WorldBodies& scratch) const {
+    auto& slot = slots_[x.index()][u.index()];
+    if (const robot::WorldBodies* kept = slot.load(std::memory_order_acquire)) return *kept;
+    if (stored_.fetch_add(1) >= kCapacity) {
+      stored_.fetch_sub(1);
+      query_.pose_uncached(x, u, scratch);
+      return scratch;
+    }
+    auto posed = std::make_unique<robot::WorldBodies>();
+    query_.pose_uncached(x, u, *posed);
+    robot::WorldBodies* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, posed.get(), std::memory_order_acq_rel)) {
+      return *posed.release();
+    }
+    stored_.fetch_sub(1);
+    return *expected;
+  }
+
+  // Not while another thread asks about x.
+  void release(VariableId x) const {
+    for (auto& slot : slots_[x.index()]) {
+      if (robot::WorldBodies* kept = slot.exchange(nullptr)) {
+        delete kept;
+        stored_.fetch_sub(1);
+      }
+    }
   }
 
  private:
   const domain::RobotCollisionQuery& query_;
+  mutable std::vector<std::vector<std::atomic<robot::WorldBodies*>>> slots_;
+  mutable std::atomic<std::size_t> stored_{0};
+};
+
+// The robot-robot collision query without its memo, which is not thread-safe (the tree solver
+// keeps every answer it needs in its compatibility rows), answering a row with one posing of its
+// value. Counts what it answered, for the query's statistics.
+class CollisionCompatibility final : public csp::ConcurrentCompatibility {
+ public:
+  CollisionCompatibility(const domain::RobotCollisionQuery& query, const domain::Domains& domains)
+      : query_(query), domains_(domains), posed_(query, domains) {}
+
+  bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const override {
+    queries_.fetch_add(1, std::memory_order_relaxed);
+    if (!query_.robots_overlap(x, u, y, v)) {
+      broad_phase_rejects_.fetch_add(1, std::memory_order_relaxed);
+      return true;
+    }
+    narrow_phase_.fetch_add(1, std::memory_order_relaxed);
+    robot::WorldBodies scratch_u, scratch_v;
+    return !query_.bodies_collide(posed_.get(x, u, scratch_u), posed_.get(y, v, scratch_v));
+  }
+
+  void answer_row(VariableId x, ValueId u, VariableId y, const csp::Bitset& asked,
+                  bool stop_at_first, csp::Bitset& answered,
+                  csp::Bitset& consistent) const override {
+    const geometry::Aabb& box_u = domains_.variable(x).robot_aabbs[u.index()];
+    const auto& boxes_y = domains_.variable(y).robot_aabbs;
+    robot::WorldBodies scratch_u, scratch_v;
+    const robot::WorldBodies* posed_u = nullptr;
+    std::uint64_t asked_count = 0, narrow = 0;
+    for (std::size_t v = asked.first(); v != csp::Bitset::npos; v = asked.next(v + 1)) {
+      answered.set(v);
+      ++asked_count;
+      bool free = !box_u.overlaps(boxes_y[v]);
+      if (!free) {
+        ++narrow;
+        if (posed_u == nullptr) posed_u = &posed_.get(x, u, scratch_u);
+        free = !query_.bodies_collide(*posed_u, posed_.get(y, ValueId(v), scratch_v));
+      }
+      if (!free) continue;
+      consistent.set(v);
+      if (stop_at_first) break;
+    }
+    queries_.fetch_add(asked_count, std::memory_order_relaxed);
+    broad_phase_rejects_.fetch_add(asked_count - narrow, std::memory_order_relaxed);
+    narrow_phase_.fetch_add(narrow, std::memory_order_relaxed);
+  }
+
+  void release(const std::vector<VariableId>& variables) const override {
+    for (const VariableId x : variables) posed_.release(x);
+  }
+
+  [[nodiscard]] domain::RobotCollisionQuery::Statistics statistics() const {
+    domain::RobotCollisionQuery::Statistics answered;
+    answered.queries = queries_.load();
+    answered.broad_phase_rejects = broad_phase_rejects_.load();
+    answered.narrow_phase_queries = narrow_phase_.load();
+    return answered;
+  }
+
+ private:
+  const domain::RobotCollisionQuery& query_;
+  const domain::Domains& domains_;
+  PosedValues posed_;
+  mutable std::atomic<std::uint64_t> queries_{0};
+  mutable std::atomic<std::uint64_t> broad_phase_rejects_{0};
+  mutable std::atomic<std::uint64_t> narrow_phase_{0};
 };
 
 // One cluster per operation; the producer of each sequential pair links to the consumer's
@@ -46,11 +153,11 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
   return tree;
 }
 
-// One thread unless asked for more: the label queries of one operation run in parallel give the
-// same plan, but how many searches they take depends on which finishes first, so a work budget
-// would stop them at different points from run to run.
+// All cores unless told: the label queries run in parallel in fixed batches, so the plan and the
+// search nodes do not depend on the thread count.
 int thread_count(const PlannerOptions& options) {
-  return options.threads > 0 ? options.threads : 1;
+  if (options.threads > 0) return options.threads;
+  return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
 }
 
 class ExactPlanner final : public Planner {
@@ -60,7 +167,7 @@ class ExactPlanner final : public Planner {
  protected:
   void run(Run& run) override {
     const csp::TreeCsp base = grasp_tree(run.csp);
-    const CollisionCompatibility compatibility(run.csp.collision_query());
+    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
     csp::TreeCsp tree = base;
     tree.compatibility = &compatibility;
     csp::TreeSolveOptions options;
@@ -76,6 +183,7 @@ class ExactPlanner final : public Planner {
       run.progress(run.best() ? run.csp.transfer_count(*run.best()) : 0);
     };
     const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
+    run.csp.collision_query().count_external(compatibility.statistics());
     finish(run, outcome);
   }
 
