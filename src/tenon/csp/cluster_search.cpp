@@ -164,7 +164,10 @@ ClusterSearch::ClusterSearch(RowCache& rows, const ClusterCosts& costs,
     : revise_limit_(revise_limit), rows_(rows), costs_(costs), stop_(stop) {}
 
 bool ClusterSearch::run(std::vector<Bitset> domains, double upper_bound, bool first_only,
-                        const std::function<void(const ClusterSolution&)>& on_solution) {
+                        const std::function<void(const ClusterSolution&)>& on_solution,
+                        std::uint64_t node_budget) {
+  exhausted_ = false;
+  run_budget_ = node_budget;
   values_.assign(rows_.size(), Bitset::npos);
   assigned_.assign(rows_.size(), 0);
   upper_bound_ = upper_bound;
@@ -176,7 +179,7 @@ bool ClusterSearch::run(std::vector<Bitset> domains, double upper_bound, bool fi
   on_solution_ = &on_solution;
   if (poll_stop()) return false;  // each run polls at least once, however small
   if (propagate(domains, 0.0)) search(domains, 0.0);
-  return !stopped_;
+  return !stopped_ && !exhausted_;
 }
 
 std::optional<ClusterSolution> ClusterSearch::probe(const std::vector<Bitset>& domains,
@@ -357,6 +360,10 @@ void ClusterSearch::branch(std::vector<Bitset>& domains, std::size_t x, double a
 // Assigns u to x, forward checks and searches below; false when the run must stop.
 bool ClusterSearch::try_value(const std::vector<Bitset>& domains, std::size_t x, std::size_t u,
                               double assigned_cost) {
+  if (nodes_ >= run_budget_) {
+    exhausted_ = true;
+    return false;
+  }
   ++nodes_;
   if (++ticks_ >= 64) {
     ticks_ = 0;
@@ -371,7 +378,7 @@ bool ClusterSearch::try_value(const std::vector<Bitset>& domains, std::size_t x,
     if (!rows_.restrict(x, u, y, next[y])) return true;
   }
   if (propagate(next, assigned_cost)) search(next, assigned_cost);
-  return !stopped_;
+  return !stopped_ && !exhausted_;
 }
 
 }  // namespace tenon::csp::detail

@@ -112,8 +112,18 @@ class ClusterSearch {
 
   // Searches assignments within `domains` that cost less than upper_bound, calling on_solution
   // for each better one found. first_only: stops at the first. False when stopped.
+  // At most node_budget nodes: false, with exhausted() set, when they ran out.
   bool run(std::vector<Bitset> domains, double upper_bound, bool first_only,
-           const std::function<void(const ClusterSolution&)>& on_solution);
+           const std::function<void(const ClusterSolution&)>& on_solution,
+           std::uint64_t node_budget = Bitset::npos);
+  [[nodiscard]] bool exhausted() const { return exhausted_; }
+  [[nodiscard]] RowCache& rows() const { return rows_; }
+  [[nodiscard]] const ClusterCosts& costs() const { return costs_; }
+  // Takes another search's stop, so that the caller reads one reason.
+  void adopt_stop(StopReason reason) {
+    stop_reason_ = reason;
+    stopped_ = reason != StopReason::kNone;
+  }
   // A cheap dive for a first solution below upper_bound: plain backtracking that checks a value
   // only against the values already assigned, variables smallest domain first, values cheapest
   // first (in a random order within a cost when `rng` is given), at most `node_budget` values
@@ -140,7 +150,7 @@ class ClusterSearch {
                  double assigned_cost);
   [[nodiscard]] std::optional<std::size_t> choose_variable(
       const std::vector<Bitset>& domains) const;
-  [[nodiscard]] bool finished() const { return stopped_ || (first_only_ && best_); }
+  [[nodiscard]] bool finished() const { return stopped_ || exhausted_ || (first_only_ && best_); }
 
   std::size_t revise_limit_;
   RowCache& rows_;
@@ -151,6 +161,8 @@ class ClusterSearch {
   double upper_bound_ = 0.0;
   bool first_only_ = false;
   bool stopped_ = false;
+  bool exhausted_ = false;
+  std::uint64_t run_budget_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   std::uint32_t ticks_ = 0;
   std::uint64_t nodes_ = 0;

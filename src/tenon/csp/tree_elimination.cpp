@@ -27,6 +27,8 @@ constexpr std::uint64_t kFirstProbeNodes = 1000;
 constexpr int kProbeRestarts = 8;
 // Label queries run in parallel per batch; fixed, so that the work does not depend on threads.
 constexpr std::size_t kLabelBatch = 8;
+// Nodes of forward checking before a label's proof goes on with maintained arc consistency.
+constexpr std::uint64_t kForwardCheckingNodes = 20000;
 
 // The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
 // depends on nothing else (not on threads).
@@ -119,6 +121,8 @@ class TreeSolver {
   bool query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs);
   bool query_label(std::size_t c, std::int64_t label, RowCache& rows, const ClusterCosts& costs,
                    std::vector<ClusterSolution>& found);
+  bool prove_label(ClusterSearch& quick, std::vector<Bitset> domains, const double& bound,
+                   const std::function<void(const ClusterSolution&)>& keep);
 
   void offer_read_off();
   void read_off(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan);
@@ -461,9 +465,7 @@ bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
     bound = s.cost;
     found.push_back(s);
   };
-  // Maintained arc consistency: a label's queries are mostly proofs that no assignment keeps it,
-  // which forward checking alone took millions of nodes each to give on the grids.
-  ClusterSearch search(rows, costs, options_.stop, Bitset::npos);
+  ClusterSearch search(rows, costs, options_.stop);
   Rng rng = probe_rng(c, label);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::vector<Bitset> domains = full_domains(rows);
@@ -472,16 +474,31 @@ bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
     if (const auto dived = search.probe(domains, bound, kProbeNodes, &rng)) keep(*dived);
     count_search(search.nodes());
     if (search.stop_reason() == StopReason::kNone && bound <= table.least) return true;
-    const bool finished = search.stop_reason() == StopReason::kNone &&
-                          search.run(std::move(domains), bound, false, keep);
-    count_search(search.nodes());
-    if (!finished) {
+    if (!prove_label(search, std::move(domains), bound, keep)) {
       std::lock_guard guard(search_lock_);
       note_stop(search.stop_reason());
       return false;
     }
   }
   return true;
+}
+
+// Branch and bound with forward checking for kForwardCheckingNodes nodes, which settles most
+// labels of the staircases, whose large domains make each revision costly; then, when the nodes
+// ran out, again with arc consistency maintained on every domain, which gives the grids' proofs
+// that no assignment keeps a label in thousands of nodes where forward checking took millions.
+// False when stopped (the reason in `quick`).
+bool TreeSolver::prove_label(ClusterSearch& quick, std::vector<Bitset> domains, const double& bound,
+                             const std::function<void(const ClusterSolution&)>& keep) {
+  if (quick.stop_reason() != StopReason::kNone) return false;
+  const bool finished = quick.run(domains, bound, false, keep, kForwardCheckingNodes);
+  count_search(quick.nodes());
+  if (finished || !quick.exhausted()) return finished;
+  ClusterSearch thorough(quick.rows(), quick.costs(), options_.stop, Bitset::npos);
+  const bool proven = thorough.run(std::move(domains), bound, false, keep);
+  count_search(thorough.nodes());
+  if (!proven) quick.adopt_stop(thorough.stop_reason());
+  return proven;
 }
 
 // The best plan known: solved subtrees read off from their roots down, the rest as solved alone.
