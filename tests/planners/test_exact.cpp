@@ -50,6 +50,21 @@ TEST_P(Exact, ThreadsDoNotChangeThePlan) {
   EXPECT_EQ(one.solver_calls, four.solver_calls);
 }
 
+// Parallel searches are counted at the end of their batch, so a stop on counted work falls at the
+// same point for every thread count.
+TEST_P(Exact, AWorkBudgetStopsAtTheSamePointWithAnyThreads) {
+  const PlannerResult full = solve(1);
+  for (std::uint64_t calls = 1; calls < full.solver_calls; calls += 1 + calls / 2) {
+    SCOPED_TRACE("budget of " + std::to_string(calls) + " searches");
+    const PlannerResult one = solve(1, {.solver_calls = calls});
+    const PlannerResult two = solve(2, {.solver_calls = calls});
+    EXPECT_EQ(one.stopped_by, two.stopped_by);
+    EXPECT_EQ(one.solver_calls, two.solver_calls);
+    EXPECT_EQ(one.best, two.best);
+    EXPECT_EQ(one.lower_bound, two.lower_bound);
+  }
+}
+
 // The robot-robot questions the planner asks through its compatibility rows join the collision
 // query's statistics, so that benchmarks compare them with the other planners'.
 TEST_P(Exact, CountsItsCollisionQueries) {

@@ -27,6 +27,8 @@ constexpr std::uint64_t kFirstProbeNodes = 1000;
 constexpr int kProbeRestarts = 8;
 // Label queries run in parallel per batch; fixed, so that the work does not depend on threads.
 constexpr std::size_t kLabelBatch = 8;
+// Clusters solved alone in parallel at a time.
+constexpr std::size_t kAloneBatch = 2;
 // Nodes of forward checking before a label's proof goes on with maintained arc consistency.
 constexpr std::uint64_t kForwardCheckingNodes = 20000;
 
@@ -87,6 +89,8 @@ class TreeSolver {
   void order_children_first();
   [[nodiscard]] int threads() const { return tree_.compatibility ? options_.threads : 1; }
   void count_search(std::uint64_t nodes);
+  // task(0), ..., task(count - 1) in parallel, their searches counted afterwards in task order.
+  void run_batch(std::size_t count, const std::function<void(std::size_t)>& task);
   bool note_stop(StopReason reason) {
     if (outcome_.stop_reason == StopReason::kNone) outcome_.stop_reason = reason;
     return false;
@@ -203,10 +207,30 @@ void TreeSolver::order_children_first() {
   if (order_.size() != tree_.clusters.size()) throw Error("solve_tree: the links form a cycle");
 }
 
+// Inside a parallel batch each task's searches are tallied and counted after the batch, in task
+// order: a stop on counted work then falls at a batch's end, the same for every thread count.
+thread_local std::vector<std::uint64_t>* batch_tally = nullptr;
+
 void TreeSolver::count_search(std::uint64_t nodes) {
+  if (batch_tally != nullptr) {
+    batch_tally->push_back(nodes);
+    return;
+  }
   std::lock_guard guard(search_lock_);
   outcome_.nodes += nodes;
   if (options_.on_search) options_.on_search(nodes);
+}
+
+void TreeSolver::run_batch(std::size_t count, const std::function<void(std::size_t)>& task) {
+  std::vector<std::vector<std::uint64_t>> tallies(count);
+  run_parallel(count, threads(), [&](std::size_t t) {
+    batch_tally = &tallies[t];
+    task(t);
+    batch_tally = nullptr;
+  });
+  for (const auto& tally : tallies) {
+    for (const std::uint64_t nodes : tally) count_search(nodes);
+  }
 }
 
 std::vector<Bitset> TreeSolver::full_domains(const RowCache& rows) const {
@@ -242,7 +266,14 @@ TreeOutcome TreeSolver::solve() {
 bool TreeSolver::solve_alone() {
   alone_ = Assignment(model_.num_variables());
   std::vector<AloneOutcome> outcomes(tree_.clusters.size());
-  run_parallel(outcomes.size(), threads(), [&](std::size_t c) { outcomes[c] = search_alone(c); });
+  for (std::size_t first = 0; first < outcomes.size(); first += kAloneBatch) {
+    const std::size_t count = std::min(kAloneBatch, outcomes.size() - first);
+    run_batch(count, [&](std::size_t t) { outcomes[first + t] = search_alone(first + t); });
+    const StopReason stopped = options_.stop ? options_.stop->check() : StopReason::kNone;
+    if (stopped == StopReason::kNone) continue;
+    for (std::size_t c = first + count; c < outcomes.size(); ++c) outcomes[c].stop_reason = stopped;
+    break;
+  }
   for (std::size_t c = 0; c < outcomes.size(); ++c) {
     if (outcomes[c].stop_reason != StopReason::kNone) return note_stop(outcomes[c].stop_reason);
     if (!outcomes[c].found) {
@@ -439,7 +470,7 @@ bool TreeSolver::query_labels(std::size_t c, RowCache& rows, const ClusterCosts&
     }
     std::vector<std::vector<ClusterSolution>> found(batch.size());
     std::vector<char> finished(batch.size(), 0);
-    run_parallel(batch.size(), threads(), [&](std::size_t t) {
+    run_batch(batch.size(), [&](std::size_t t) {
       finished[t] = query_label(c, batch[t], rows, costs, found[t]) ? 1 : 0;
     });
     for (const auto& solutions : found) {
