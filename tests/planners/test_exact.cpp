@@ -45,6 +45,41 @@ TEST_P(Exact, ThreadsDoNotChangeThePlan) {
   EXPECT_EQ(one.best, four.best);
   EXPECT_EQ(one.regrasp_cost, four.regrasp_cost);
   EXPECT_EQ(one.lower_bound, one.regrasp_cost);
+  // The label queries run in fixed batches: the work does not depend on the threads either.
+  EXPECT_EQ(one.solver_calls, two.solver_calls);
+  EXPECT_EQ(one.solver_calls, four.solver_calls);
+}
+
+// Parallel searches are counted at the end of their batch, so a stop on counted work falls at the
+// same point for every thread count.
+TEST_P(Exact, AWorkBudgetStopsAtTheSamePointWithAnyThreads) {
+  const PlannerResult full = solve(1);
+  for (std::uint64_t calls = 1; calls < full.solver_calls; calls += 1 + calls / 2) {
+    SCOPED_TRACE("budget of " + std::to_string(calls) + " searches");
+    const PlannerResult one = solve(1, {.solver_calls = calls});
+    const PlannerResult two = solve(2, {.solver_calls = calls});
+    EXPECT_EQ(one.stopped_by, two.stopped_by);
+    EXPECT_EQ(one.solver_calls, two.solver_calls);
+    EXPECT_EQ(one.best, two.best);
+    EXPECT_EQ(one.lower_bound, two.lower_bound);
+  }
+}
+
+// The robot-robot questions the planner asks through its compatibility rows join the collision
+// query's statistics, so that benchmarks compare them with the other planners'.
+TEST_P(Exact, CountsItsCollisionQueries) {
+  GraspCsp csp(p().problem, p().domains);
+  const PlannerResult result = solve_within(*make_planner(kExactPlanner), csp, {.threads = 1},
+                                            {.budget = {.solver_calls = kFinishCalls}});
+  ASSERT_TRUE(result.optimal);
+  const auto& statistics = csp.collision_query().statistics();
+  bool joined = false;  // whether some operation has two robots to compare
+  for (std::size_t o = 0; o < p().problem.operations.size(); ++o) {
+    joined = joined || csp.operation_variables(OperationId(o)).size() > 1;
+  }
+  if (joined) EXPECT_GT(statistics.queries, 0U);
+  EXPECT_EQ(statistics.queries, statistics.broad_phase_rejects + statistics.narrow_phase_queries +
+                                    statistics.memo_hits);
 }
 
 TEST_P(Exact, EqualsTheNaivePlannersCost) {

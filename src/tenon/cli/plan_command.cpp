@@ -376,7 +376,7 @@ Command add_plan_command(CLI::App& app) {
                 "configurations and plan again");
   sub->add_option("--threads", options->threads,
                   "threads for building domains (0: all cores) and for the exact planner's "
-                  "searches (0: one); the plan does not depend on it")
+                  "searches (0: all cores); the plan does not depend on it")
       ->check(non_negative_number());
   return {sub, [options] { return run_plan(*options); }};
 }
