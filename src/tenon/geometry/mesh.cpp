@@ -91,7 +91,11 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, double sc
   }
   std::error_code error;
   if (!std::filesystem::exists(path, error)) fail(path, "no such file");
-  if (std::filesystem::is_directory(path, error)) fail(path, "it is a directory, not a file");
+  // A folder or a device (reading /dev/zero would never end) is refused before the importer sees
+  // it.
+  if (!std::filesystem::is_regular_file(path, error)) {
+    fail(path, "it is not a regular file (a folder or a device)");
+  }
 
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(

@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -292,7 +293,32 @@ KinematicChain parse_urdf(const std::string& xml, const std::string& source,
   return ChainBuilder(*model, text, mesh_folder).build(options);
 }
 
+namespace {
+
+// A robot description is text of some hundred kilobytes. A device (reading /dev/zero would never
+// end), a folder, or a file far larger than any description is refused before it is read.
+constexpr std::uintmax_t kMaxUrdfBytes = std::uintmax_t{64} << 20;
+
+void check_urdf_file(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) return;  // reported when it cannot be opened
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError({path, 0, 0},
+                     "the URDF path is not a regular file (a folder or a device); give the URDF "
+                     "file itself");
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > kMaxUrdfBytes) {
+    throw InputError({path, 0, 0}, "the URDF file holds " + std::to_string(bytes) +
+                                       " bytes, more than the 64 MiB a robot description "
+                                       "needs; check that the path names the URDF");
+  }
+}
+
+}  // namespace
+
 KinematicChain read_urdf(const std::string& path, const UrdfReadOptions& options) {
+  check_urdf_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({path, 0, 0},
