@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "tenon/core/math.h"
 #include "tenon/core/text.h"
 #include "tenon/scene/grasps.h"
 #include "tenon/scene/scene_check.h"
@@ -182,7 +183,10 @@ class ProblemModelling {
     std::vector<std::size_t> explicit_grasps;
     for (const PartSpec& part : spec_.parts_) explicit_grasps.push_back(part.grasps.size());
     const double estimate = candidate_bound(problem, explicit_grasps, given);
-    if (estimate <= given.max_candidates) return;
+    if (estimate <= given.max_candidates) {
+      check_samples_per_axis();
+      return;
+    }
 
     const Discretization defaults;
     if (candidate_bound(problem, explicit_grasps, defaults) > defaults.max_candidates) {
@@ -216,6 +220,23 @@ class ProblemModelling {
              rough_text(worst->value) +
              "), or raise discretization.max_candidates "
              "if you mean it");
+  }
+
+  // With the work cap raised, a grasp step can still ask for more samples along one length of a
+  // part than an axis takes. Refused before any grasp is generated, at the step's line.
+  void check_samples_per_axis() const {
+    const double step = spec_.discretization_.grasp_step;
+    for (const PartSpec& part : spec_.parts_) {
+      if (!part.grasps.empty()) continue;
+      const double length = longest_sampled_length(part.shape);
+      const double samples = std::ceil(length / step);
+      if (samples <= static_cast<double>(kMaxSamplesPerAxis)) continue;
+      fail(at(spec_.discretization_fields_.grasp_step, spec_.discretization_where_),
+           "part " + in_quotes(part.name) + ": a grasp_step of " + rough_text(step) + " m puts " +
+               rough_text(samples) + " grasp samples along its " + rough_text(length) +
+               " m length, more than the " + std::to_string(kMaxSamplesPerAxis) +
+               " allowed along one axis; use a coarser grasp_step");
+    }
   }
 
   // Even the default steps ask for more than the default cap: the parts are too large for a step

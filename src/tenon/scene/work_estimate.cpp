@@ -45,6 +45,30 @@ double mesh_bound(const geometry::TriangleMesh& mesh, double step) {
 
 }  // namespace
 
+double longest_sampled_length(const geometry::CompositeShape& shape) {
+  double longest = 0;
+  for (const geometry::Primitive& primitive : shape.primitives) {
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, geometry::Box>) {
+            longest = std::max(longest, s.size.maxCoeff());
+          } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
+            longest = std::max({longest, 2 * kPi * s.radius, s.length});
+          } else {
+            for (const auto& t : s->triangles) {
+              for (int k = 0; k < 3; ++k) {
+                longest =
+                    std::max(longest, (s->vertices[t[k]] - s->vertices[t[(k + 1) % 3]]).norm());
+              }
+            }
+          }
+        },
+        primitive.shape);
+  }
+  return longest;
+}
+
 double grasp_count_bound(const geometry::CompositeShape& shape,
                          const robot::GripperGeometry& gripper, double grasp_step) {
   double count = 0;

@@ -16,6 +16,10 @@ namespace tenon::scene {
 double grasp_count_bound(const geometry::CompositeShape& shape,
                          const robot::GripperGeometry& gripper, double grasp_step);
 
+// The longest length grasp generation samples at the grasp step on the shape: a box's longest
+// side, a cylinder's circumference or length, a mesh triangle's longest edge (m).
+double longest_sampled_length(const geometry::CompositeShape& shape);
+
 // The candidate base poses the domains would examine: for every operation input, the grasps of
 // each of its parts times the base poses the robot model examines per grasp. `explicit_grasps`
 // holds, per part, its number of explicit grasps (0: generated at the discretization's
