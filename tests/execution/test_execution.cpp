@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
 #include <string>
 
@@ -131,11 +129,6 @@ TEST(Team, TooSmallTeamNamesTheOperation) {
   }
 }
 
-std::string file_text(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void expect_refused(const scene::Problem& problem, const std::string& fragment) {
   try {
     check_model_can_execute(*problem.team.model);
@@ -153,7 +146,7 @@ TEST(ExecutableModels, MobileRobotsWithSpeedsAreAcceptedFixedArmsAndMissingSpeed
   EXPECT_NO_THROW(check_model_can_execute(*io::load_problem(urdf_chair).team.model));
   expect_refused(io::load_problem(kSource + "/examples/cell-arms.yaml"), "fixed mounts");
 
-  std::string text = file_text(urdf_chair);
+  std::string text = tenon::testing::slurp(urdf_chair);
   const std::string speed = "  base_speed: 0.8\n";
   ASSERT_NE(text.find(speed), std::string::npos);
   text.erase(text.find(speed), speed.size());

@@ -49,8 +49,12 @@ bool ray_meets_box(const Aabb& box, const Vec3& origin, const Vec3& inverse, dou
   return true;
 }
 
+double longest_edge(const Corners& v) {
+  return std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
+}
+
 int subdivisions(const Corners& v, double step) {
-  const double longest = std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
+  const double longest = longest_edge(v);
   return checked_sample_count(std::ceil(longest / step), longest, step, kMaxSamplesPerAxis,
                               "grasp_step (m), points along a mesh triangle");
 }
@@ -158,12 +162,18 @@ void MeshRayCaster::intersect_node(int node, const Vec3& origin, const Vec3& dir
   }
 }
 
+double longest_triangle_edge(const TriangleMesh& mesh) {
+  double longest = 0.0;
+  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
+    longest = std::max(longest, longest_edge(corners(mesh, t)));
+  }
+  return longest;
+}
+
 double surface_sample_count(const TriangleMesh& mesh, double step) {
   double count = 0.0;
   for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
-    const Corners v = corners(mesh, t);
-    const double longest = std::max({(v.b - v.a).norm(), (v.c - v.b).norm(), (v.a - v.c).norm()});
-    const double n = std::ceil(longest / step);
+    const double n = std::ceil(longest_edge(corners(mesh, t)) / step);
     count += n * n;
   }
   return count;

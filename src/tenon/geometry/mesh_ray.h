@@ -63,6 +63,9 @@ struct SurfaceSample {
   int triangle = -1;
 };
 
+// The longest edge of any triangle of the mesh (m): the length sample_surface() cuts most finely.
+double longest_triangle_edge(const TriangleMesh& mesh);
+
 // How many points sample_surface() puts on the mesh, in double so that no step is too fine to
 // count: n^2 per triangle for n = ceil(longest edge / step).
 double surface_sample_count(const TriangleMesh& mesh, double step);

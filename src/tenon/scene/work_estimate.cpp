@@ -56,12 +56,7 @@ double longest_sampled_length(const geometry::CompositeShape& shape) {
           } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
             longest = std::max({longest, 2 * kPi * s.radius, s.length});
           } else {
-            for (const auto& t : s->triangles) {
-              for (int k = 0; k < 3; ++k) {
-                longest =
-                    std::max(longest, (s->vertices[t[k]] - s->vertices[t[(k + 1) % 3]]).norm());
-              }
-            }
+            longest = std::max(longest, geometry::longest_triangle_edge(*s));
           }
         },
         primitive.shape);
