@@ -20,7 +20,11 @@ robots:
   tool_link: tool0
   base: fixed
   mount_height: 0.75
-  mounts: "-0.55 -0.35 32.5; 0.55 -0.35 147.5; 0.55 0.35 -147.5; -0.55 0.35 -32.5"
+  mounts:  # [x, y, yaw_deg] of each arm's base on the floor plane
+    - [-0.55, -0.35, 32.5]
+    - [0.55, -0.35, 147.5]
+    - [0.55, 0.35, -147.5]
+    - [-0.55, 0.35, -32.5]
   grasp_z: 0.095
   max_gripper_opening: 0.085
   finger_width: 0.02

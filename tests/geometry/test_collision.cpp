@@ -243,5 +243,115 @@ TEST(PenetrationDepth, ShapesBelowTheFloor) {
               1e-6);
 }
 
+// ---- Spheres: FCL's exact ball, checked against closed-form distances.
+
+// Distance from p to the box of half sizes h centred on the origin (0 inside), and how deep p
+// lies inside it (distance to the nearest face, 0 outside).
+double distance_to_box(const Vec3& p, const Vec3& h) {
+  return (p - p.cwiseMax(-h).cwiseMin(h)).norm();
+}
+double depth_in_box(const Vec3& p, const Vec3& h) {
+  return std::max(0.0, (h - p.cwiseAbs()).minCoeff());
+}
+
+TEST(Sphere, AgainstABoxCollidesExactlyWithinItsRadiusOfTheBox) {
+  const Vec3 size(0.2, 0.1, 0.06);
+  const CollisionShape box(Box{size});
+  const double radius = 0.03;
+  const CollisionShape ball(Sphere{radius});
+  Rng rng(21);
+  int hits = 0, misses = 0, near_corners = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(rng.uniform(-0.15, 0.15), rng.uniform(-0.1, 0.1), rng.uniform(-0.08, 0.08));
+    const double gap = distance_to_box(p, size / 2) - radius;
+    if (std::abs(gap) < 1e-6) continue;  // a touch either way is allowed
+    // The box is turned, the ball's centre turned with it: the answer is the box's own frame's.
+    const Pose X_WB = make_pose(Vec3(0.4, -0.2, 0.1), rot_rpy(0.3, -0.5, 1.1));
+    const bool expected = gap < 0;
+    EXPECT_EQ(intersects(box, X_WB, ball, X_WB * make_pose(p)), expected) << p.transpose();
+    EXPECT_EQ(intersects(ball, X_WB * make_pose(p), box, X_WB), expected) << p.transpose();
+    (expected ? hits : misses) += 1;
+    // Beyond a corner, where a box as wide as the ball would already touch.
+    near_corners += !expected && (p.cwiseAbs() - size / 2).minCoeff() > 0;
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(misses, 300);
+  EXPECT_GT(near_corners, 10);
+}
+
+TEST(Sphere, PenetrationIntoABoxIsTheClosedFormDepth) {
+  const Vec3 size(0.2, 0.1, 0.06);
+  const CollisionShape box(Box{size});
+  const double radius = 0.03;
+  const CollisionShape ball(Sphere{radius});
+  Rng rng(22);
+  int outside = 0, inside = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 p(rng.uniform(-0.13, 0.13), rng.uniform(-0.08, 0.08), rng.uniform(-0.06, 0.06));
+    const double out = distance_to_box(p, size / 2);
+    if (out >= radius) continue;
+    // Outside the box the ball reaches r - d past the surface; inside, r plus the centre's depth.
+    const double expected = out > 0 ? radius - out : radius + depth_in_box(p, size / 2);
+    EXPECT_NEAR(penetration_depth(box, Pose::Identity(), ball, make_pose(p)), expected, 1e-9)
+        << p.transpose();
+    (out > 0 ? outside : inside) += 1;
+  }
+  EXPECT_GT(outside, 50);
+  EXPECT_GT(inside, 50);
+}
+
+TEST(Sphere, TwoSpheresCollideExactlyWithinTheSumOfRadii) {
+  const CollisionShape small(Sphere{0.02});
+  const CollisionShape large(Sphere{0.05});
+  Rng rng(23);
+  int hits = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 a(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+    const Vec3 b(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+    const double separation = (a - b).norm();
+    if (std::abs(separation - 0.07) < 1e-6 || separation < 1e-6) continue;
+    const bool expected = separation < 0.07;
+    EXPECT_EQ(intersects(small, make_pose(a), large, make_pose(b)), expected);
+    if (expected) {
+      EXPECT_NEAR(penetration_depth(small, make_pose(a), large, make_pose(b)), 0.07 - separation,
+                  1e-9);
+    }
+    hits += expected;
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_LT(hits, 900);
+}
+
+TEST(Sphere, SizeBoundsFloorAndContainment) {
+  const CollisionShape ball(Sphere{0.04});
+  EXPECT_EQ(ball.local_aabb().min, Vec3::Constant(-0.04));
+  EXPECT_EQ(ball.local_aabb().max, Vec3::Constant(0.04));
+  EXPECT_THROW(CollisionShape(Sphere{0.0}), Error);
+  const CollisionShape floor = CollisionShape::half_space_below(0.0);
+  EXPECT_TRUE(intersects(ball, make_pose(Vec3(1, 2, 0.039)), floor, Pose::Identity()));
+  EXPECT_FALSE(intersects(ball, make_pose(Vec3(1, 2, 0.041)), floor, Pose::Identity()));
+  EXPECT_NEAR(penetration_depth(ball, make_pose(Vec3(0, 0, 0.01)), floor, Pose::Identity()), 0.03,
+              1e-12);
+  // Wholly inside a non-convex mesh, and a mesh wholly inside the ball: both collide.
+  const CollisionShape ell(ell_prism_mesh());
+  const CollisionShape pebble(Sphere{0.1});
+  EXPECT_TRUE(intersects(ell, Pose::Identity(), pebble, make_pose(Vec3(0.5, 0.5, 0.5))));
+  EXPECT_FALSE(intersects(ell, Pose::Identity(), pebble, make_pose(Vec3(1.5, 1.5, 0.5))));
+  const CollisionShape cube(unit_cube_mesh());
+  const CollisionShape globe(Sphere{2.0});
+  EXPECT_TRUE(intersects(globe, Pose::Identity(), cube, make_pose(Vec3(0.1, 0, 0))));
+  // Against the cube as a mesh, the same answer as against the box.
+  const CollisionShape box(Box{Vec3(1, 1, 1)});
+  Rng rng(24);
+  for (int i = 0; i < 300; ++i) {
+    const Pose X(
+        make_pose(Vec3(rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7))));
+    const double gap = distance_to_box(X.translation(), Vec3::Constant(0.5)) - 0.1;
+    if (std::abs(gap) < 1e-6) continue;
+    EXPECT_EQ(intersects(cube, Pose::Identity(), pebble, X), gap < 0) << X.translation();
+    EXPECT_EQ(intersects(box, Pose::Identity(), pebble, X), gap < 0) << X.translation();
+  }
+}
+
 }  // namespace
 }  // namespace tenon::geometry

@@ -26,6 +26,8 @@ inline void expect_same_shape(const geometry::Shape& expected, const geometry::S
   } else if (const auto* cylinder = std::get_if<geometry::Cylinder>(&expected)) {
     EXPECT_EQ(cylinder->radius, std::get<geometry::Cylinder>(actual).radius) << what;
     EXPECT_EQ(cylinder->length, std::get<geometry::Cylinder>(actual).length) << what;
+  } else if (const auto* sphere = std::get_if<geometry::Sphere>(&expected)) {
+    EXPECT_EQ(sphere->radius, std::get<geometry::Sphere>(actual).radius) << what;
   } else {
     using MeshPtr = std::shared_ptr<const geometry::TriangleMesh>;
     const geometry::TriangleMesh& a = *std::get<MeshPtr>(expected);

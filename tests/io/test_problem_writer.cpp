@@ -164,7 +164,8 @@ scene::Problem awkward_problem() {
   builder.add_obstacle({.name = "wall \"west\"",
                         .shape = {{{geometry::Box{Vec3(0.1, 1, 1)}, Pose::Identity(), ""},
                                    {geometry::Box{Vec3(1, 0.1, 1)},
-                                    make_pose(Vec3(0.5, 0, 0), rot_x(kPi / 7)), "side"}}},
+                                    make_pose(Vec3(0.5, 0, 0), rot_x(kPi / 7)), "side"},
+                                   {geometry::Sphere{0.05}, make_pose(Vec3(0, 0.6, 0)), "knob"}}},
                         .X_WB = make_pose(Vec3(2, -0.0, 0.5), rot_y(-0.7))});
   builder.add_assembly_operation(
       {.name = "join",
@@ -182,6 +183,54 @@ TEST(ProblemWriter, ProblemMadeInCodeReadsBackEqual) {
   const std::string text = to_yaml(built);
   EXPECT_NE(text.find("name: \"two words: yes\""), std::string::npos) << text;
   EXPECT_NE(text.find("base_yaw_step: 0.3"), std::string::npos) << text;  // no exact degrees
+  EXPECT_NE(text.find("{name: knob, sphere: {radius: 0.05}"), std::string::npos) << text;
+}
+
+// The fixed arms' mounts, a list of [x, y, yaw_deg] rows, are written as a list and read back
+// equal; the older text form of the same mounts gives the same arms.
+TEST(ProblemWriter, MountsListReadsBackEqualAndTheTextFormStillReads) {
+  const std::string examples = std::string(TENON_SOURCE_DIR) + "/examples/";
+  const scene::Problem loaded = load_problem(examples + "cell-arms.yaml");
+  const robot::RobotOption* mounts = loaded.team.options.find("mounts");
+  ASSERT_NE(mounts, nullptr);
+  const auto& rows = std::get<robot::OptionRows>(mounts->value);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1], (std::vector<double>{0.55, -0.35, 147.5}));
+  EXPECT_EQ(mounts->where.line, 24);  // the line of the list
+  const std::string written = to_yaml(loaded);
+  EXPECT_NE(written.find("mounts: [[-0.55, -0.35, 32.5], [0.55, -0.35, 147.5], [0.55, 0.35, "
+                         "-147.5], [-0.55, 0.35, -32.5]]"),
+            std::string::npos)
+      << written;
+  const scene::Problem again = round_trip(loaded, examples);
+  expect_same_problem(loaded, again);
+  EXPECT_EQ(again.team.options, loaded.team.options);
+
+  std::ifstream in(examples + "cell-arms.yaml");
+  std::ostringstream file;
+  file << in.rdbuf();
+  std::string text = file.str();
+  const std::size_t from = text.find("  mounts:");
+  const std::size_t to = text.find("  mount_height:");
+  ASSERT_TRUE(from != std::string::npos && to != std::string::npos && from < to);
+  for (const std::string& form :
+       {std::string("  mounts: \"-0.55 -0.35 32.5; 0.55 -0.35 147.5; 0.55 0.35 -147.5; "
+                    "-0.55 0.35 -32.5\"\n"),
+        std::string("  mounts:\n    - {x: -0.55, y: -0.35, yaw_deg: 32.5}\n"
+                    "    - {yaw_deg: 147.5, x: 0.55, y: -0.35}\n    - [0.55, 0.35, -147.5]\n"
+                    "    - {x: -0.55, y: 0.35, yaw_deg: -32.5}\n")}) {
+    std::string other = text;
+    other.replace(from, to - from, form);
+    const scene::Problem read = load_problem_from_string(other, examples + "other.yaml");
+    EXPECT_EQ(std::get<robot::OptionRows>(read.team.options.find("mounts")->value), rows) << form;
+    const auto a = read.team.model->fixed_mounts(), b = loaded.team.model->fixed_mounts();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].x, b[i].x);
+      EXPECT_EQ(a[i].y, b[i].y);
+      EXPECT_EQ(a[i].yaw, b[i].yaw);
+    }
+  }
 }
 
 // A problem whose one obstacle has a box at each rotation.

@@ -54,34 +54,18 @@ TEST(UrdfReader, ReadsLinksJointsLimitsAndCollision) {
   EXPECT_DOUBLE_EQ(limits[1].upper, 0.5);
   const ChainLink& lower = chain.links[static_cast<std::size_t>(chain.find_link("lower"))];
   ASSERT_EQ(lower.collision.size(), 2u);
-  EXPECT_TRUE(std::holds_alternative<std::shared_ptr<const geometry::TriangleMesh>>(
-      lower.collision[0].shape));
+  EXPECT_TRUE(std::holds_alternative<geometry::Sphere>(lower.collision[0].shape));
   EXPECT_TRUE(std::holds_alternative<geometry::Cylinder>(lower.collision[1].shape));
 }
 
-TEST(UrdfReader, SphereIsCircumscribed) {
+TEST(UrdfReader, SphereStaysASphere) {
   const KinematicChain chain = two_links();
-  const auto& sphere = std::get<std::shared_ptr<const geometry::TriangleMesh>>(
-      chain.links[static_cast<std::size_t>(chain.find_link("lower"))].collision[0].shape);
-  double nearest = 1e9, farthest = 0;
-  for (const Vec3& v : sphere->vertices) {
-    nearest = std::min(nearest, v.norm());
-    farthest = std::max(farthest, v.norm());
-  }
-  EXPECT_GE(nearest, 0.05);         // every vertex outside the sphere
-  EXPECT_LE(farthest, 0.05 * 1.1);  // and not much larger
-  // Face planes at least the radius away: the polyhedron contains the sphere.
-  for (const Eigen::Vector3i& f : sphere->triangles) {
-    const Vec3 a = sphere->vertices[static_cast<std::size_t>(f[0])];
-    const Vec3 n = (sphere->vertices[static_cast<std::size_t>(f[1])] - a)
-                       .cross(sphere->vertices[static_cast<std::size_t>(f[2])] - a)
-                       .normalized();
-    EXPECT_GE(n.dot(a), 0.05 - 1e-12);
-  }
+  const auto* sphere = std::get_if<geometry::Sphere>(
+      &chain.links[static_cast<std::size_t>(chain.find_link("lower"))].collision[0].shape);
+  ASSERT_NE(sphere, nullptr);
+  EXPECT_DOUBLE_EQ(sphere->radius, 0.05);
 }
 
-// Hand-computed: shoulder at pi/2 turns the upper link to +y; the slide moves 0.2 along it; the
-// tip is 0.1 above.
 TEST(UrdfReader, ForwardKinematicsByHand) {
   const KinematicChain chain = two_links();
   JointVector q;

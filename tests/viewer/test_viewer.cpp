@@ -81,6 +81,9 @@ void expect_same_shape(const Json& shapes, const Json& index, const geometry::Sh
     ASSERT_EQ(drawn.at("type"), "cylinder") << what;
     EXPECT_EQ(drawn.at("radius").get<double>(), cylinder->radius) << what;
     EXPECT_EQ(drawn.at("length").get<double>(), cylinder->length) << what;
+  } else if (const auto* sphere = std::get_if<geometry::Sphere>(&shape)) {
+    ASSERT_EQ(drawn.at("type"), "sphere") << what;
+    EXPECT_EQ(drawn.at("radius").get<double>(), sphere->radius) << what;
   } else {
     ASSERT_EQ(drawn.at("type"), "mesh") << what;
   }

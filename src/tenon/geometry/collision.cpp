@@ -5,6 +5,7 @@
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/halfspace.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 
@@ -39,6 +40,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
   if (const auto* c = std::get_if<Cylinder>(&shape)) {
     return std::make_shared<fcl::Cylinderd>(c->radius, c->length);
   }
+  if (const auto* s = std::get_if<Sphere>(&shape)) return std::make_shared<fcl::Sphered>(s->radius);
   // Only reached for a mesh that MeshInterior accepted as the surface of a solid.
   const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -134,7 +136,8 @@ std::shared_ptr<const CollisionShape::Impl> mesh_impl(
 // prints a warning and reports "no contact" for the rest; we refuse instead.
 bool supported_pair(fcl::NODE_TYPE a, fcl::NODE_TYPE b) {
   auto is_primitive = [](fcl::NODE_TYPE t) {
-    return t == fcl::GEOM_BOX || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CONVEX;
+    return t == fcl::GEOM_BOX || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_SPHERE ||
+           t == fcl::GEOM_CONVEX;
   };
   auto is_mesh = [](fcl::NODE_TYPE t) { return t == fcl::BV_OBBRSS; };
   auto is_half_space = [](fcl::NODE_TYPE t) { return t == fcl::GEOM_HALFSPACE; };
@@ -152,6 +155,8 @@ std::string type_name(fcl::NODE_TYPE t) {
       return "box";
     case fcl::GEOM_CYLINDER:
       return "cylinder";
+    case fcl::GEOM_SPHERE:
+      return "sphere";
     case fcl::GEOM_HALFSPACE:
       return "half-space";
     case fcl::BV_OBBRSS:
@@ -172,6 +177,9 @@ bool solid_contains(const CollisionShape::Impl& impl, const Vec3& p_S) {
   }
   if (const auto* box = std::get_if<Box>(&impl.shape)) {
     return (p_S.cwiseAbs().array() <= 0.5 * box->size.array()).all();
+  }
+  if (const auto* sphere = std::get_if<Sphere>(&impl.shape)) {
+    return p_S.squaredNorm() <= sphere->radius * sphere->radius;
   }
   const auto& cylinder = std::get<Cylinder>(impl.shape);
   return std::abs(p_S.z()) <= 0.5 * cylinder.length &&
@@ -205,7 +213,7 @@ CollisionShape::CollisionShape(const Shape& shape) {
     return;
   }
   auto impl = std::make_shared<Impl>();
-  impl->inner_points = {Vec3::Zero()};  // boxes and cylinders are centred on their frame
+  impl->inner_points = {Vec3::Zero()};  // boxes, cylinders and spheres are centred on their frame
   impl->geometry = make_fcl_geometry(shape);
   impl->type = impl->geometry->getNodeType();
   impl->shape = shape;
@@ -241,8 +249,8 @@ bool intersects(const CollisionShape& a, const Pose& X_WA, const CollisionShape&
   fcl::collide(ia.geometry.get(), pose_a, ib.geometry.get(), pose_b, request, result);
   if (result.isCollision()) return true;
   // FCL meets a mesh only where surfaces cross: a body wholly inside a mesh, or a mesh wholly
-  // inside a body, touches no triangle. Boxes, cylinders, convex meshes and the floor are solid
-  // to FCL already.
+  // inside a body, touches no triangle. Boxes, cylinders, spheres, convex meshes and the floor are
+  // solid to FCL already.
   if (a.is_half_space() || b.is_half_space() || (!ia.interior && !ib.interior)) return false;
   return holds_a_point_of(a, X_WA, b, X_WB) || holds_a_point_of(b, X_WB, a, X_WA);
 }

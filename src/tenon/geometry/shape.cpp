@@ -25,6 +25,9 @@ Aabb local_aabb(const Shape& shape) {
   } else if (const auto* c = std::get_if<Cylinder>(&shape)) {
     box.min = Vec3(-c->radius, -c->radius, -0.5 * c->length);
     box.max = Vec3(c->radius, c->radius, 0.5 * c->length);
+  } else if (const auto* s = std::get_if<Sphere>(&shape)) {
+    box.min = Vec3::Constant(-s->radius);
+    box.max = Vec3::Constant(s->radius);
   } else if (const auto* m = std::get_if<std::shared_ptr<const TriangleMesh>>(&shape)) {
     if (*m) {
       for (const auto& v : (*m)->vertices) box.extend(v);
@@ -42,6 +45,7 @@ Aabb CompositeShape::aabb() const {
 bool has_positive_size(const Shape& shape) {
   if (const auto* b = std::get_if<Box>(&shape)) return (b->size.array() > 0.0).all();
   if (const auto* c = std::get_if<Cylinder>(&shape)) return c->radius > 0.0 && c->length > 0.0;
+  if (const auto* s = std::get_if<Sphere>(&shape)) return s->radius > 0.0;
   const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
   return mesh && !mesh->triangles.empty();
 }
@@ -52,6 +56,8 @@ std::string describe(const Shape& shape) {
     out << "box " << b->size.x() << " x " << b->size.y() << " x " << b->size.z() << " m";
   } else if (const auto* c = std::get_if<Cylinder>(&shape)) {
     out << "cylinder r " << c->radius << " m, length " << c->length << " m";
+  } else if (const auto* s = std::get_if<Sphere>(&shape)) {
+    out << "sphere r " << s->radius << " m";
   } else {
     const auto& mesh = std::get<std::shared_ptr<const TriangleMesh>>(shape);
     out << "mesh";

@@ -20,6 +20,11 @@ struct Cylinder {
   double length = 0.0;
 };
 
+// A solid ball centred on its frame's origin (m).
+struct Sphere {
+  double radius = 0.0;
+};
+
 // A closed triangle mesh in its own frame (m), e.g. loaded from STL or OBJ: the surface of a solid,
 // with each edge shared by two triangles listed the same way round (see solid_mesh_problem).
 // Collision treats it as the solid; CollisionShape refuses a mesh that is not closed.
@@ -29,7 +34,7 @@ struct TriangleMesh {
   std::string source;  // file it came from, for messages
 };
 
-using Shape = std::variant<Box, Cylinder, std::shared_ptr<const TriangleMesh>>;
+using Shape = std::variant<Box, Cylinder, Sphere, std::shared_ptr<const TriangleMesh>>;
 
 // Axis-aligned bounding box. An empty box has min > max.
 struct Aabb {

@@ -226,6 +226,9 @@ std::string shape_kind(const geometry::Shape& shape, const std::optional<scene::
     return "cylinder: {radius: " + number(cylinder->radius) +
            ", length: " + number(cylinder->length) + "}";
   }
+  if (const auto* sphere = std::get_if<geometry::Sphere>(&shape)) {
+    return "sphere: {radius: " + number(sphere->radius) + "}";
+  }
   if (!file) {
     throw Error("cannot write " + what + ": a mesh made in code has no file to refer to");
   }
@@ -264,6 +267,17 @@ void write_shape_block(const std::vector<std::string>& shapes, std::ostringstrea
 std::string option_value(const robot::OptionValue& value) {
   if (const double* number_value = std::get_if<double>(&value)) return number(*number_value);
   if (const bool* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
+  if (const auto* rows = std::get_if<robot::OptionRows>(&value)) {
+    std::string written = "[";
+    for (std::size_t r = 0; r < rows->size(); ++r) {
+      written += r == 0 ? "[" : ", [";
+      for (std::size_t k = 0; k < (*rows)[r].size(); ++k) {
+        written += (k == 0 ? "" : ", ") + number((*rows)[r][k]);
+      }
+      written += "]";
+    }
+    return written + "]";
+  }
   return text(std::get<std::string>(value));
 }
 

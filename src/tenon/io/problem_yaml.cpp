@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -308,6 +309,12 @@ geometry::Shape read_cylinder(const Source& source, const YAML::Node& node,
       .length = read_positive(source, fields.require("length"), "cylinder length of " + what)};
 }
 
+geometry::Shape read_sphere(const Source& source, const YAML::Node& node, const std::string& what) {
+  const MapView fields(source, node, "sphere of " + what, {"radius"});
+  return geometry::Sphere{
+      .radius = read_positive(source, fields.require("radius"), "sphere radius of " + what)};
+}
+
 // A mesh primitive and the file it came from, as written.
 struct ReadMesh {
   geometry::Shape shape;
@@ -349,11 +356,11 @@ struct ReadShapes {
 
 void read_primitive(const Source& source, const YAML::Node& node, const std::string& what,
                     ReadShapes& shapes) {
-  const MapView map(source, node, what, {"box", "cylinder", "mesh", "pose", "name"});
+  const MapView map(source, node, what, {"box", "cylinder", "sphere", "mesh", "pose", "name"});
   int kinds = 0;
-  for (const char* key : {"box", "cylinder", "mesh"}) kinds += map.has(key) ? 1 : 0;
+  for (const char* key : {"box", "cylinder", "sphere", "mesh"}) kinds += map.has(key) ? 1 : 0;
   if (kinds != 1) {
-    source.fail(node, what + " must have exactly one of box, cylinder or mesh, got " +
+    source.fail(node, what + " must have exactly one of box, cylinder, sphere or mesh, got " +
                           std::to_string(kinds));
   }
   geometry::Primitive primitive;
@@ -364,6 +371,8 @@ void read_primitive(const Source& source, const YAML::Node& node, const std::str
     primitive.shape = read_box(source, *box, what);
   } else if (auto cylinder = map.get("cylinder")) {
     primitive.shape = read_cylinder(source, *cylinder, what);
+  } else if (auto sphere = map.get("sphere")) {
+    primitive.shape = read_sphere(source, *sphere, what);
   } else {
     ReadMesh mesh = read_mesh(source, *map.get("mesh"), what);
     primitive.shape = std::move(mesh.shape);
@@ -383,6 +392,72 @@ ReadShapes read_shapes(const Source& source, const YAML::Node& node, const std::
   return shapes;
 }
 
+// A rows option as text, the form older files use: rows separated by ';', the numbers of a row by
+// spaces ("-0.5 0.3 45; 0.5 0.3 135"). A row that is not its fields' numbers is refused at the
+// option's line, quoting the row.
+robot::OptionRows read_rows_text(const Source& source, const YAML::Node& node,
+                                 const robot::RobotOptionSpec& spec) {
+  robot::OptionRows rows;
+  std::istringstream list(node.Scalar());
+  for (std::string item; std::getline(list, item, ';');) {
+    const std::size_t first = item.find_first_not_of(" \t\n");
+    if (first == std::string::npos) continue;
+    item = item.substr(first, item.find_last_not_of(" \t\n") + 1 - first);
+    std::istringstream in(item);
+    std::vector<double> row;
+    std::string word;
+    bool numbers = true;
+    while (in >> word) {
+      char* end = nullptr;
+      const double value = std::strtod(word.c_str(), &end);
+      numbers = numbers && end == word.c_str() + word.size() && std::isfinite(value);
+      row.push_back(value);
+    }
+    if (!numbers || row.size() != spec.row_fields.size()) {
+      source.fail(node, spec.name + ": expected '" + join(spec.row_fields) +
+                            "' per row (as numbers separated by spaces, rows by ';'), got " +
+                            in_quotes(item) + "; or write a list of [" + join(spec.row_fields) +
+                            "]");
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// A rows option as a list: each item a list [a, b, c] or a map {a:, b:, c:} of the option's row
+// fields, refused at the item's own line.
+robot::OptionRows read_rows(const Source& source, const YAML::Node& node,
+                            const robot::RobotOptionSpec& spec) {
+  if (node.IsScalar()) return read_rows_text(source, node, spec);
+  require_list(source, node, spec.label());
+  const std::vector<std::string>& fields = spec.row_fields;
+  robot::OptionRows rows;
+  for (std::size_t r = 0; r < node.size(); ++r) {
+    const YAML::Node item = node[r];
+    const std::string what = "item " + std::to_string(r + 1) + " of " + spec.label();
+    std::vector<double> row;
+    if (item.IsSequence()) {
+      if (item.size() != fields.size()) {
+        source.fail(item, what + " lists " + std::to_string(item.size()) + " numbers; expected " +
+                              std::to_string(fields.size()) + ": [" + join(fields) + "]");
+      }
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        row.push_back(read_number(source, item[k], fields[k] + " of " + what));
+      }
+    } else if (item.IsMap()) {
+      const MapView map(source, item, what, fields);
+      for (const std::string& field : fields) {
+        row.push_back(read_number(source, map.require(field), field + " of " + what));
+      }
+    } else {
+      source.fail(item, "expected [" + join(fields) + "] or {" + join(fields) + "} for " + what +
+                            ", got " + describe(item));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 // The value of a robot model option, read as the model declares it; its bound is the registry's
 // to check.
 robot::OptionValue read_robot_option(const Source& source, const YAML::Node& node,
@@ -394,6 +469,8 @@ robot::OptionValue read_robot_option(const Source& source, const YAML::Node& nod
       return read_bool(source, node, spec.label());
     case robot::OptionKind::kText:
       return read_text(source, node, spec.label());
+    case robot::OptionKind::kRows:
+      return read_rows(source, node, spec);
   }
   source.fail(node, "option " + in_quotes(spec.name) + " has a kind this reader does not know");
 }

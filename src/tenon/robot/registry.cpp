@@ -12,12 +12,16 @@ namespace {
 OptionKind kind_of(const OptionValue& value) {
   if (std::holds_alternative<double>(value)) return OptionKind::kNumber;
   if (std::holds_alternative<bool>(value)) return OptionKind::kFlag;
+  if (std::holds_alternative<OptionRows>(value)) return OptionKind::kRows;
   return OptionKind::kText;
 }
 
 std::string value_text(const OptionValue& value) {
   if (const double* number = std::get_if<double>(&value)) return number_text(*number);
   if (const bool* flag = std::get_if<bool>(&value)) return *flag ? "true" : "false";
+  if (const OptionRows* rows = std::get_if<OptionRows>(&value)) {
+    return "a list of " + std::to_string(rows->size()) + " rows";
+  }
   return in_quotes(std::get<std::string>(value));
 }
 
@@ -26,6 +30,16 @@ std::string misfit(const RobotOptionSpec& spec, const OptionValue& value) {
   if (kind_of(value) != spec.kind) {
     return "expected " + describe(spec.kind) + " for " + spec.label() + ", got " +
            value_text(value);
+  }
+  if (spec.kind == OptionKind::kRows) {
+    const OptionRows& rows = std::get<OptionRows>(value);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (rows[r].size() != spec.row_fields.size()) {
+        return spec.label() + ": row " + std::to_string(r + 1) + " has " +
+               std::to_string(rows[r].size()) + " numbers; expected " + join(spec.row_fields);
+      }
+    }
+    return "";
   }
   if (spec.kind != OptionKind::kNumber) return "";
   const double number = std::get<double>(value);
@@ -70,6 +84,8 @@ std::string describe(OptionKind kind) {
       return "true or false";
     case OptionKind::kText:
       return "a text";
+    case OptionKind::kRows:
+      return "a list of rows";
   }
   return "a value";
 }
@@ -133,6 +149,15 @@ const std::string& RobotOptionValues::text(std::string_view name) const {
                 " is not a text");
   }
   return std::get<std::string>(given);
+}
+
+const OptionRows& RobotOptionValues::rows(std::string_view name) const {
+  const OptionValue& given = value(name);
+  if (!std::holds_alternative<OptionRows>(given)) {
+    throw Error("option " + in_quotes(name) + " of robot model " + in_quotes(model_) +
+                " is not a list of rows");
+  }
+  return std::get<OptionRows>(given);
 }
 
 SourceLocation RobotOptionValues::where(std::string_view name) const {

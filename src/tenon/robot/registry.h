@@ -28,10 +28,14 @@ namespace tenon::robot {
 //
 // A registry is immutable once built and safe to share between threads.
 
-// The kinds of value an option takes. In a problem file: a number, true/false, a text.
-enum class OptionKind { kNumber, kFlag, kText };
+// The kinds of value an option takes. In a problem file: a number, true/false, a text, or a list
+// of rows of numbers (each row a list [a, b, c] or a map {a:, b:, c:} of the spec's row_fields).
+enum class OptionKind { kNumber, kFlag, kText, kRows };
 
-using OptionValue = std::variant<double, bool, std::string>;
+// Rows of numbers, each with one number per field of the option's row_fields, in that order.
+using OptionRows = std::vector<std::vector<double>>;
+
+using OptionValue = std::variant<double, bool, std::string, OptionRows>;
 
 // What numbers an option accepts.
 enum class OptionBound { kAny, kPositive, kNonNegative };
@@ -44,6 +48,8 @@ struct RobotOptionSpec {
   OptionBound bound = OptionBound::kAny;
   OptionValue default_value{};  // of the declared kind
   std::string help{};
+  // kRows: the name of each number of a row, e.g. {"x", "y", "yaw_deg"}.
+  std::vector<std::string> row_fields{};
 
   // The name with its unit, as messages and help show it: "max_gripper_opening (m)".
   [[nodiscard]] std::string label() const;
@@ -91,6 +97,7 @@ class RobotOptionValues {
   [[nodiscard]] double number(std::string_view name) const;
   [[nodiscard]] bool flag(std::string_view name) const;
   [[nodiscard]] const std::string& text(std::string_view name) const;
+  [[nodiscard]] const OptionRows& rows(std::string_view name) const;
   // Where the option was given (its file resolves paths relative to the problem file); unknown
   // (empty file, line 0) for a default or an option given in code.
   [[nodiscard]] SourceLocation where(std::string_view name) const;
@@ -149,7 +156,7 @@ RobotModelType urdf_model_type();
 // The robot models tenon ships: "youbot" and "urdf". Built once.
 const RobotRegistry& default_robot_registry();
 
-// "a number", "true or false", "a text": what an option of that kind expects.
+// "a number", "true or false", "a text", "a list of rows": what an option of that kind expects.
 std::string describe(OptionKind kind);
 
 }  // namespace tenon::robot

@@ -3,12 +3,12 @@
 #include <console_bridge/console.h>
 
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -73,45 +73,6 @@ Pose to_pose(const urdf::Pose& pose) {
                    rotation.normalized().toRotationMatrix());
 }
 
-// A closed, outward-oriented polyhedron around a sphere of the given radius: an octahedron
-// subdivided twice, scaled so that every face plane is at least `radius` from the centre.
-std::shared_ptr<const geometry::TriangleMesh> sphere_mesh(double radius, const std::string& name) {
-  auto mesh = std::make_shared<geometry::TriangleMesh>();
-  mesh->vertices = {Vec3::UnitX(),  -Vec3::UnitX(), Vec3::UnitY(),
-                    -Vec3::UnitY(), Vec3::UnitZ(),  -Vec3::UnitZ()};
-  std::vector<Eigen::Vector3i> faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                        {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int level = 0; level < 2; ++level) {
-    std::map<std::pair<int, int>, int> midpoints;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      if (const auto it = midpoints.find(key); it != midpoints.end()) return it->second;
-      mesh->vertices.push_back((mesh->vertices[static_cast<std::size_t>(a)] +
-                                mesh->vertices[static_cast<std::size_t>(b)])
-                                   .normalized());
-      return midpoints[key] = static_cast<int>(mesh->vertices.size() - 1);
-    };
-    std::vector<Eigen::Vector3i> finer;
-    for (const Eigen::Vector3i& f : faces) {
-      const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-      finer.insert(finer.end(), {{f[0], ab, ca}, {ab, f[1], bc}, {ca, bc, f[2]}, {ab, bc, ca}});
-    }
-    faces = std::move(finer);
-  }
-  double nearest_plane = 1.0;
-  for (const Eigen::Vector3i& f : faces) {
-    const Vec3& a = mesh->vertices[static_cast<std::size_t>(f[0])];
-    const Vec3 normal = (mesh->vertices[static_cast<std::size_t>(f[1])] - a)
-                            .cross(mesh->vertices[static_cast<std::size_t>(f[2])] - a)
-                            .normalized();
-    nearest_plane = std::min(nearest_plane, normal.dot(a));
-  }
-  for (Vec3& v : mesh->vertices) v *= radius / nearest_plane;
-  mesh->triangles = std::move(faces);
-  mesh->source = name;
-  return mesh;
-}
-
 std::string mesh_path(const std::string& filename, const std::string& folder, const UrdfText& text,
                       const std::string& link) {
   if (filename.rfind("package://", 0) == 0) {
@@ -137,7 +98,7 @@ geometry::Shape to_shape(const urdf::Geometry& geometry, const std::string& fold
       return geometry::Cylinder{cylinder.radius, cylinder.length};
     }
     case urdf::Geometry::SPHERE:
-      return sphere_mesh(static_cast<const urdf::Sphere&>(geometry).radius, link + " sphere");
+      return geometry::Sphere{static_cast<const urdf::Sphere&>(geometry).radius};
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
       if (mesh.scale.x != mesh.scale.y || mesh.scale.x != mesh.scale.z) {
@@ -196,7 +157,7 @@ class ChainBuilder {
   ChainBuilder(const urdf::ModelInterface& model, const UrdfText& text, std::string folder)
       : model_(model), text_(text), folder_(std::move(folder)) {}
 
-  KinematicChain build(const UrdfReadOptions& options) {
+  UrdfRobot build(const UrdfReadOptions& options) {
     chain_.source = text_.source();
     const urdf::Link& base = require_link(options.base_link, "base_link");
     const urdf::Link& tool = require_link(options.tool_link, "tool_link");
@@ -208,7 +169,10 @@ class ChainBuilder {
                                        " does not hang below base_link " + in_quotes(base.name));
     }
     collect_arm();
-    return std::move(chain_);
+    UrdfRobot robot;
+    if (!options.finger_joints.empty()) robot.gripper = fingers(options);
+    robot.chain = std::move(chain_);
+    return robot;
   }
 
  private:
@@ -278,6 +242,179 @@ class ChainBuilder {
     }
   }
 
+  // One finger as the URDF has it: its prismatic joint, the joint's axis in G, and the bounding
+  // box in G of the finger link and what is fixed below it, at the joint's rest value.
+  struct Finger {
+    const ChainJoint* joint = nullptr;
+    Vec3 axis_G = Vec3::Zero();
+    geometry::Aabb box_G;
+    std::vector<int> links;  // the finger link and the links fixed below it
+    double rest = 0.0;
+  };
+
+  Finger finger(const std::string& name, const std::vector<Pose>& X_BL, const Pose& X_GB) const {
+    const auto found = std::find_if(chain_.joints.begin(), chain_.joints.end(),
+                                    [&](const ChainJoint& j) { return j.name == name; });
+    if (found == chain_.joints.end()) {
+      std::vector<std::string> candidates;
+      for (const ChainJoint& j : chain_.joints) {
+        if (j.type == JointType::kPrismatic) candidates.push_back(j.name);
+      }
+      throw InputError({text_.source(), 0, 0},
+                       "URDF: finger_joints names joint " + in_quotes(name) +
+                           ", which is not below base_link; its prismatic joints are " +
+                           join(candidates));
+    }
+    const ChainJoint& joint = *found;
+    const std::string what = "finger joint " + in_quotes(name) + ": ";
+    if (joint.type != JointType::kPrismatic) {
+      throw text_.error(name, what +
+                                  "is not prismatic; tenon's parallel gripper has two fingers "
+                                  "sliding on prismatic joints");
+    }
+    if (!fixed_below(joint.parent_link, chain_.tool_link)) {
+      throw text_.error(
+          name, what + "does not hang from tool_link " +
+                    in_quotes(chain_.links[static_cast<std::size_t>(chain_.tool_link)].name) +
+                    " through fixed joints");
+    }
+    Finger out;
+    out.joint = &joint;
+    out.rest = std::clamp(0.0, joint.lower, joint.upper);
+    out.axis_G = X_GB.linear() * X_BL[static_cast<std::size_t>(joint.parent_link)].linear() *
+                 joint.X_PJ.linear() * joint.axis;
+    for (std::size_t l = 0; l < chain_.links.size(); ++l) {
+      if (fixed_below(static_cast<int>(l), joint.child_link))
+        out.links.push_back(static_cast<int>(l));
+    }
+    for (const int l : out.links) {
+      for (const geometry::Primitive& p : chain_.links[static_cast<std::size_t>(l)].collision) {
+        out.box_G.extend(geometry::local_aabb(p.shape).transformed(
+            X_GB * X_BL[static_cast<std::size_t>(l)] * p.X_FS));
+      }
+    }
+    if (out.box_G.empty()) {
+      const std::string& link = chain_.links[static_cast<std::size_t>(joint.child_link)].name;
+      throw text_.error(link, "finger link " + in_quotes(link) + " of joint " + in_quotes(name) +
+                                  " has no collision geometry; give it the finger's <collision>");
+    }
+    return out;
+  }
+
+  // True if `link` is `ancestor` or hangs from it through fixed joints only.
+  bool fixed_below(int link, int ancestor) const {
+    while (link != ancestor && link > 0) {
+      const ChainJoint& up = chain_.joints[static_cast<std::size_t>(
+          chain_.links[static_cast<std::size_t>(link)].parent_joint)];
+      if (up.type != JointType::kFixed) return false;
+      link = up.parent_link;
+    }
+    return link == ancestor;
+  }
+
+  ParametricGripper fingers(const UrdfReadOptions& options) {
+    if (options.finger_joints.size() != 2) {
+      throw InputError({text_.source(), 0, 0},
+                       "URDF: finger_joints must name the two prismatic finger joints, got " +
+                           std::to_string(options.finger_joints.size()));
+    }
+    constexpr double kTolerance = 1e-6;  // m, and cosines
+    std::vector<Pose> X_BL;
+    JointVector rest;
+    rest.size = static_cast<int>(chain_.arm_joints.size());
+    chain_.link_poses(rest, X_BL);  // every joint off the arm, the fingers too, at its rest value
+    const Pose X_GB =
+        (X_BL[static_cast<std::size_t>(chain_.tool_link)] * options.X_TG).inverse(Eigen::Isometry);
+    Finger a = finger(options.finger_joints[0], X_BL, X_GB);
+    Finger b = finger(options.finger_joints[1], X_BL, X_GB);
+    if (a.joint == b.joint) {
+      throw text_.error(a.joint->name, "finger_joints names joint " + in_quotes(a.joint->name) +
+                                           " twice; name the two finger joints");
+    }
+    const auto centre_y = [](const Finger& f) { return 0.5 * (f.box_G.min.y() + f.box_G.max.y()); };
+    Finger& left = centre_y(a) >= centre_y(b) ? a : b;  // on G's +y side
+    Finger& right = centre_y(a) >= centre_y(b) ? b : a;
+    const std::string pair =
+        "finger joints " + in_quotes(left.joint->name) + " and " + in_quotes(right.joint->name);
+    if ((left.axis_G + right.axis_G).norm() > kTolerance) {
+      throw text_.error(right.joint->name,
+                        pair + ": their axes in the grasp frame, " + vector_text(left.axis_G) +
+                            " and " + vector_text(right.axis_G) +
+                            ", are not opposite; a parallel gripper's fingers slide toward "
+                            "each other");
+    }
+    if (std::abs(left.axis_G.y()) < 1.0 - kTolerance) {
+      throw text_.error(left.joint->name,
+                        pair + " slide along " + vector_text(left.axis_G) +
+                            " in the grasp frame, not along its y axis (the closing axis); "
+                            "turn the grasp frame with grasp_roll, grasp_pitch, grasp_yaw");
+    }
+    // The inner faces' y in G at a joint value: the left finger's lowest y, the right's highest.
+    const auto left_face = [&](double q) {
+      return left.box_G.min.y() + (q - left.rest) * left.axis_G.y();
+    };
+    const auto right_face = [&](double q) {
+      return right.box_G.max.y() + (q - right.rest) * right.axis_G.y();
+    };
+    const bool left_opens_up = left.axis_G.y() > 0;
+    const double left_open = left_face(left_opens_up ? left.joint->upper : left.joint->lower);
+    const double left_closed = left_face(left_opens_up ? left.joint->lower : left.joint->upper);
+    const bool right_opens_up = right.axis_G.y() < 0;
+    const double right_open = right_face(right_opens_up ? right.joint->upper : right.joint->lower);
+    const double right_closed =
+        right_face(right_opens_up ? right.joint->lower : right.joint->upper);
+    ParametricGripper gripper;
+    gripper.max_opening = left_open - right_open;
+    if (!(gripper.max_opening > kTolerance)) {
+      throw text_.error(left.joint->name, pair + ": fully open, the fingers' inner faces are " +
+                                              number_text(gripper.max_opening) +
+                                              " m apart; check the joint limits");
+    }
+    if (std::abs(left_open + right_open) > kTolerance) {
+      throw text_.error(left.joint->name,
+                        pair + ": fully open, the inner faces are at y = " +
+                            number_text(left_open) + " and " + number_text(right_open) +
+                            " m in the grasp frame, not symmetric about it; tenon's fingers open "
+                            "symmetrically: move the grasp frame (grasp_y) to their middle");
+    }
+    if (left_closed - right_closed > kTolerance) {
+      throw text_.error(left.joint->name,
+                        pair + ": closed, the inner faces stay " +
+                            number_text(left_closed - right_closed) +
+                            " m apart; tenon's parallel gripper closes to touching");
+    }
+    const geometry::Aabb& l = left.box_G;
+    const geometry::Aabb& r = right.box_G;
+    const bool mirrored = std::abs(l.min.x() - r.min.x()) <= kTolerance &&
+                          std::abs(l.max.x() - r.max.x()) <= kTolerance &&
+                          std::abs(l.min.z() - r.min.z()) <= kTolerance &&
+                          std::abs(l.max.z() - r.max.z()) <= kTolerance &&
+                          std::abs((l.max.y() - l.min.y()) - (r.max.y() - r.min.y())) <= kTolerance;
+    if (!mirrored) {
+      throw text_.error(right.joint->name,
+                        pair + ": the finger links' collision boxes in the grasp frame, " +
+                            box_text(l) + " and " + box_text(r) +
+                            ", are not mirror images across its x-z plane");
+    }
+    gripper.finger_size = l.max - l.min;
+    gripper.finger_center_x = 0.5 * (l.min.x() + l.max.x());
+    gripper.finger_center_z = 0.5 * (l.min.z() + l.max.z());
+    // The model's finger bodies stand for the finger links from now on.
+    for (const Finger* f : {&left, &right}) {
+      for (const int link : f->links) {
+        chain_.links[static_cast<std::size_t>(link)].collision.clear();
+      }
+    }
+    return gripper;
+  }
+
+  static std::string vector_text(const Vec3& v) {
+    return "(" + number_text(v.x()) + ", " + number_text(v.y()) + ", " + number_text(v.z()) + ")";
+  }
+  static std::string box_text(const geometry::Aabb& box) {
+    return "[" + vector_text(box.min) + " .. " + vector_text(box.max) + "]";
+  }
+
   const urdf::ModelInterface& model_;
   const UrdfText& text_;
   std::string folder_;
@@ -286,11 +423,18 @@ class ChainBuilder {
 
 }  // namespace
 
-KinematicChain parse_urdf(const std::string& xml, const std::string& source,
-                          const std::string& mesh_folder, const UrdfReadOptions& options) {
+UrdfRobot parse_urdf_robot(const std::string& xml, const std::string& source,
+                           const std::string& mesh_folder, const UrdfReadOptions& options) {
   const UrdfText text(xml, source);
   const urdf::ModelInterfaceSharedPtr model = parse_model(xml, text);
   return ChainBuilder(*model, text, mesh_folder).build(options);
+}
+
+KinematicChain parse_urdf(const std::string& xml, const std::string& source,
+                          const std::string& mesh_folder, const UrdfReadOptions& options) {
+  UrdfReadOptions chain_only = options;
+  chain_only.finger_joints.clear();
+  return parse_urdf_robot(xml, source, mesh_folder, chain_only).chain;
 }
 
 namespace {
@@ -317,7 +461,7 @@ void check_urdf_file(const std::string& path) {
 
 }  // namespace
 
-KinematicChain read_urdf(const std::string& path, const UrdfReadOptions& options) {
+UrdfRobot read_urdf_robot(const std::string& path, const UrdfReadOptions& options) {
   check_urdf_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -327,7 +471,14 @@ KinematicChain read_urdf(const std::string& path, const UrdfReadOptions& options
   }
   std::ostringstream xml;
   xml << in.rdbuf();
-  return parse_urdf(xml.str(), path, std::filesystem::path(path).parent_path().string(), options);
+  return parse_urdf_robot(xml.str(), path, std::filesystem::path(path).parent_path().string(),
+                          options);
+}
+
+KinematicChain read_urdf(const std::string& path, const UrdfReadOptions& options) {
+  UrdfReadOptions chain_only = options;
+  chain_only.finger_joints.clear();
+  return read_urdf_robot(path, chain_only).chain;
 }
 
 }  // namespace tenon::robot

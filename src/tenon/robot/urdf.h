@@ -1,21 +1,32 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "tenon/robot/chain_robot.h"
 #include "tenon/robot/kinematic_chain.h"
 
 namespace tenon::robot {
 
-// What to take from a URDF: the arm runs from base_link to tool_link.
+// What to take from a URDF: the arm runs from base_link to tool_link. With finger_joints (two
+// joint names), the gripper too: see read_urdf_robot.
 struct UrdfReadOptions {
   std::string base_link;
   std::string tool_link;
+  std::vector<std::string> finger_joints;
+  Pose X_TG = Pose::Identity();  // the grasp frame G in the tool link, for the fingers
+};
+
+// A chain and, when finger_joints were named, the parallel gripper its finger links describe.
+struct UrdfRobot {
+  KinematicChain chain;
+  std::optional<ParametricGripper> gripper;
 };
 
 // Reads a URDF file (urdfdom) into a kinematic chain: the links below base_link with their
 // collision elements (box, cylinder, sphere, mesh) and the joints with their limits. Visual and
-// inertial elements are ignored. A sphere becomes a closed polyhedron circumscribing it (the
-// collision layer has no sphere), so it is slightly larger, never smaller. Meshes are read with
+// inertial elements are ignored. Meshes are read with
 // geometry::load_mesh, relative to the URDF's folder (or `file://`); `package://` is refused, as
 // tenon knows no ROS packages. A mesh scale must be uniform.
 //
@@ -31,5 +42,18 @@ KinematicChain read_urdf(const std::string& path, const UrdfReadOptions& options
 // `mesh_folder`.
 KinematicChain parse_urdf(const std::string& xml, const std::string& source,
                           const std::string& mesh_folder, const UrdfReadOptions& options);
+
+// read_urdf, and the gripper from the URDF's fingers when options.finger_joints names them: two
+// prismatic joints hanging from the tool link through fixed joints, each moving one finger link
+// (with the links fixed below it). In G (X_TG, at the joints' rest values) the finger links'
+// collision geometry is bounded by boxes; the two boxes must mirror each other across G's x-z
+// plane, and the joint axes must be opposite and along G's y. The gripper's finger box is that
+// bounding box, its max_opening the distance between the inner faces with both joints at their
+// outward limits; the fingers must open symmetrically about G and close to touching (both within
+// 1e-6 m). The finger links then leave the chain's collision geometry: the model's finger bodies
+// stand for them. A finger that does not fit is an InputError naming the URDF element.
+UrdfRobot read_urdf_robot(const std::string& path, const UrdfReadOptions& options);
+UrdfRobot parse_urdf_robot(const std::string& xml, const std::string& source,
+                           const std::string& mesh_folder, const UrdfReadOptions& options);
 
 }  // namespace tenon::robot

@@ -23,6 +23,16 @@ RobotOptionSpec number(std::string name, std::string unit, OptionBound bound, do
           .help = std::move(help)};
 }
 
+RobotOptionSpec rows(std::string name, std::vector<std::string> fields, std::string help) {
+  return {.name = std::move(name),
+          .kind = OptionKind::kRows,
+          .unit = "",
+          .bound = OptionBound::kAny,
+          .default_value = OptionRows{},
+          .help = std::move(help),
+          .row_fields = std::move(fields)};
+}
+
 RobotOptionSpec text(std::string name, std::string value, std::string help) {
   return {.name = std::move(name),
           .kind = OptionKind::kText,
@@ -39,8 +49,8 @@ std::vector<RobotOptionSpec> urdf_options() {
       text("base_link", "base_link", "The link the arm starts from; fixed to the URDF root."),
       text("tool_link", "tool0", "The link the gripper is mounted on."),
       text("base", "fixed", "fixed (arms on mounts) or mobile (a base on the floor)."),
-      text("mounts", "",
-           "base: fixed: one mount per arm, 'x y yaw_deg' (m, m, degrees), separated by ';'."),
+      rows("mounts", {"x", "y", "yaw_deg"},
+           "base: fixed: one mount per arm, a list of [x, y, yaw_deg] (m, m, degrees)."),
       number("mount_height", "m", OptionBound::kNonNegative, 0,
              "base: fixed: height of the mounting surface above the floor."),
       number("grasp_x", "m", OptionBound::kAny, 0, "Grasp frame G in the tool link: x."),
@@ -59,6 +69,9 @@ std::vector<RobotOptionSpec> urdf_options() {
              "Finger box size along the approach (G's z)."),
       number("finger_center_x", "m", OptionBound::kAny, 0, "Finger box centre along G's x."),
       number("finger_center_z", "m", OptionBound::kAny, 0, "Finger box centre along G's z."),
+      text("finger_joints", "",
+           "The URDF's two prismatic finger joints, 'left right': the gripper from the URDF "
+           "instead of max_gripper_opening and finger_*."),
       text("self_collision_pairs", "",
            "Body pairs to check, as 'a:b c:d'; replaces the pairs computed from the chain."),
       number("self_collision_samples", "", OptionBound::kPositive, 100,
@@ -101,20 +114,34 @@ std::vector<std::pair<std::string, std::string>> body_pairs(const RobotOptionVal
 
 std::vector<PlanarPose> mounts(const RobotOptionValues& values) {
   std::vector<PlanarPose> poses;
-  std::istringstream list(values.text("mounts"));
-  for (std::string item; std::getline(list, item, ';');) {
-    if (item.find_first_not_of(" \t\n") == std::string::npos) continue;
-    std::istringstream in(item);
-    double x = 0, y = 0, yaw_deg = 0;
-    std::string rest;
-    if (!(in >> x >> y >> yaw_deg) || (in >> rest)) {
-      throw InputError(
-          values.where("mounts"),
-          "mounts: expected 'x y yaw_deg' per arm, separated by ';', got " + in_quotes(item));
-    }
-    poses.push_back({x, y, yaw_deg * kPi / 180});
+  for (const std::vector<double>& row : values.rows("mounts")) {  // x, y, yaw_deg: checked
+    poses.push_back({row[0], row[1], row[2] * kPi / 180});
   }
   return poses;
+}
+
+// The names of finger_joints; with them, the parametric gripper's options may not be given too.
+std::vector<std::string> finger_joints(const RobotOptionValues& values) {
+  std::istringstream in(values.text("finger_joints"));
+  std::vector<std::string> names;
+  for (std::string name; in >> name;) names.push_back(name);
+  if (names.empty()) return names;
+  if (names.size() != 2) {
+    throw InputError(values.where("finger_joints"),
+                     "finger_joints: name the two prismatic finger joints of the URDF, "
+                     "'left_joint right_joint'; got " +
+                         in_quotes(values.text("finger_joints")));
+  }
+  for (const char* parametric : {"max_gripper_opening", "finger_width", "finger_thickness",
+                                 "finger_length", "finger_center_x", "finger_center_z"}) {
+    if (values.where(parametric).line > 0) {
+      throw InputError(values.where(parametric),
+                       std::string(parametric) +
+                           " is given, but finger_joints takes the gripper from the URDF; "
+                           "give one or the other");
+    }
+  }
+  return names;
 }
 
 std::string urdf_path(const RobotOptionValues& values) {
@@ -177,9 +204,18 @@ RobotModelType urdf_model_type() {
             ChainRobotOptions options = chain_options(values);
             const std::string path = urdf_path(values);
             options.name = "urdf:" + std::filesystem::path(path).stem().string();
-            KinematicChain chain = read_urdf(path, {.base_link = values.text("base_link"),
-                                                    .tool_link = values.text("tool_link")});
-            return make_chain_robot(std::move(chain), options);
+            UrdfRobot robot = read_urdf_robot(path, {.base_link = values.text("base_link"),
+                                                     .tool_link = values.text("tool_link"),
+                                                     .finger_joints = finger_joints(values),
+                                                     .X_TG = options.X_TG});
+            if (robot.gripper) {
+              options.gripper = *robot.gripper;
+              if (options.analytic != nullptr) {
+                options.analytic =
+                    make_youbot({.max_gripper_opening = options.gripper.max_opening});
+              }
+            }
+            return make_chain_robot(std::move(robot.chain), options);
           }};
 }
 

@@ -17,6 +17,7 @@ using geometry::Box;
 using geometry::CollisionBody;
 using geometry::Cylinder;
 using geometry::Primitive;
+using geometry::Sphere;
 
 // Off-centre closing beyond this leaves one finger short of the part.
 constexpr double kCentringTolerance = 0.002;  // m
@@ -222,6 +223,35 @@ void cylinder_grasps(const Context& c, const Cylinder& cylinder, const Pose& X_P
           // contact_z in G.
           const Vec3 p_SG = -contact_z * z_approach - c.pad.center_x * R_SG.col(0);
           keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), cylinder.length, primitive);
+        }
+      }
+    }
+  }
+}
+
+// A ball: the fingers close across a diameter. Every approach is alike up to rotation, so the
+// approaches are the six axes of the sphere's frame and, around each, the closing direction by
+// arc as for a cylinder; the pads' centre lies on the line through the centre.
+void sphere_grasps(const Context& c, const Sphere& sphere, const Pose& X_PS, int primitive) {
+  const double r = sphere.radius;
+  if (2.0 * r > c.gripper.max_opening) return;
+  const int angles = angle_count(r, c.options.step);
+  const auto [deepest, shallowest] = round_face_contact_range(c, r);
+  const std::vector<double> contacts = depth_samples(deepest, shallowest, c.options.step);
+  const CollisionBody gripper_body =
+      clearance_gripper_body(c.gripper, 2.0 * r, c.options.clearance);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double approach_sign : {1.0, -1.0}) {
+      const Vec3 z_approach = approach_sign * Vec3::Unit(axis);
+      const Vec3 across = Vec3::Unit((axis + 1) % 3);
+      for (int a = 0; a < angles; ++a) {
+        const double theta = 2.0 * kPi * a / angles;
+        const Vec3 y_closing = Eigen::AngleAxisd(theta, z_approach) * across;
+        const Mat3 R_SG = frame_from_axes(y_closing, z_approach);
+        for (const double contact_z : contacts) {
+          // The centre, where both fingers touch, lies at contact_z on G's z axis.
+          const Vec3 p_SG = -contact_z * z_approach - c.pad.center_x * R_SG.col(0);
+          keep_if_clear(c, gripper_body, X_PS * make_pose(p_SG, R_SG), 2.0 * r, primitive);
         }
       }
     }
@@ -469,6 +499,8 @@ std::vector<Grasp> generate_grasps(const geometry::CompositeShape& part,
             box_grasps(context, shape, primitive.X_FS, primitive_index);
           } else if constexpr (std::is_same_v<T, Cylinder>) {
             cylinder_grasps(context, shape, primitive.X_FS, primitive_index);
+          } else if constexpr (std::is_same_v<T, Sphere>) {
+            sphere_grasps(context, shape, primitive.X_FS, primitive_index);
           } else {
             const geometry::MeshRayCaster caster(shape);
             mesh_grasps({.c = context,

@@ -37,6 +37,13 @@ double cylinder_bound(const geometry::Cylinder& cylinder, double max_opening, do
   return count;
 }
 
+// Mirrors sphere_grasps(): six approach axes, closing directions by arc around each, two depths.
+double sphere_bound(const geometry::Sphere& sphere, double max_opening, double step) {
+  if (2 * sphere.radius > max_opening) return 0;
+  const double angles = std::max(8.0, 2 * kPi * sphere.radius / step + 4);
+  return 6 * angles * 2;
+}
+
 // Mirrors mesh_grasps(): per surface sample, four approaches, both finger orientations, two
 // depths (before duplicates are dropped, which is also the work of generating them).
 double mesh_bound(const geometry::TriangleMesh& mesh, double step) {
@@ -55,6 +62,8 @@ double longest_sampled_length(const geometry::CompositeShape& shape) {
             longest = std::max(longest, s.size.maxCoeff());
           } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
             longest = std::max({longest, 2 * kPi * s.radius, s.length});
+          } else if constexpr (std::is_same_v<T, geometry::Sphere>) {
+            longest = std::max(longest, 2 * kPi * s.radius);
           } else {
             longest = std::max(longest, geometry::longest_triangle_edge(*s));
           }
@@ -75,6 +84,8 @@ double grasp_count_bound(const geometry::CompositeShape& shape,
             count += box_bound(s, gripper.max_opening, grasp_step);
           } else if constexpr (std::is_same_v<T, geometry::Cylinder>) {
             count += cylinder_bound(s, gripper.max_opening, grasp_step);
+          } else if constexpr (std::is_same_v<T, geometry::Sphere>) {
+            count += sphere_bound(s, gripper.max_opening, grasp_step);
           } else {
             count += mesh_bound(*s, grasp_step);
           }

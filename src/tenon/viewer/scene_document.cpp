@@ -48,6 +48,9 @@ class ShapeTable {
     if (const auto* cylinder = std::get_if<geometry::Cylinder>(&shape)) {
       return {{"type", "cylinder"}, {"radius", cylinder->radius}, {"length", cylinder->length}};
     }
+    if (const auto* sphere = std::get_if<geometry::Sphere>(&shape)) {
+      return {{"type", "sphere"}, {"radius", sphere->radius}};
+    }
     const auto& mesh = *std::get<std::shared_ptr<const geometry::TriangleMesh>>(shape);
     Json vertices = Json::array(), triangles = Json::array();
     for (const Vec3& v : mesh.vertices) {

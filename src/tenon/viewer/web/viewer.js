@@ -133,6 +133,7 @@
       cylinder.rotateX(Math.PI / 2);
       return cylinder;
     }
+    if (shape.type === 'sphere') return new THREE.SphereBufferGeometry(shape.radius, 32, 16);
     const mesh = new THREE.BufferGeometry();
     mesh.setAttribute('position', new THREE.Float32BufferAttribute(shape.vertices, 3));
     mesh.setIndex(shape.triangles);
