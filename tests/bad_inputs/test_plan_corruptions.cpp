@@ -348,4 +348,94 @@ TEST_F(PlanCorruptions, AChangeOfMeaningIsCaughtOrIsARecordAsTheTableSays) {
   std::cout << "all corruptions so far: " << runs_ << " runs of tenon validate\n";
 }
 
+// Fixed-base arms: a fresh exact plan of two arms joining two bars (tests/data/small_arms.yaml),
+// corrupted in the arm it names, the arms of one operation and the arm of a transfer. Each must
+// give exit 4 with the validator's violation.
+class ArmPlanCorruptions : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new TempFolder();
+    const std::string fresh = folder_->file("arms.json");
+    const auto planned = run_tenon(
+        {"plan", kArmsProblem, "--planner", "exact", "--seed", "1", "--out", fresh, "--quiet"});
+    ASSERT_EQ(planned.exit_code, 0) << planned.err;
+    plan_ = new json(json::parse(slurp(fresh)));
+  }
+  static void TearDownTestSuite() {
+    delete plan_;
+    delete folder_;
+  }
+
+  // The input `assembly` of operation `operation` in the plan, as a JSON pointer.
+  static json::json_pointer input(const std::string& operation, const std::string& assembly) {
+    const json& operations = plan_->at("operations");
+    for (std::size_t o = 0; o < operations.size(); ++o) {
+      if (operations[o].at("name") != operation) continue;
+      const json& inputs = operations[o].at("inputs");
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        if (inputs[i].at("assembly") == assembly) {
+          return json::json_pointer("/operations/" + std::to_string(o) + "/inputs/" +
+                                    std::to_string(i));
+        }
+      }
+    }
+    ADD_FAILURE() << "no input " << assembly << " of " << operation << " in the plan";
+    return json::json_pointer("/none");
+  }
+
+  static void expect_violation(const json& corrupted, const std::string& kind,
+                               const std::string& message) {
+    ASSERT_NE(corrupted, *plan_);
+    const std::string file = folder_->file("corrupted_arms.json");
+    std::ofstream(file, std::ios::trunc) << corrupted.dump(2);
+    const auto run = run_tenon({"validate", kArmsProblem, file});
+    EXPECT_EQ(run.exit_code, 4) << run.out << run.err;
+    EXPECT_NE(run.out.find("[" + kind + "]"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find(message), std::string::npos) << run.out;
+  }
+
+  static inline const std::string kArmsProblem =
+      std::string(TENON_SOURCE_DIR) + "/tests/data/small_arms.yaml";
+  static inline TempFolder* folder_ = nullptr;
+  static inline json* plan_ = nullptr;
+};
+
+TEST_F(ArmPlanCorruptions, TheFreshPlanIsValidAndNamesTheArms) {
+  const json::json_pointer long_a = input("pick_long_a", "long_a");
+  const json::json_pointer short_a = input("pick_short_a", "short_a");
+  EXPECT_EQ(plan_->at(long_a / "arm"), 1);
+  EXPECT_EQ(plan_->at(short_a / "arm"), 2);
+  const std::string file = folder_->file("fresh_arms.json");
+  std::ofstream(file, std::ios::trunc) << plan_->dump(2);
+  const auto run = run_tenon({"validate", kArmsProblem, file});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+}
+
+TEST_F(ArmPlanCorruptions, AWrongArmIsRefused) {
+  json corrupted = *plan_;
+  corrupted[input("pick_long_a", "long_a") / "arm"] = 2;
+  expect_violation(corrupted, "structure",
+                   "the plan names arm 2 for 'long_a', but its base pose is the mount of arm 1");
+}
+
+TEST_F(ArmPlanCorruptions, AnArmHoldingTwoInputsIsRefused) {
+  json corrupted = *plan_;
+  const json::json_pointer long_a = input("corner_a", "long_a");
+  const json::json_pointer short_a = input("corner_a", "short_a");
+  corrupted[short_a / "configuration"] = plan_->at(long_a / "configuration");
+  corrupted[short_a / "arm"] = plan_->at(long_a / "arm");
+  expect_violation(corrupted, "robot_robot", "arm 1 holds both 'long_a' and 'short_a'");
+}
+
+TEST_F(ArmPlanCorruptions, ATransferThatChangesTheArmIsRefused) {
+  json corrupted = *plan_;
+  const json::json_pointer picked = input("pick_short_a", "short_a");
+  const json::json_pointer other = input("pick_long_a", "long_a");
+  corrupted[picked / "configuration" / "base"] = plan_->at(other / "configuration" / "base");
+  corrupted[picked / "arm"] = plan_->at(other / "arm");
+  expect_violation(corrupted, "transfer",
+                   "claimed transfer from 'pick_short_a' via 'short_a' changes the arm: arm 1 "
+                   "becomes arm 2");
+}
+
 }  // namespace

@@ -211,7 +211,7 @@ TEST(ProblemWriter, MountsListReadsBackEqualAndTheTextFormStillReads) {
   file << in.rdbuf();
   std::string text = file.str();
   const std::size_t from = text.find("  mounts:");
-  const std::size_t to = text.find("  mount_height:");
+  const std::size_t to = text.find("  grasp_z:");
   ASSERT_TRUE(from != std::string::npos && to != std::string::npos && from < to);
   for (const std::string& form :
        {std::string("  mounts: \"-0.55 -0.35 32.5; 0.55 -0.35 147.5; 0.55 0.35 -147.5; "

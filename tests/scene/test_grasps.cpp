@@ -186,6 +186,32 @@ TEST(GenerateGrasps, ShortCylinderClosesAcrossItsLength) {
   expect_valid_grasps(grasps, puck, options);
 }
 
+TEST(GenerateGrasps, SphereClosesAcrossADiameterFromEveryAxis) {
+  const double radius = 0.009;
+  const TestPart ball =
+      make_part({{geometry::Sphere{radius}, make_pose(Vec3(0.01, 0, 0)), "ball"}});
+  const GraspGenerationOptions options;
+  const auto grasps = generate_grasps(ball.shape, ball.body, youbot_gripper(), options);
+  ASSERT_FALSE(grasps.empty());
+  std::vector<int> approaches(6, 0);
+  for (const Grasp& grasp : grasps) {
+    EXPECT_NEAR(grasp.width, 2 * radius, 1e-12);
+    const Mat3 R = grasp.X_PG.linear();
+    // The closing line passes through the centre: both fingers meet the ball's widest circle.
+    const Vec3 centre_G = grasp.X_PG.inverse() * Vec3(0.01, 0, 0);
+    EXPECT_NEAR(centre_G.y(), 0.0, 1e-12);
+    EXPECT_NEAR(centre_G.x(), youbot_gripper().finger_center_x, 1e-12);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(R.col(2)[axis]) > 1 - 1e-12) ++approaches[2 * axis + (R.col(2)[axis] < 0)];
+    }
+  }
+  for (int a = 0; a < 6; ++a) EXPECT_GT(approaches[a], 0) << "approach " << a;
+  expect_valid_grasps(grasps, ball, options);
+  // Wider than the opening: no grasp.
+  const TestPart boulder = make_part({{geometry::Sphere{0.02}, Pose::Identity(), ""}});
+  EXPECT_TRUE(generate_grasps(boulder.shape, boulder.body, youbot_gripper(), options).empty());
+}
+
 TEST(GenerateGrasps, HFrameBarsBlockSomeGraspsOfEachOther) {
   const TestPart frame = h_frame();
   const GraspGenerationOptions options;
@@ -335,7 +361,8 @@ TEST(GraspCountBound, CoversTheGeneratedGrasps) {
       make_part({{Cylinder{.radius = 0.009, .length = 0.2}, Pose::Identity(), ""}});
   const TestPart disc =
       make_part({{Cylinder{.radius = 0.05, .length = 0.015}, Pose::Identity(), ""}});
-  for (const TestPart& part : {panel(), h_frame(), rod, disc}) {
+  const TestPart ball = make_part({{geometry::Sphere{0.009}, Pose::Identity(), ""}});
+  for (const TestPart& part : {panel(), h_frame(), rod, disc, ball}) {
     for (const double step : {0.05, 0.02, 0.007}) {
       GraspGenerationOptions options;
       options.step = step;

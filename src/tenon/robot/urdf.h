@@ -14,7 +14,7 @@ namespace tenon::robot {
 struct UrdfReadOptions {
   std::string base_link;
   std::string tool_link;
-  std::vector<std::string> finger_joints;
+  std::vector<std::string> finger_joints{};
   Pose X_TG = Pose::Identity();  // the grasp frame G in the tool link, for the fingers
 };
 
