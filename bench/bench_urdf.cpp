@@ -8,6 +8,7 @@
 
 #include "tenon/core/random.h"
 #include "tenon/domain/domain.h"
+#include "tenon/geometry/collision.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/robot/chain_robot.h"
 #include "tenon/robot/urdf.h"
@@ -99,6 +100,56 @@ void BM_DomainsChair(benchmark::State& state) {
   build_domains_of(state, "chair.yaml");
 }
 BENCHMARK(BM_DomainsChair)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// A URDF link whose collision is a non-convex mesh (the chair's back panel with its hole), against
+// a box probe at random poses in and up to 5 cm around its bounding box: collision time with the
+// mesh as read against its convex hull (mesh_collision: convex_hull). Counter "hits": probes that
+// collide; the hull's are a superset.
+void collide_mesh_link(benchmark::State& state, MeshCollision meshes) {
+  const std::string xml = R"(<robot name="panel"><link name="base"/>
+    <link name="panel"><collision><geometry>
+      <mesh filename="meshes/back_with_hole.stl" scale="0.001 0.001 0.001"/>
+    </geometry></collision></link>
+    <joint name="turn" type="revolute"><parent link="base"/><child link="panel"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  const KinematicChain chain =
+      parse_urdf(xml, "panel.urdf", kSource + "/examples",
+                 {.base_link = "base", .tool_link = "panel", .mesh_collision = meshes});
+  const geometry::CollisionBody link("panel", chain.links[1].collision);
+  const geometry::CollisionBody probe(
+      "probe", {{geometry::Box{Vec3(0.03, 0.02, 0.05)}, Pose::Identity(), ""}});
+  const geometry::Aabb box = link.local_aabb();
+  Rng rng(7);
+  std::vector<Pose> poses;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 p(rng.uniform(box.min.x() - 0.05, box.max.x() + 0.05),
+                 rng.uniform(box.min.y() - 0.05, box.max.y() + 0.05),
+                 rng.uniform(box.min.z() - 0.05, box.max.z() + 0.05));
+    poses.push_back(
+        make_pose(p, rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3))));
+  }
+  int hits = 0;
+  for (auto _ : state) {
+    hits = 0;
+    for (const Pose& X : poses) hits += geometry::intersects(link, Pose::Identity(), probe, X);
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(poses.size()));
+  state.counters["hits"] = hits;
+  state.counters["triangles"] = static_cast<double>(
+      std::get<std::shared_ptr<const geometry::TriangleMesh>>(chain.links[1].collision[0].shape)
+          ->triangles.size());
+}
+
+void BM_MeshLinkCollisionExact(benchmark::State& state) {
+  collide_mesh_link(state, MeshCollision::kExact);
+}
+BENCHMARK(BM_MeshLinkCollisionExact)->Unit(benchmark::kMicrosecond);
+
+void BM_MeshLinkCollisionConvexHull(benchmark::State& state) {
+  collide_mesh_link(state, MeshCollision::kConvexHull);
+}
+BENCHMARK(BM_MeshLinkCollisionConvexHull)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

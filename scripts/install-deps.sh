@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libassimp-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
+  libassimp-dev libqhull-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   gnuplot-nox python3
   toulbar2 time

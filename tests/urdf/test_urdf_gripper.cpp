@@ -63,9 +63,10 @@ TEST(UrdfGripper, TheFingersGiveTheGripperWrittenByHand) {
 // gripper agree: the same gripper, the same bodies at the same poses.
 TEST(UrdfGripper, TheModelEqualsTheParametricOne) {
   const RobotModelPtr fingered = default_robot_registry().make(
-      "urdf", {{.name = "urdf", .value = kFingered},
-               {.name = "grasp_z", .value = 0.095},
-               {.name = "finger_joints", .value = std::string("left_finger_joint right_finger_joint")}});
+      "urdf",
+      {{.name = "urdf", .value = kFingered},
+       {.name = "grasp_z", .value = 0.095},
+       {.name = "finger_joints", .value = std::string("left_finger_joint right_finger_joint")}});
   const RobotModelPtr by_hand =
       default_robot_registry().make("urdf", {{.name = "urdf", .value = kRobots + "ur5e/ur5e.urdf"},
                                              {.name = "grasp_z", .value = 0.095},
@@ -105,7 +106,8 @@ TEST(UrdfGripper, TheModelEqualsTheParametricOne) {
 }
 
 TEST(UrdfGripper, APlanWithTheUrdfGripperValidates) {
-  const auto& p = tenon::testing::loaded(std::string(TENON_SOURCE_DIR) + "/tests/data/small_arms.yaml");
+  const auto& p =
+      tenon::testing::loaded(std::string(TENON_SOURCE_DIR) + "/tests/data/small_arms.yaml");
   EXPECT_NEAR(p.problem.team.model->gripper().max_opening, 0.085, 1e-12);
   planners::GraspCsp csp(p.problem, p.domains);
   const planners::PlannerResult result =
@@ -151,17 +153,20 @@ std::string refusal(const std::string& xml,
 // The line of the file naming `element`, as the reader gives it.
 std::string line_of(const std::string& xml, const std::string& element) {
   const std::size_t at = xml.find("\"" + element + "\"");
-  return "fingers.urdf:" + std::to_string(1 + std::count(xml.begin(), xml.begin() + at, '\n')) + ":";
+  return "fingers.urdf:" + std::to_string(1 + std::count(xml.begin(), xml.begin() + at, '\n')) +
+         ":";
 }
 
 TEST(UrdfGripper, AFingerThatDoesNotFitIsRefusedNamingTheElement) {
   const std::string xml = fingered_text();
   const std::string right_joint = R"(<joint name="right_finger_joint" type="prismatic">)";
   {
-    const std::string bad = replaced(xml, right_joint, R"(<joint name="right_finger_joint" type="revolute">)");
+    const std::string bad =
+        replaced(xml, right_joint, R"(<joint name="right_finger_joint" type="revolute">)");
     const std::string message = refusal(bad);
     EXPECT_NE(message.find(line_of(bad, "right_finger_joint")), std::string::npos) << message;
-    EXPECT_NE(message.find("finger joint 'right_finger_joint': is not prismatic"), std::string::npos)
+    EXPECT_NE(message.find("finger joint 'right_finger_joint': is not prismatic"),
+              std::string::npos)
         << message;
   }
   {
@@ -171,8 +176,7 @@ TEST(UrdfGripper, AFingerThatDoesNotFitIsRefusedNamingTheElement) {
     EXPECT_NE(message.find("are not opposite"), std::string::npos) << message;
   }
   {
-    const std::string bad =
-        replaced(xml, R"(<axis xyz="0 -1 0"/>)", R"(<axis xyz="0 0 -1"/>)");
+    const std::string bad = replaced(xml, R"(<axis xyz="0 -1 0"/>)", R"(<axis xyz="0 0 -1"/>)");
     EXPECT_NE(refusal(bad).find("are not opposite"), std::string::npos);
   }
   {
@@ -180,7 +184,8 @@ TEST(UrdfGripper, AFingerThatDoesNotFitIsRefusedNamingTheElement) {
       <origin xyz="0 -0.005 0"/>
       <geometry><box size="0.02 0.01 0.05"/></geometry>
     </collision>
-)", "");
+)",
+                                     "");
     const std::string message = refusal(bad);
     EXPECT_NE(message.find(line_of(bad, "right_finger_link")), std::string::npos) << message;
     EXPECT_NE(message.find("finger link 'right_finger_link' of joint 'right_finger_joint' has no "
@@ -190,7 +195,8 @@ TEST(UrdfGripper, AFingerThatDoesNotFitIsRefusedNamingTheElement) {
   }
   {
     const std::string bad = replaced(xml, R"(<origin xyz="0 -0.005 0"/>
-      <geometry><box size="0.02 0.01 0.05"/>)", R"(<origin xyz="0 -0.005 0"/>
+      <geometry><box size="0.02 0.01 0.05"/>)",
+                                     R"(<origin xyz="0 -0.005 0"/>
       <geometry><box size="0.02 0.01 0.04"/>)");
     EXPECT_NE(refusal(bad).find("are not mirror images"), std::string::npos);
   }

@@ -157,6 +157,33 @@ TEST(UrdfReader, MeshesAreReadRelativeToTheUrdf) {
   EXPECT_GT(mesh->triangles.size(), 0u);
 }
 
+// mesh_collision: convex_hull puts each mesh's convex hull in its place: fewer vertices, all of
+// them the mesh's own, and the mesh's bounding box.
+TEST(UrdfReader, ConvexHullOptionReplacesMeshesByTheirHulls) {
+  const std::string xml =
+      replaced(kTwoLinks, "<sphere radius=\"0.05\"/>",
+               "<mesh filename=\"meshes/back_with_hole.stl\" scale=\"0.001 0.001 0.001\"/>");
+  const std::string folder = std::string(TENON_SOURCE_DIR) + "/examples";
+  using MeshPtr = std::shared_ptr<const geometry::TriangleMesh>;
+  const auto mesh_of = [&](MeshCollision meshes) {
+    const KinematicChain chain =
+        parse_urdf(xml, "two.urdf", folder,
+                   {.base_link = "base", .tool_link = "tip", .mesh_collision = meshes});
+    return std::get<MeshPtr>(
+        chain.links[static_cast<std::size_t>(chain.find_link("lower"))].collision[0].shape);
+  };
+  const MeshPtr exact = mesh_of(MeshCollision::kExact);
+  const MeshPtr hull = mesh_of(MeshCollision::kConvexHull);
+  EXPECT_NE(hull->source.find("(convex hull)"), std::string::npos) << hull->source;
+  EXPECT_LT(hull->vertices.size(), exact->vertices.size());
+  for (const Vec3& v : hull->vertices) {
+    EXPECT_NE(std::find(exact->vertices.begin(), exact->vertices.end(), v), exact->vertices.end());
+  }
+  const geometry::Aabb a = geometry::local_aabb(exact), b = geometry::local_aabb(hull);
+  EXPECT_EQ(a.min, b.min);
+  EXPECT_EQ(a.max, b.max);
+}
+
 TEST(UrdfReader, MissingFileIsAnInputError) {
   EXPECT_THROW(read_urdf(kRobots + "nowhere.urdf", {"base_link", "tool0"}), InputError);
 }

@@ -14,6 +14,7 @@
 
 #include "tenon/core/error.h"
 #include "tenon/core/text.h"
+#include "tenon/geometry/convex_hull.h"
 #include "tenon/geometry/mesh.h"
 
 namespace tenon::robot {
@@ -86,7 +87,7 @@ std::string mesh_path(const std::string& filename, const std::string& folder, co
 }
 
 geometry::Shape to_shape(const urdf::Geometry& geometry, const std::string& folder,
-                         const UrdfText& text, const std::string& link) {
+                         const UrdfText& text, const std::string& link, MeshCollision meshes) {
   const std::string where = "link " + in_quotes(link) + ": collision ";
   switch (geometry.type) {
     case urdf::Geometry::BOX: {
@@ -106,7 +107,10 @@ geometry::Shape to_shape(const urdf::Geometry& geometry, const std::string& fold
                                    " has a non-uniform scale; tenon takes one scale factor");
       }
       try {
-        return geometry::load_mesh(mesh_path(mesh.filename, folder, text, link), mesh.scale.x);
+        auto loaded =
+            geometry::load_mesh(mesh_path(mesh.filename, folder, text, link), mesh.scale.x);
+        if (meshes == MeshCollision::kConvexHull) return geometry::convex_hull(*loaded);
+        return loaded;
       } catch (const Error& e) {
         throw text.error(link, where + e.what());
       }
@@ -159,6 +163,7 @@ class ChainBuilder {
 
   UrdfRobot build(const UrdfReadOptions& options) {
     chain_.source = text_.source();
+    mesh_collision_ = options.mesh_collision;
     const urdf::Link& base = require_link(options.base_link, "base_link");
     const urdf::Link& tool = require_link(options.tool_link, "tool_link");
     chain_.X_RootBase = root_to_base(base);
@@ -205,7 +210,8 @@ class ChainBuilder {
     ChainLink out{link.name, parent_joint, {}};
     for (const urdf::CollisionSharedPtr& collision : link.collision_array) {
       if (collision->geometry == nullptr) continue;
-      geometry::Shape shape = to_shape(*collision->geometry, folder_, text_, link.name);
+      geometry::Shape shape =
+          to_shape(*collision->geometry, folder_, text_, link.name, mesh_collision_);
       if (!geometry::has_positive_size(shape)) {
         throw text_.error(link.name, "link " + in_quotes(link.name) + ": collision " +
                                          geometry::describe(shape) + " has a zero size");
@@ -418,6 +424,7 @@ class ChainBuilder {
   const urdf::ModelInterface& model_;
   const UrdfText& text_;
   std::string folder_;
+  MeshCollision mesh_collision_ = MeshCollision::kExact;
   KinematicChain chain_;
 };
 

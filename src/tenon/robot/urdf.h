@@ -9,11 +9,17 @@
 
 namespace tenon::robot {
 
+// How a URDF's collision meshes are collided: as read (a non-convex mesh keeps its triangles),
+// or each replaced by its convex hull (geometry::convex_hull), a convex polytope: faster, and
+// larger where the mesh is not convex.
+enum class MeshCollision { kExact, kConvexHull };
+
 // What to take from a URDF: the arm runs from base_link to tool_link. With finger_joints (two
 // joint names), the gripper too: see read_urdf_robot.
 struct UrdfReadOptions {
   std::string base_link;
   std::string tool_link;
+  MeshCollision mesh_collision = MeshCollision::kExact;
   std::vector<std::string> finger_joints{};
   Pose X_TG = Pose::Identity();  // the grasp frame G in the tool link, for the fingers
 };

@@ -69,6 +69,8 @@ std::vector<RobotOptionSpec> urdf_options() {
              "Finger box size along the approach (G's z)."),
       number("finger_center_x", "m", OptionBound::kAny, 0, "Finger box centre along G's x."),
       number("finger_center_z", "m", OptionBound::kAny, 0, "Finger box centre along G's z."),
+      text("mesh_collision", "exact",
+           "exact (collision meshes as read) or convex_hull (each mesh's convex hull, faster)."),
       text("finger_joints", "",
            "The URDF's two prismatic finger joints, 'left right': the gripper from the URDF "
            "instead of max_gripper_opening and finger_*."),
@@ -144,6 +146,14 @@ std::vector<std::string> finger_joints(const RobotOptionValues& values) {
   return names;
 }
 
+MeshCollision mesh_collision(const RobotOptionValues& values) {
+  const std::string& given = values.text("mesh_collision");
+  if (given == "exact") return MeshCollision::kExact;
+  if (given == "convex_hull") return MeshCollision::kConvexHull;
+  throw InputError(values.where("mesh_collision"),
+                   "mesh_collision must be exact or convex_hull, got " + in_quotes(given));
+}
+
 std::string urdf_path(const RobotOptionValues& values) {
   const std::string& given = values.text("urdf");
   if (given.empty()) {
@@ -206,6 +216,7 @@ RobotModelType urdf_model_type() {
             options.name = "urdf:" + std::filesystem::path(path).stem().string();
             UrdfRobot robot = read_urdf_robot(path, {.base_link = values.text("base_link"),
                                                      .tool_link = values.text("tool_link"),
+                                                     .mesh_collision = mesh_collision(values),
                                                      .finger_joints = finger_joints(values),
                                                      .X_TG = options.X_TG});
             if (robot.gripper) {
