@@ -89,8 +89,8 @@ TEST(ConvexHull, PointsOnASphereAreAllVertices) {
   Rng rng(2);
   std::vector<Vec3> cloud;
   for (int i = 0; i < 300; ++i) {
-    cloud.push_back(0.05 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))
-                               .normalized());
+    cloud.push_back(0.05 *
+                    Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized());
   }
   const TriangleMesh input = points(cloud);
   const auto hull = convex_hull(input);
@@ -145,9 +145,8 @@ TEST(ConvexHull, OfAChairMeshFillsItsHole) {
 }
 
 TEST(ConvexHull, FlatOrTooFewPointsAreRefused) {
-  const TriangleMesh flat =
-      points({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(0.5, 0.2, 0)},
-             "flat.stl");
+  const TriangleMesh flat = points(
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(0.5, 0.2, 0)}, "flat.stl");
   try {
     (void)convex_hull(flat);
     ADD_FAILURE() << "a flat mesh got a hull";

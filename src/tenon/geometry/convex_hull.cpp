@@ -95,8 +95,9 @@ std::shared_ptr<const TriangleMesh> convex_hull(const TriangleMesh& mesh) {
     for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
       Eigen::Vector3i t(corners[0], corners[k], corners[k + 1]);
       const auto& p = out->vertices;
-      const Vec3 n = (p[static_cast<std::size_t>(t[1])] - p[static_cast<std::size_t>(t[0])])
-                         .cross(p[static_cast<std::size_t>(t[2])] - p[static_cast<std::size_t>(t[0])]);
+      const Vec3 n =
+          (p[static_cast<std::size_t>(t[1])] - p[static_cast<std::size_t>(t[0])])
+              .cross(p[static_cast<std::size_t>(t[2])] - p[static_cast<std::size_t>(t[0])]);
       if (n.dot(outward) < 0) std::swap(t[1], t[2]);
       out->triangles.push_back(t);
     }
