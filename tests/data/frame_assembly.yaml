@@ -26,7 +26,7 @@ parts:
       - {pose: {xyz: [0, 0, 0.02], quaternion: [0, 1, 0, 0]}}
 obstacles:
   - name: shelf
-    shapes: [{box: [0.5, 0.3, 0.02]}]
+    shapes: [{box: [0.5, 0.3, 0.02]}, {name: knob, sphere: {radius: 0.02}, pose: {xyz: [0.2, 0.12, 0.03]}}]
     pose: {xyz: [1.0, 0, 0.3]}
 operations:
   # Listed before the picks it needs: loading orders operations so inputs come first.
