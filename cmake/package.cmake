@@ -21,6 +21,6 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "${tenon_deb_depends}")
 # What find_package(tenon) needs (the headers and CMake packages of the module libraries'
 # dependencies), what tenon render and tenon bench's plots start.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "libeigen3-dev, libfcl-dev, libassimp-dev, liburdfdom-dev, libyaml-cpp-dev, nlohmann-json3-dev, libssl-dev")
+    "libeigen3-dev, libfcl-dev, libassimp-dev, libqhull-dev, liburdfdom-dev, libyaml-cpp-dev, nlohmann-json3-dev, libssl-dev")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "chromium, gnuplot-nox")
 include(CPack)

@@ -20,7 +20,7 @@ deb=$(ls "$scratch"/out/tenon_*.deb)
 echo "test-deb: made $(basename "$deb")"
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "test-deb: Depends: $depends"
-for library in libfcl libassimp libyaml-cpp libssl libstdc++; do
+for library in libfcl libassimp libqhull libyaml-cpp libssl libstdc++; do
   grep -q "$library" <<< "$depends" || { echo "test-deb: Depends lacks $library" >&2; exit 1; }
 done
 
