@@ -299,6 +299,23 @@ TEST(SceneDocument, ProblemOnlyWithDomainsHasSizesAndGhostsOnTheRaisedFloor) {
   EXPECT_GT(ghosts, 0u);
 }
 
+// A sphere is drawn as a sphere of its radius (the shelf's knob of frame_assembly.yaml).
+TEST(SceneDocument, ASphereIsDrawnAsASphere) {
+  const scene::Problem problem =
+      io::load_problem(std::string(TENON_SOURCE_DIR) + "/tests/data/frame_assembly.yaml");
+  const Json document = scene_document(problem, {});
+  int spheres = 0;
+  for (const Json& obstacle : document.at("obstacles")) {
+    for (const Json& primitive : obstacle.at("primitives")) {
+      if (primitive.at("name") != "knob") continue;
+      expect_same_shape(document.at("shapes"), primitive.at("shape"), geometry::Sphere{0.02},
+                        "knob");
+      ++spheres;
+    }
+  }
+  EXPECT_EQ(spheres, 1);
+}
+
 TEST(SceneDocument, PosesRoundTrip) {
   const Pose X = make_pose(Vec3(0.1, -2.5, 0.3), rot_rpy(0.3, -1.2, 2.9));
   const Pose back = pose_from_array(pose_array(X));
