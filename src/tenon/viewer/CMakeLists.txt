@@ -23,5 +23,5 @@ add_custom_command(
   COMMENT "Embedding the viewer page and three.js")
 
 tenon_module(viewer
-  SOURCES scene_document.cpp page.cpp browser.cpp ${web_assets_cpp}
-  DEPENDS tenon::domain tenon::plan nlohmann_json::nlohmann_json)
+  SOURCES scene_document.cpp playback.cpp page.cpp browser.cpp ${web_assets_cpp}
+  DEPENDS tenon::domain tenon::plan tenon::execution nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include "tenon/core/error.h"
 #include "tenon/plan/files.h"
 #include "tenon/robot/robot_in_world.h"
+#include "tenon/viewer/playback.h"
 
 namespace tenon::viewer {
 namespace {
@@ -440,6 +441,10 @@ void check_plan_fits(const scene::Problem& problem, const plan::PlanDocument& pl
 Json scene_document(const scene::Problem& problem, const SceneSources& sources,
                     const SceneOptions& options) {
   if (sources.plan) check_plan_fits(problem, *sources.plan);
+  if (sources.execution) {
+    if (!sources.plan) throw Error("scene_document: an execution needs the plan it executes");
+    check_execution_fits(problem, *sources.plan, *sources.execution);
+  }
   if (sources.domains && sources.domains->of_operation.size() != problem.operations.size()) {
     throw Error("scene_document: the domains were built for another problem");
   }
@@ -460,6 +465,8 @@ Json scene_document(const scene::Problem& problem, const SceneSources& sources,
   document["sequential_pairs"] = pairs_json(problem, sources.plan);
   document["plan"] = sources.plan ? plan_json(*sources.plan) : Json(nullptr);
   document["domains"] = sources.domains ? domains_json(*sources.domains, options) : Json(nullptr);
+  document["execution"] =
+      sources.execution ? playback_json(problem, *sources.execution) : Json(nullptr);
   document["shapes"] = shapes.json();
   return document;
 }

@@ -7,6 +7,7 @@
 
 #include "tenon/core/math.h"
 #include "tenon/domain/domain.h"
+#include "tenon/execution/execute.h"
 #include "tenon/plan/plan_document.h"
 #include "tenon/robot/robot_model.h"
 #include "tenon/scene/problem.h"
@@ -21,6 +22,8 @@ namespace tenon::viewer {
 struct SceneSources {
   const plan::PlanDocument* plan = nullptr;  // the robots of every operation, transfers, trace
   const domain::Domains* domains = nullptr;  // each variable's domain size, and ghosts
+  // An execution of the plan (tenon execute), played with a time slider; needs the plan.
+  const execution::ExecutionDocument* execution = nullptr;
 };
 
 struct SceneOptions {
@@ -36,8 +39,8 @@ inline constexpr std::size_t kGhostsPerVariable = 8;
 // operations, inputs, parts or sequential pairs that do not match the problem's.
 void check_plan_fits(const scene::Problem& problem, const plan::PlanDocument& plan);
 
-// The scene document of a problem with an optional plan and domains. Checks the plan first
-// (check_plan_fits).
+// The scene document of a problem with an optional plan, domains and execution. Checks the plan
+// first (check_plan_fits), and the execution against it (check_execution_fits, playback.h).
 nlohmann::ordered_json scene_document(const scene::Problem& problem, const SceneSources& sources,
                                       const SceneOptions& options = {});
 

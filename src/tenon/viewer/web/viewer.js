@@ -10,6 +10,10 @@
   const hasPlan = doc.plan !== null;
   const hasDomains = doc.domains !== null;
   const ALL = -1;  // the timeline position that shows every operation at once
+  const EXECUTION = -2;  // the timeline position that plays the execution
+  const execution = doc.execution || null;
+  const hasExecution = execution !== null;
+  const firstPosition = hasExecution ? EXECUTION : ALL;
 
   const COLOURS = {
     background: 0xf4f5f7,
@@ -263,6 +267,7 @@
       operation.parts.forEach(function (placed) { placed.primitives.forEach(add); });
       operation.inputs.forEach(function (input) { if (input.robot) input.robot.primitives.forEach(add); });
     });
+    if (hasExecution) executionPoints().forEach(function (p) { box.expandByPoint(p); });
     if (box.isEmpty()) box.expandByPoint(new THREE.Vector3(0, 0, doc.floor.height));
     box.expandByScalar(0.4);
     return box;
@@ -368,6 +373,7 @@
   function makeLabels() {
     labels.forEach(function (label) { labelLayer.removeChild(label.node); });
     labels = [];
+    if (current === EXECUTION) makePlaybackLabels();
     visibleOperations().forEach(function (o) {
       operationGroup(o).children.forEach(function (child) {
         if (child.userData.kind !== 'robot') return;
@@ -389,6 +395,381 @@
       label.node.style.left = ((p.x + 1) / 2 * width) + 'px';
       label.node.style.top = ((1 - p.y) / 2 * height) + 'px';
     });
+  }
+
+  // ---- Playing an execution ------------------------------------------------------------------
+  //
+  // The C++ side samples every robot's body poses by the robot model's own forward kinematics
+  // (doc.execution.robots[r].samples: at every waypoint, and between waypoints as densely as keeps
+  // the interpolation below within doc.execution.sampling.tolerance of it). A sampled pose is
+  // relative to the robot's root frame (its base's planar pose on the floor), whose x, y and yaw
+  // are sampled too. At time t, between the samples i and i + 1 around it, the root moves as the
+  // execution file says (x, y linearly, the yaw along the shorter arc) and every sampled body pose
+  // is interpolated: its position linearly, its rotation by slerp. Bodies fixed to the root have
+  // one pose (execution.frames.fixed). A carried part is fixed in its holder's gripper frame by
+  // the X_GP of its phase; a part nobody holds stands at the X_WP of its phase.
+
+  const playback = {
+    group: null, robots: [], parts: [], time: 0, playing: false, speed: 1, lastFrame: null,
+    rows: [], built: false,
+  };
+  const sampledSlot = {};  // body index -> its place in a sample's row of poses
+  if (hasExecution) execution.frames.sampled.forEach(function (b, slot) { sampledSlot[b] = slot; });
+  const gripperSampled = hasExecution && execution.frames.gripper.body === null;
+
+  // The last index k with times[k] <= t (0 when t is before the first).
+  function lastAtOrBefore(times, t) {
+    let low = 0, high = times.length - 1;
+    if (t < times[0]) return 0;
+    while (low < high) {
+      const middle = (low + high + 1) >> 1;
+      if (times[middle] <= t) low = middle; else high = middle - 1;
+    }
+    return low;
+  }
+
+  // The sample interval of robot r around t: {i, s}, s in [0, 1) from sample i toward i + 1.
+  function intervalAt(r, t) {
+    const times = execution.robots[r].samples.t;
+    const i = lastAtOrBefore(times, t);
+    if (i + 1 >= times.length || t <= times[i]) return {i: i, s: 0};
+    return {i: i, s: (t - times[i]) / (times[i + 1] - times[i])};
+  }
+
+  const zAxis = new THREE.Vector3(0, 0, 1);
+  const scratch = {qa: new THREE.Quaternion(), qb: new THREE.Quaternion()};
+
+  // The root frame of robot r (its base on the floor) into `object`.
+  function placeRoot(r, at, object) {
+    const base = execution.robots[r].samples.base;
+    const a = 3 * at.i, b = at.s > 0 ? 3 * (at.i + 1) : a;
+    const turn = Math.atan2(Math.sin(base[b + 2] - base[a + 2]), Math.cos(base[b + 2] - base[a + 2]));
+    object.position.set(base[a] + at.s * (base[b] - base[a]), base[a + 1] + at.s * (base[b + 1] - base[a + 1]), doc.floor.height);
+    object.quaternion.setFromAxisAngle(zAxis, base[a + 2] + at.s * turn);
+  }
+
+  // Sampled pose `slot` of robot r (relative to its root) into `object`.
+  function placeRelative(r, at, slot, object) {
+    const poses = execution.robots[r].samples.poses;
+    const a = poses[at.i], o = 7 * slot;
+    scratch.qa.set(a[o + 4], a[o + 5], a[o + 6], a[o + 3]);
+    if (at.s === 0) {
+      object.position.set(a[o], a[o + 1], a[o + 2]);
+      object.quaternion.copy(scratch.qa);
+      return;
+    }
+    const b = poses[at.i + 1];
+    const s = at.s;
+    object.position.set(a[o] + s * (b[o] - a[o]), a[o + 1] + s * (b[o + 1] - a[o + 1]), a[o + 2] + s * (b[o + 2] - a[o + 2]));
+    scratch.qb.set(b[o + 4], b[o + 5], b[o + 6], b[o + 3]);
+    THREE.Quaternion.slerp(scratch.qa, scratch.qb, object.quaternion, s);
+  }
+
+  // The phase of part `part` at time t: the last that began at or before t.
+  function phaseAt(part, t) {
+    const phases = execution.parts[part];
+    let k = 0;
+    while (k + 1 < phases.length && phases[k + 1].t <= t) ++k;
+    return phases[k];
+  }
+
+  // The robot's configuration at t from its waypoints, as the file defines it (for the panel).
+  function configurationAt(r, t) {
+    const waypoints = execution.robots[r].waypoints;
+    const times = waypoints.map(function (w) { return w[0]; });
+    const i = lastAtOrBefore(times, t);
+    const a = waypoints[i], b = waypoints[Math.min(i + 1, waypoints.length - 1)];
+    const s = b[0] > a[0] && t > a[0] ? Math.min(1, (t - a[0]) / (b[0] - a[0])) : 0;
+    const value = a.map(function (x, c) { return x + s * (b[c] - x); });
+    const turn = Math.atan2(Math.sin(b[3] - a[3]), Math.cos(b[3] - a[3]));
+    value[3] = a[3] + s * turn;
+    return {base: {x: value[1], y: value[2], yaw: value[3]}, joints: value.slice(4, value.length - 1), gripper_opening: value[value.length - 1]};
+  }
+
+  // The motion under way at t (start <= t < end), or null: one at a time, by the semantics.
+  function motionAt(t) {
+    return execution.motions.find(function (m) { return m.start <= t && t < m.end; }) || null;
+  }
+
+  function buildPlayback() {
+    playback.group = new THREE.Group();
+    playback.group.userData = {kind: 'execution'};
+    playback.group.visible = false;
+    const fixed = {};
+    execution.frames.fixed.forEach(function (entry) { fixed[entry.body] = entry.X_RB; });
+    execution.robots.forEach(function (_, r) {
+      const owner = {kind: 'exec-robot', robot: r};
+      const group = new THREE.Group();  // at the robot's root frame
+      group.userData = Object.assign({}, owner);
+      const materials = robotMaterials(false);
+      group.userData.materials = materials;
+      const bodies = doc.robot_model.bodies.map(function (body, b) {
+        const frame = new THREE.Group();  // at the body's pose relative to the root
+        if (fixed[b]) applyPose(frame, fixed[b]);
+        body.primitives.forEach(function (primitive) {
+          const mesh = primitiveMesh(primitive.shape, primitive.X_BS, materials[body.role], owner, true);
+          mesh.userData.body = body.name;
+          frame.add(mesh);
+        });
+        group.add(frame);
+        return frame;
+      });
+      const gripper = new THREE.Object3D();  // the grasp frame G, which carries the parts
+      if (gripperSampled) {
+        group.add(gripper);
+      } else {
+        applyPose(gripper, execution.frames.gripper.X_BG);
+        bodies[execution.frames.gripper.body].add(gripper);
+      }
+      playback.group.add(group);
+      playback.robots.push({group: group, bodies: bodies, gripper: gripper});
+    });
+    doc.parts.forEach(function (part, p) {
+      const owner = {kind: 'exec-part', part: p};
+      const group = new THREE.Group();
+      group.userData = Object.assign({}, owner);
+      const material = solid(assemblyColour(execution.parts[p][0].assembly), {roughness: 0.45});
+      part.primitives.forEach(function (primitive) {
+        group.add(primitiveMesh(primitive.shape, primitive.X_PS, material, owner, true));
+      });
+      group.userData.material = material;
+      playback.group.add(group);
+      playback.parts.push(group);
+    });
+    scene.add(playback.group);
+  }
+
+  const gripperP = new THREE.Vector3(), gripperQ = new THREE.Quaternion();
+  const localP = new THREE.Vector3(), localQ = new THREE.Quaternion();
+
+  // Puts every robot and part where it is at time t.
+  function placeAt(t) {
+    playback.robots.forEach(function (robot, r) {
+      const at = intervalAt(r, t);
+      placeRoot(r, at, robot.group);
+      execution.frames.sampled.forEach(function (b, slot) { placeRelative(r, at, slot, robot.bodies[b]); });
+      if (gripperSampled) placeRelative(r, at, execution.frames.sampled.length, robot.gripper);
+      robot.group.updateMatrixWorld(true);
+    });
+    playback.parts.forEach(function (group, p) {
+      const phase = phaseAt(p, t);
+      if (phase.holder === null) {
+        applyPose(group, phase.X_WP);
+      } else {
+        const gripper = playback.robots[phase.holder].gripper;
+        gripper.getWorldPosition(gripperP);
+        gripper.getWorldQuaternion(gripperQ);
+        localP.set(phase.X_GP[0], phase.X_GP[1], phase.X_GP[2]).applyQuaternion(gripperQ);
+        group.position.copy(gripperP).add(localP);
+        localQ.set(phase.X_GP[4], phase.X_GP[5], phase.X_GP[6], phase.X_GP[3]);
+        group.quaternion.copy(gripperQ).multiply(localQ);
+      }
+      group.userData.material.color.set(assemblyColour(phase.assembly));
+    });
+  }
+
+  // What each robot holds at t: assembly index or null.
+  function heldAt(t) {
+    const held = execution.robots.map(function () { return null; });
+    execution.parts.forEach(function (_, p) {
+      const phase = phaseAt(p, t);
+      if (phase.holder !== null) held[phase.holder] = phase.assembly;
+    });
+    return held;
+  }
+
+  function motionText(motion) {
+    const what = assemblyName(motion.assembly), where = operations[motion.operation].name;
+    switch (motion.purpose) {
+      case 'approach': return 'approaches ' + what + ' to grasp it for ' + where;
+      case 'carry': return 'carries ' + what + ' to ' + where;
+      case 'depart': return 'leaves ' + where + ' for its start pose';
+      case 'hand_off_carry': return 'carries ' + what + ' to its hand-off pose after ' + where;
+      case 'hand_off_approach': return 'comes to take ' + what + ' at the hand-off after ' + where;
+      default: return motion.purpose + ' for ' + where + ' (' + what + ')';
+    }
+  }
+
+  function eventText(event) {
+    const where = operations[event.operation].name, what = assemblyName(event.assembly);
+    if (event.kind === 'assemble') return where + ' makes ' + what;
+    return 'robot ' + (event.robot + 1) + (event.kind === 'grasp' ? ' grasps ' : ' releases ') + what + ' (' + where + ')';
+  }
+
+  function timeText(t) { return fixed(t, 2) + ' s'; }
+
+  // The panel's execution section, built once; describePlayback fills it.
+  function buildPlaybackPanel(section) {
+    section.appendChild(el('h2', {}, 'Execution'));
+    playback.clock = el('div', {class: 'clock'});
+    section.appendChild(playback.clock);
+    section.appendChild(el('div', {class: 'muted'}, 'One robot moves at a time; the others stand still. ' +
+      plural(execution.motions.length, 'motion') + ', ' + plural(execution.robots.length, 'robot') + ', seed ' + execution.seed + '.'));
+    playback.moving = el('div', {class: 'moving-now'});
+    section.appendChild(playback.moving);
+    const list = el('table', {class: 'kv robots'});
+    playback.rows = execution.robots.map(function (_, r) {
+      const state = el('td', {});
+      const row = el('tr', {}, el('td', {}, 'robot ' + (r + 1)), state);
+      list.appendChild(row);
+      return {row: row, state: state};
+    });
+    section.appendChild(list);
+    playback.lastEvent = el('div', {class: 'muted'});
+    section.appendChild(playback.lastEvent);
+    if (execution.unplanned > 0) {
+      section.appendChild(el('div', {class: 'regrasp'}, plural(execution.unplanned, 'motion') + ' could not be planned; the robot jumps to its goal:'));
+      section.appendChild(el.apply(null, ['ul', {class: 'pairs'}].concat(execution.motions.filter(function (m) { return !m.planned; }).map(function (m) {
+        return el('li', {}, 'robot ' + (m.robot + 1) + ' at ' + timeText(m.start) + ': ' + m.reason);
+      }))));
+    }
+  }
+
+  function describePlayback() {
+    if (current !== EXECUTION || !playback.clock) return;
+    const t = playback.time;
+    playback.clock.textContent = timeText(t) + ' of ' + timeText(execution.makespan);
+    const motion = motionAt(t);
+    playback.moving.textContent = motion
+      ? 'Moving: robot ' + (motion.robot + 1) + ', for ' + operations[motion.operation].name + ': ' + motionText(motion)
+      : 'Moving: none';
+    const held = heldAt(t);
+    playback.rows.forEach(function (row, r) {
+      const moving = motion !== null && motion.robot === r;
+      row.row.classList.toggle('moving', moving);
+      const holds = held[r] === null ? 'holds nothing' : 'holds ' + assemblyName(held[r]);
+      row.state.textContent = (moving ? 'moving: ' + motionText(motion) : 'standing') + '; ' + holds;
+    });
+    let last = null;
+    execution.events.forEach(function (event) { if (event.t <= t) last = event; });
+    playback.lastEvent.textContent = last ? 'Last event, at ' + timeText(last.t) + ': ' + eventText(last) : 'No event yet.';
+    chips.forEach(function (chip, k) { chip.classList.toggle('serving', motion !== null && k + firstPosition === motion.operation); });
+  }
+
+  function setTime(t) {
+    playback.time = Math.max(0, Math.min(execution.makespan, Number(t) || 0));
+    if (current !== EXECUTION) show(EXECUTION);
+    placeAt(playback.time);
+    const slider = document.getElementById('time-slider');
+    if (Number(slider.value) !== playback.time) slider.value = String(playback.time);
+    document.getElementById('time-text').textContent = timeText(playback.time) + ' / ' + timeText(execution.makespan);
+    describePlayback();
+    updateCaption();
+    if (labels.length > 0) anchorPlaybackLabels();
+    render();
+  }
+
+  function tick(now) {
+    if (!playback.playing) return;
+    // At most a quarter of a second per frame, so that a page that was hidden does not leap.
+    const wall = playback.lastFrame === null ? 0 : Math.min(0.25, (now - playback.lastFrame) / 1000);
+    playback.lastFrame = now;
+    const t = playback.time + wall * playback.speed;
+    if (t >= execution.makespan) pause();
+    setTime(t);
+    if (playback.playing) requestAnimationFrame(tick);
+  }
+
+  function play() {
+    if (current !== EXECUTION) show(EXECUTION);
+    if (playback.time >= execution.makespan) setTime(0);
+    playback.playing = true;
+    playback.lastFrame = null;
+    document.getElementById('play').textContent = '\u275a\u275a';
+    requestAnimationFrame(tick);
+  }
+
+  function pause() {
+    playback.playing = false;
+    document.getElementById('play').textContent = '\u25b6';
+  }
+
+  function togglePlay() { if (playback.playing) pause(); else play(); }
+
+  function setSpeed(speed) {
+    playback.speed = Number(speed);
+    document.getElementById('speed').value = String(playback.speed);
+  }
+
+  function setUpPlaybackBar() {
+    const bar = document.getElementById('playback-bar');
+    bar.hidden = false;
+    const slider = document.getElementById('time-slider');
+    slider.max = String(execution.makespan);
+    slider.addEventListener('input', function () { setTime(Number(slider.value)); });
+    document.getElementById('play').addEventListener('click', togglePlay);
+    const speed = document.getElementById('speed');
+    [0.25, 0.5, 1, 2, 4, 8, 16].forEach(function (factor) {
+      speed.appendChild(el('option', {value: String(factor)}, factor + '\u00d7'));
+    });
+    speed.value = '1';
+    speed.addEventListener('change', function () { setSpeed(speed.value); });
+    document.getElementById('time-text').textContent = timeText(0) + ' / ' + timeText(execution.makespan);
+  }
+
+  // Labels over the played robots, which move: their anchors are found again at every change.
+  function makePlaybackLabels() {
+    playback.robots.forEach(function (robot, r) {
+      const node = el('div', {class: 'label'}, 'robot ' + (r + 1));
+      labelLayer.appendChild(node);
+      labels.push({node: node, anchor: new THREE.Vector3(), robot: r});
+    });
+    anchorPlaybackLabels();
+  }
+
+  function anchorPlaybackLabels() {
+    const held = heldAt(playback.time);
+    scene.updateMatrixWorld(true);
+    labels.forEach(function (label) {
+      if (label.robot === undefined) return;
+      const box = new THREE.Box3().setFromObject(playback.robots[label.robot].group);
+      label.anchor.set((box.min.x + box.max.x) / 2, (box.min.y + box.max.y) / 2, box.max.z + 0.03);
+      const a = held[label.robot];
+      label.node.textContent = 'robot ' + (label.robot + 1) + (a === null ? '' : ': ' + assemblyName(a));
+      label.node.style.borderLeftColor = a === null ? '#8c959f' : assemblyColour(a);
+    });
+  }
+
+  // Everything the execution shows, over its whole time, for fitting the view and the floor: the
+  // robots' bases (and a robot's reach round them) and the parts' places.
+  function executionPoints() {
+    const points = [];
+    execution.robots.forEach(function (robot) {
+      const base = robot.samples.base;
+      for (let k = 0; k < base.length; k += 3) {
+        points.push(new THREE.Vector3(base[k] - 0.5, base[k + 1] - 0.5, doc.floor.height));
+        points.push(new THREE.Vector3(base[k] + 0.5, base[k + 1] + 0.5, doc.floor.height + 0.6));
+      }
+    });
+    execution.parts.forEach(function (phases) {
+      phases.forEach(function (phase) { points.push(new THREE.Vector3(phase.X_WP[0], phase.X_WP[1], phase.X_WP[2])); });
+    });
+    return points;
+  }
+
+  function executionRows(owner) {
+    const t = playback.time;
+    if (owner.kind === 'exec-part') {
+      const phase = phaseAt(owner.part, t);
+      return [['time', timeText(t)], ['part of', assemblyName(phase.assembly)],
+              ['held by', phase.holder === null ? 'nobody: it stands' : 'robot ' + (phase.holder + 1)]];
+    }
+    const q = configurationAt(owner.robot, t);
+    const motion = motionAt(t);
+    const held = heldAt(t)[owner.robot];
+    return [['time', timeText(t)],
+            ['doing', motion && motion.robot === owner.robot ? motionText(motion) : 'stands still'],
+            ['holds', held === null ? 'nothing' : assemblyName(held)],
+            ['base', 'x ' + fixed(q.base.x, 4) + ' m, y ' + fixed(q.base.y, 4) + ' m, yaw ' + fixed(q.base.yaw, 4) + ' rad (' + degrees(q.base.yaw) + ')'],
+            ['joints (rad)', q.joints.map(function (v) { return fixed(v, 4); }).join(', ')],
+            ['gripper opening', fixed(q.gripper_opening * 1000, 1) + ' mm']];
+  }
+
+  // World poses [x, y, z, qw, qx, qy, qz] as three.js has them, of an object's matrixWorld.
+  function worldPose(object) {
+    const p = new THREE.Vector3(), q = new THREE.Quaternion(), s = new THREE.Vector3();
+    object.matrixWorld.decompose(p, q, s);
+    return [p.x, p.y, p.z, q.w, q.x, q.y, q.z];
   }
 
   // ---- Drawing and the camera ------------------------------------------------------------------
@@ -469,7 +850,8 @@
   function fitWindow() {
     const height = Math.max(1, view.clientHeight);
     const top = 30 + (renderMode ? document.getElementById('caption').offsetHeight + 4 : 0);
-    const bottom = renderMode ? 0 : document.getElementById('timeline-bar').offsetHeight + 8;
+    const bottom = renderMode ? 0 : document.getElementById('timeline-bar').offsetHeight + 8 +
+      (hasExecution ? document.getElementById('playback-bar').offsetHeight + 4 : 0);
     return {x: 0.9, yLow: -0.9 + 2 * bottom / height, yHigh: 0.9 - 2 * top / height};
   }
 
@@ -530,6 +912,11 @@
   }
 
   function fitOperation(keepDirection) {
+    if (current === EXECUTION) {
+      const box = new THREE.Box3().setFromPoints(executionPoints()).expandByScalar(0.4);
+      fitView(boxCorners(box), keepDirection);
+      return;
+    }
     const roots = visibleOperations().map(operationGroup);
     if (ghostGroup) roots.push(ghostGroup);
     const points = cornersOf(roots);
@@ -548,13 +935,20 @@
   }
 
   function show(position) {
-    position = Math.max(ALL, Math.min(operations.length - 1, position));
-    if (ghostGroup && (position === ALL || ghostVariables[ghostChoice].operation !== position)) showGhosts(-1);
+    position = Math.max(firstPosition, Math.min(operations.length - 1, position));
+    if (ghostGroup && (position < 0 || ghostVariables[ghostChoice].operation !== position)) showGhosts(-1);
+    if (position !== EXECUTION && hasExecution) pause();
     current = position;
     operationGroups.forEach(function (group) { if (group) group.visible = false; });
     visibleOperations().forEach(function (o) { operationGroup(o).visible = true; });
-    chips.forEach(function (chip, k) { chip.classList.toggle('current', k - 1 === position); });
-    const chip = chips[position + 1];
+    if (hasExecution) {
+      if (!playback.group) buildPlayback();
+      playback.group.visible = position === EXECUTION;
+      if (position === EXECUTION) placeAt(playback.time);
+      chips.forEach(function (chip) { chip.classList.remove('serving'); });
+    }
+    chips.forEach(function (chip, k) { chip.classList.toggle('current', k + firstPosition === position); });
+    const chip = chips[position - firstPosition];
     if (chip && chip.scrollIntoView) chip.scrollIntoView({block: 'nearest', inline: 'nearest'});
     highlight(hovered, false);
     highlight(selected, false);
@@ -580,6 +974,12 @@
 
   function buildTimeline() {
     const list = document.getElementById('timeline');
+    if (hasExecution) {
+      const played = el('li', {title: 'The execution, played in time (E)'}, el('span', {class: 'marks'}), '\u25b6 Execution');
+      played.addEventListener('click', function () { show(EXECUTION); });
+      list.appendChild(played);
+      chips.push(played);
+    }
     const all = el('li', {title: 'Every operation at once (A)'}, el('span', {class: 'marks'}), 'All');
     all.addEventListener('click', function () { show(ALL); });
     list.appendChild(all);
@@ -606,6 +1006,9 @@
                 ['optimal', plan.optimal ? 'proven' : 'not proven'], ['planner', plan.planner + ', seed ' + plan.seed],
                 ['stopped by', plan.stopped_by + ' after ' + fixed(plan.seconds, 2) + ' s']);
     }
+    if (hasExecution) {
+      rows.push(['makespan', timeText(execution.makespan)], ['motions', execution.motions.length + (execution.unplanned > 0 ? ' (' + execution.unplanned + ' not planned)' : '')]);
+    }
     if (hasDomains) rows.push(['configurations', doc.domains.total_values + (doc.domains.complete ? '' : ' (building stopped)')]);
     const grid = el('div', {class: 'totals'});
     rows.forEach(function (row) { grid.appendChild(el('span', {}, row[0])); grid.appendChild(el('span', {class: 'value'}, row[1])); });
@@ -615,7 +1018,7 @@
   function buildSummary() {
     const summary = document.getElementById('summary');
     summary.appendChild(el('h1', {}, doc.problem.name));
-    summary.appendChild(el('div', {class: 'muted'}, hasPlan ? 'plan' : 'problem only: no plan given'));
+    summary.appendChild(el('div', {class: 'muted'}, hasExecution ? 'plan and its execution' : hasPlan ? 'plan' : 'problem only: no plan given'));
     summary.appendChild(totals());
   }
 
@@ -647,6 +1050,11 @@
   function describeOperation() {
     const section = document.getElementById('operation');
     section.textContent = '';
+    if (current === EXECUTION) {
+      buildPlaybackPanel(section);
+      describePlayback();
+      return;
+    }
     if (current === ALL) {
       section.appendChild(el('h2', {}, 'All ' + operations.length + ' operations'));
       section.appendChild(el('div', {class: 'muted'}, hasPlan ? 'Every robot of every operation.' : 'Parts where they lie and at their assembly poses.'));
@@ -669,6 +1077,13 @@
   function updateCaption() {
     const caption = document.getElementById('caption');
     caption.textContent = '';
+    if (current === EXECUTION) {
+      caption.appendChild(el('span', {class: 'title'}, doc.problem.name + ' \u2014 execution'));
+      caption.appendChild(document.createTextNode(' at ' + timeText(playback.time) + ' of ' + timeText(execution.makespan)));
+      const motion = motionAt(playback.time);
+      if (motion) caption.appendChild(document.createTextNode(': robot ' + (motion.robot + 1) + ' ' + motionText(motion)));
+      return;
+    }
     if (current === ALL) {
       caption.appendChild(el('span', {class: 'title'}, doc.problem.name + ': all operations'));
       return;
@@ -743,6 +1158,12 @@
     } else if (owner.kind === 'part') {
       body.appendChild(el('div', {class: 'title'}, 'Part ' + doc.parts[owner.part].name));
       body.appendChild(table(partRows(owner)));
+    } else if (owner.kind === 'exec-robot') {
+      body.appendChild(el('div', {class: 'title'}, 'Robot ' + (owner.robot + 1)));
+      body.appendChild(table(executionRows(owner)));
+    } else if (owner.kind === 'exec-part') {
+      body.appendChild(el('div', {class: 'title'}, 'Part ' + doc.parts[owner.part].name));
+      body.appendChild(table(executionRows(owner)));
     } else if (owner.kind === 'obstacle') {
       body.appendChild(el('div', {class: 'title'}, 'Obstacle ' + doc.obstacles[owner.obstacle].name));
     }
@@ -753,6 +1174,7 @@
   function pickables() {
     const roots = visibleOperations().map(operationGroup);
     if (ghostGroup) roots.push(ghostGroup);
+    if (current === EXECUTION) roots.push(playback.group);
     const meshes = [];
     roots.forEach(function (root) { root.traverse(function (object) { if (object.isMesh && object.userData.owner) meshes.push(object); }); });
     scene.children.forEach(function (object) { if (object.isMesh && object.userData.owner) meshes.push(object); });
@@ -769,6 +1191,11 @@
   }
 
   function highlight(owner, on) {
+    if (owner && owner.kind === 'exec-robot') {
+      const materials = playback.robots[owner.robot].group.userData.materials;
+      Object.keys(materials).forEach(function (role) { materials[role].emissive.setHex(on ? COLOURS.highlight : 0); });
+      return;
+    }
     if (!owner || (owner.kind !== 'robot')) return;
     const group = operationGroup(owner.operation).children.find(function (child) {
       return child.userData.kind === 'robot' && child.userData.input === owner.input;
@@ -854,7 +1281,8 @@
   // ---- Keys ------------------------------------------------------------------------------------
 
   document.addEventListener('keydown', function (event) {
-    if (event.target && event.target.tagName === 'SELECT') return;
+    if (event.target && (event.target.tagName === 'SELECT' || event.target.tagName === 'INPUT')) return;
+    if (event.key === ' ' && event.target && event.target.tagName === 'BUTTON') return;  // it clicks
     const actions = {
       ArrowRight: function () { show(current + 1); }, ArrowDown: function () { show(current + 1); },
       PageDown: function () { show(current + 1); }, n: function () { show(current + 1); },
@@ -863,6 +1291,8 @@
       Home: function () { show(0); }, End: function () { show(operations.length - 1); },
       a: function () { show(ALL); }, f: function () { fitOperation(true); }, s: function () { fitScene(true); },
       l: toggleLabels, g: nextGhosts,
+      e: function () { if (hasExecution) show(EXECUTION); },
+      ' ': function () { if (hasExecution) togglePlay(); },
       Escape: function () { highlight(selected, false); selected = null; showDetails(); render(); },
     };
     const action = actions[event.key.length === 1 ? event.key.toLowerCase() : event.key];
@@ -907,8 +1337,8 @@
     scene.traverse(function (object) {
       const kind = object.userData.kind;
       if (object.isGroup && visible(object)) {
-        if (kind === 'robot') counts.robots++;
-        else if (kind === 'part') counts.parts++;
+        if (kind === 'robot' || kind === 'exec-robot') counts.robots++;
+        else if (kind === 'part' || kind === 'exec-part') counts.parts++;
         else if (kind === 'ghost') counts.ghosts++;
       }
     });
@@ -945,16 +1375,39 @@
     robotColours: [COLOURS.base, COLOURS.arm],
     firstDrawMs: function () { return firstDrawMs; },
   };
+  if (hasExecution) {
+    window.tenonViewer.playback = {
+      makespan: execution.makespan,
+      time: function () { return playback.time; },
+      setTime: setTime, play: play, pause: pause, setSpeed: setSpeed,
+      playing: function () { return playback.playing; },
+      // World poses of the drawn bodies of robot r (model.bodies() order) and of every mesh.
+      drawnBodyPoses: function (r) { scene.updateMatrixWorld(true); return playback.robots[r].bodies.map(worldPose); },
+      drawnPrimitivePoses: function (r) {
+        scene.updateMatrixWorld(true);
+        const poses = [];
+        playback.robots[r].bodies.forEach(function (frame) { frame.children.forEach(function (mesh) { poses.push(worldPose(mesh)); }); });
+        return poses;
+      },
+      drawnPartPose: function (p) { scene.updateMatrixWorld(true); return worldPose(playback.parts[p]); },
+      panelText: function () { return document.getElementById('operation').textContent; },
+      robotPoint: function (r) {
+        return screenPointOf(function (owner) { return owner && owner.kind === 'exec-robot' && owner.robot === r; });
+      },
+    };
+  }
 
   // ---- Start -----------------------------------------------------------------------------------
 
   function startPosition() {
+    if (hasExecution && params.t !== undefined && params.op === undefined) return EXECUTION;
     if (params.op === 'all') return ALL;
     if (params.op !== undefined) {
       const named = operations.findIndex(function (operation) { return operation.name === params.op; });
       if (named >= 0) return named;
       console.warn('tenon viewer: no operation named "' + params.op + '"; showing the first');
     }
+    if (hasExecution) return EXECUTION;
     return hasPlan ? 0 : ALL;
   }
 
@@ -976,7 +1429,12 @@
     resize();
     if (cameraMoved) render(); else fitOperation(true);
   });
+  if (hasExecution) {
+    setUpPlaybackBar();
+    if (params.t !== undefined) playback.time = Math.max(0, Math.min(execution.makespan, Number(params.t) || 0));
+  }
   show(startPosition());
+  if (hasExecution && current === EXECUTION) setTime(playback.time);
   if (params.ghosts !== undefined) {
     const k = ghostVariables.findIndex(function (choice) {
       return operations[choice.operation].inputs[choice.input].variable.name === params.ghosts;
