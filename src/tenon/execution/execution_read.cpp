@@ -32,7 +32,8 @@ class Reader {
     return *it;
   }
   double number(const json& value, const std::string& path) const {
-    if (!value.is_number()) reject(path, "expected a number, found " + std::string(value.type_name()));
+    if (!value.is_number())
+      reject(path, "expected a number, found " + std::string(value.type_name()));
     const double x = value.get<double>();
     if (!std::isfinite(x)) reject(path, "expected a finite number");
     return x;
@@ -74,7 +75,8 @@ class Reader {
     };
     const Quat rotation(element(q, "quaternion", 0), element(q, "quaternion", 1),
                         element(q, "quaternion", 2), element(q, "quaternion", 3));
-    if (std::abs(rotation.norm() - 1.0) > 1e-6) reject(path + ".quaternion", "not a unit quaternion");
+    if (std::abs(rotation.norm() - 1.0) > 1e-6)
+      reject(path + ".quaternion", "not a unit quaternion");
     return make_pose(Vec3(element(xyz, "xyz", 0), element(xyz, "xyz", 1), element(xyz, "xyz", 2)),
                      rotation.normalized());
   }
@@ -110,7 +112,8 @@ void read_robots(const Reader& r, const json& document, ExecutionDocument& execu
     if (waypoints.empty()) r.reject(path + ".waypoints", "expected at least the start");
     for (std::size_t w = 0; w < waypoints.size(); ++w) {
       const std::string at = path + ".waypoints[" + std::to_string(w) + "]";
-      track.waypoints.push_back({r.number(waypoints[w], "t", at), r.configuration(waypoints[w], at)});
+      track.waypoints.push_back(
+          {r.number(waypoints[w], "t", at), r.configuration(waypoints[w], at)});
     }
     execution.robots.push_back(std::move(track));
   }
@@ -210,8 +213,9 @@ ExecutionDocument parse_execution(const std::string& text, const std::string& so
 ExecutionDocument read_execution_file(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
-    throw InputError({path, 0, 0}, "cannot read the execution file: no such file (tenon execute "
-                                   "writes one)");
+    throw InputError({path, 0, 0},
+                     "cannot read the execution file: no such file (tenon execute "
+                     "writes one)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "cannot open the execution file: check its permissions");

@@ -107,8 +107,8 @@ void check_tracks(const scene::Problem& problem, const ExecutionDocument& execut
   }
   const double slack = 1e-9 * std::max(1.0, execution.makespan);
   if (std::abs(execution.makespan - last) > slack) {
-    refuse("makespan", "is " + seconds(execution.makespan) + ", but the last path ends at " +
-                           seconds(last));
+    refuse("makespan",
+           "is " + seconds(execution.makespan) + ", but the last path ends at " + seconds(last));
   }
 }
 
@@ -165,8 +165,8 @@ void check_events(const scene::Problem& problem, const plan::PlanDocument& plan,
   for (const auto& operation : problem.operations) {
     const int count = assembled[operation.name];
     if (count != 1) {
-      refuse("events", "operation '" + operation.name + "' is assembled " +
-                           std::to_string(count) + " times, not once");
+      refuse("events", "operation '" + operation.name + "' is assembled " + std::to_string(count) +
+                           " times, not once");
     }
   }
 }
@@ -200,7 +200,9 @@ double reach_of(const geometry::Aabb& box) {
 
 // Rounded to 1e-6 for the page. Divided rather than multiplied by the step, so that the double is
 // the one nearest the decimal and prints as its few digits.
-double rounded(double value) { return std::round(value * 1e6) / 1e6; }
+double rounded(double value) {
+  return std::round(value * 1e6) / 1e6;
+}
 
 void append_compact_pose(Json& out, const Pose& X) {
   Quat q(X.linear());
@@ -312,8 +314,8 @@ double Playback::frames_gap(const std::vector<Pose>& a, const std::vector<Pose>&
   double gap = 0.0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     const double reach = k < body_reach_.size() ? body_reach_[k] : carried_reach;
-    gap = std::max(gap, (a[k].translation() - b[k].translation()).norm() +
-                            reach * rotation_angle(a[k], b[k]));
+    gap = std::max(
+        gap, (a[k].translation() - b[k].translation()).norm() + reach * rotation_angle(a[k], b[k]));
   }
   return gap;
 }
@@ -428,9 +430,9 @@ std::vector<Playback::Sample> Playback::samples(int robot, double tolerance) con
 // Which bodies the page gets once (their pose relative to the root never changes) and which at
 // every sample, and whether the gripper frame is fixed to a body.
 struct FrameLayout {
-  std::vector<int> sampled;                      // bodies
-  std::vector<std::pair<int, Pose>> fixed;       // body, X_RB
-  int gripper_body = -1;                         // -1: the gripper frame is sampled
+  std::vector<int> sampled;                 // bodies
+  std::vector<std::pair<int, Pose>> fixed;  // body, X_RB
+  int gripper_body = -1;                    // -1: the gripper frame is sampled
   Pose X_BG = Pose::Identity();
 };
 
@@ -510,11 +512,13 @@ Json playback_json(const scene::Problem& problem, const ExecutionDocument& execu
     robots.push_back(
         {{"start", {{"x", track.start.x}, {"y", track.start.y}, {"yaw", track.start.yaw}}},
          {"waypoints", std::move(waypoints)},
-         {"samples", {{"t", std::move(times)}, {"base", std::move(bases)}, {"poses", std::move(poses)}}}});
+         {"samples",
+          {{"t", std::move(times)}, {"base", std::move(bases)}, {"poses", std::move(poses)}}}});
   }
   Json sampled = Json::array(), fixed = Json::array();
   for (const int b : layout.sampled) sampled.push_back(b);
-  for (const auto& [b, X_RB] : layout.fixed) fixed.push_back({{"body", b}, {"X_RB", compact_pose(X_RB)}});
+  for (const auto& [b, X_RB] : layout.fixed)
+    fixed.push_back({{"body", b}, {"X_RB", compact_pose(X_RB)}});
   Json gripper = layout.gripper_body >= 0
                      ? Json{{"body", layout.gripper_body}, {"X_BG", compact_pose(layout.X_BG)}}
                      : Json{{"body", nullptr}};
@@ -568,7 +572,10 @@ Json playback_json(const scene::Problem& problem, const ExecutionDocument& execu
           {"semantics", execution::kSemantics},
           {"unplanned", unplanned},
           {"sampling", {{"tolerance", options.tolerance}, {"samples", sample_count}}},
-          {"frames", {{"sampled", std::move(sampled)}, {"fixed", std::move(fixed)}, {"gripper", std::move(gripper)}}},
+          {"frames",
+           {{"sampled", std::move(sampled)},
+            {"fixed", std::move(fixed)},
+            {"gripper", std::move(gripper)}}},
           {"robots", std::move(robots)},
           {"parts", std::move(parts)},
           {"events", std::move(events)},
