@@ -593,7 +593,7 @@
   function eventText(event) {
     const where = operations[event.operation].name, what = assemblyName(event.assembly);
     if (event.kind === 'assemble') return where + ' makes ' + what;
-    return 'robot ' + (event.robot + 1) + (event.kind === 'grasp' ? ' grasps ' : ' releases ') + what + ' (' + where + ')';
+    return 'robot ' + event.robot + (event.kind === 'grasp' ? ' grasps ' : ' releases ') + what + ' (' + where + ')';
   }
 
   function timeText(t) { return fixed(t, 2) + ' s'; }
@@ -610,7 +610,7 @@
     const list = el('table', {class: 'kv robots'});
     playback.rows = execution.robots.map(function (_, r) {
       const state = el('td', {});
-      const row = el('tr', {}, el('td', {}, 'robot ' + (r + 1)), state);
+      const row = el('tr', {}, el('td', {}, 'robot ' + r), state);
       list.appendChild(row);
       return {row: row, state: state};
     });
@@ -620,7 +620,7 @@
     if (execution.unplanned > 0) {
       section.appendChild(el('div', {class: 'regrasp'}, plural(execution.unplanned, 'motion') + ' could not be planned; the robot jumps to its goal:'));
       section.appendChild(el.apply(null, ['ul', {class: 'pairs'}].concat(execution.motions.filter(function (m) { return !m.planned; }).map(function (m) {
-        return el('li', {}, 'robot ' + (m.robot + 1) + ' at ' + timeText(m.start) + ': ' + m.reason);
+        return el('li', {}, 'robot ' + m.robot + ' at ' + timeText(m.start) + ': ' + m.reason);
       }))));
     }
   }
@@ -631,7 +631,7 @@
     playback.clock.textContent = timeText(t) + ' of ' + timeText(execution.makespan);
     const motion = motionAt(t);
     playback.moving.textContent = motion
-      ? 'Moving: robot ' + (motion.robot + 1) + ', for ' + operations[motion.operation].name + ': ' + motionText(motion)
+      ? 'Moving: robot ' + motion.robot + ', for ' + operations[motion.operation].name + ': ' + motionText(motion)
       : 'Moving: none';
     const held = heldAt(t);
     playback.rows.forEach(function (row, r) {
@@ -710,7 +710,7 @@
   // Labels over the played robots, which move: their anchors are found again at every change.
   function makePlaybackLabels() {
     playback.robots.forEach(function (robot, r) {
-      const node = el('div', {class: 'label'}, 'robot ' + (r + 1));
+      const node = el('div', {class: 'label'}, 'robot ' + r);
       labelLayer.appendChild(node);
       labels.push({node: node, anchor: new THREE.Vector3(), robot: r});
     });
@@ -725,7 +725,7 @@
       const box = new THREE.Box3().setFromObject(playback.robots[label.robot].group);
       label.anchor.set((box.min.x + box.max.x) / 2, (box.min.y + box.max.y) / 2, box.max.z + 0.03);
       const a = held[label.robot];
-      label.node.textContent = 'robot ' + (label.robot + 1) + (a === null ? '' : ': ' + assemblyName(a));
+      label.node.textContent = 'robot ' + label.robot + (a === null ? '' : ': ' + assemblyName(a));
       label.node.style.borderLeftColor = a === null ? '#8c959f' : assemblyColour(a);
     });
   }
@@ -752,7 +752,7 @@
     if (owner.kind === 'exec-part') {
       const phase = phaseAt(owner.part, t);
       return [['time', timeText(t)], ['part of', assemblyName(phase.assembly)],
-              ['held by', phase.holder === null ? 'nobody: it stands' : 'robot ' + (phase.holder + 1)]];
+              ['held by', phase.holder === null ? 'nobody: it stands' : 'robot ' + phase.holder]];
     }
     const q = configurationAt(owner.robot, t);
     const motion = motionAt(t);
@@ -911,10 +911,22 @@
     render();
   }
 
+  // The whole area of the execution, over all its time.
+  function fitExecution(keepDirection) {
+    const box = new THREE.Box3().setFromPoints(executionPoints()).expandByScalar(0.4);
+    fitView(boxCorners(box), keepDirection);
+  }
+
+  // The view a position starts with (and keeps on resizing until the user moves it): the
+  // execution's whole area, or the operation.
+  function fitPosition(keepDirection) {
+    if (current === EXECUTION) fitExecution(keepDirection); else fitOperation(keepDirection);
+  }
+
+  // In the execution: every robot and part where it is now.
   function fitOperation(keepDirection) {
     if (current === EXECUTION) {
-      const box = new THREE.Box3().setFromPoints(executionPoints()).expandByScalar(0.4);
-      fitView(boxCorners(box), keepDirection);
+      fitView(cornersOf([playback.group]), keepDirection);
       return;
     }
     const roots = visibleOperations().map(operationGroup);
@@ -931,7 +943,7 @@
 
   function visibleOperations() {
     if (current === ALL) return operations.map(function (_, o) { return o; });
-    return current === null ? [] : [current];
+    return current === null || current === EXECUTION ? [] : [current];
   }
 
   function show(position) {
@@ -958,7 +970,7 @@
     updateCaption();
     showDetails();
     makeLabels();
-    fitOperation(firstDrawMs !== null);
+    fitPosition(firstDrawMs !== null);
   }
 
   function marksOf(o) {
@@ -1081,7 +1093,7 @@
       caption.appendChild(el('span', {class: 'title'}, doc.problem.name + ' \u2014 execution'));
       caption.appendChild(document.createTextNode(' at ' + timeText(playback.time) + ' of ' + timeText(execution.makespan)));
       const motion = motionAt(playback.time);
-      if (motion) caption.appendChild(document.createTextNode(': robot ' + (motion.robot + 1) + ' ' + motionText(motion)));
+      if (motion) caption.appendChild(document.createTextNode(': robot ' + motion.robot + ' ' + motionText(motion)));
       return;
     }
     if (current === ALL) {
@@ -1159,7 +1171,7 @@
       body.appendChild(el('div', {class: 'title'}, 'Part ' + doc.parts[owner.part].name));
       body.appendChild(table(partRows(owner)));
     } else if (owner.kind === 'exec-robot') {
-      body.appendChild(el('div', {class: 'title'}, 'Robot ' + (owner.robot + 1)));
+      body.appendChild(el('div', {class: 'title'}, 'Robot ' + owner.robot));
       body.appendChild(table(executionRows(owner)));
     } else if (owner.kind === 'exec-part') {
       body.appendChild(el('div', {class: 'title'}, 'Part ' + doc.parts[owner.part].name));
@@ -1427,7 +1439,7 @@
   // A view the user has not moved is fitted again (headless browsers size their window late).
   window.addEventListener('resize', function () {
     resize();
-    if (cameraMoved) render(); else fitOperation(true);
+    if (cameraMoved) render(); else fitPosition(true);
   });
   if (hasExecution) {
     setUpPlaybackBar();
