@@ -9,6 +9,7 @@ const path = require('node:path');
 const {after, before, describe, test} = require('node:test');
 
 const {colourStatistics, example, launchBrowser, makeFolder, openPage, plan, tenon, tenonOk} = require('./support');
+const {decodePng} = require('./png');
 
 const folder = makeFolder();
 const file = (name) => path.join(folder, name);
@@ -25,6 +26,9 @@ before(async () => {
   tenonOk(['view', example('chair.yaml'), file('chair.json'), '--out', file('chair.html')]);
   tenonOk(['view', example('chair.yaml'), '--out', file('chair-problem.html')]);
   tenonOk(['view', example('chair.yaml'), file('chair.json'), '--domains', '--out', file('chair-domains.html')]);
+  tenonOk(['execute', example('chair.yaml'), file('chair.json'), '--out', file('chair-execution.json')]);
+  plans.chairExecution = JSON.parse(fs.readFileSync(file('chair-execution.json'), 'utf8'));
+  tenonOk(['view', example('chair.yaml'), file('chair.json'), '--execution', file('chair-execution.json'), '--out', file('chair-played.html')]);
   browser = await launchBrowser();
 });
 
@@ -245,5 +249,174 @@ describe('a large instance', () => {
     assert.equal(titles, grid.trace.length);
     assertQuiet(seen, address);
     await page.close();
+  });
+});
+
+// Playing the chair's execution (tenon execute): the slider, play, the robots and parts drawn where
+// the C++ side put them, and the panel.
+describe('the chair execution page', () => {
+  // Moves the time slider as a user would (its value, then the input event it fires).
+  async function slide(page, t) {
+    await page.$eval('#time-slider', (slider, value) => {
+      slider.value = String(value);
+      slider.dispatchEvent(new Event('input', {bubbles: true}));
+    }, t);
+  }
+
+  // A motion of the file with an arm that turns: a time between two of its samples' waypoints.
+  function carryTime() {
+    const motion = plans.chairExecution.motions.find((m) => m.purpose === 'carry' && m.end - m.start > 2);
+    return {motion, t: (motion.start + motion.end) / 2};
+  }
+
+  test('loads quietly, starts on the execution, and its slider spans the makespan', async () => {
+    const size = fs.statSync(file('chair-played.html')).size;
+    assert.ok(size < 3e6, 'page size ' + size);
+    const {page, seen, address} = await openPage(browser, file('chair-played.html'));
+    assert.equal(await page.evaluate(() => window.tenonViewer.current()), -2);
+    const slider = await page.$eval('#time-slider', (s) => [Number(s.min), Number(s.max)]);
+    assert.deepEqual(slider, [0, plans.chairExecution.makespan]);
+    assert.deepEqual(await drawn(page), {robots: 4, parts: 8, ghosts: 0});
+    await slide(page, plans.chairExecution.makespan / 2);
+    assertQuiet(seen, address);
+    await page.close();
+  });
+
+  test('draws every robot body at the forward kinematics the C++ side sampled', async () => {
+    const {page} = await openPage(browser, file('chair-played.html'));
+    const {motion} = carryTime();
+    // A sample inside the motion (neither end), for the robot that moves.
+    const k = await page.evaluate((m) => {
+      const times = window.tenonViewer.document.execution.robots[m.robot].samples.t;
+      return times.findIndex((t) => t > m.start + 0.3 * (m.end - m.start));
+    }, motion);
+    const t = await page.evaluate(([r, k]) => window.tenonViewer.document.execution.robots[r].samples.t[k], [motion.robot, k]);
+    await slide(page, t);
+    const gap = await page.evaluate(([r, k]) => {
+      const viewer = window.tenonViewer, execution = viewer.document.execution;
+      const samples = execution.robots[r].samples;
+      // The document's pose of every body at sample k, composed here from its parts.
+      const root = new THREE.Matrix4().compose(
+        new THREE.Vector3(samples.base[3 * k], samples.base[3 * k + 1], viewer.document.floor.height),
+        new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(0, 0, 1), samples.base[3 * k + 2]), new THREE.Vector3(1, 1, 1));
+      const matrix = (p) => new THREE.Matrix4().compose(new THREE.Vector3(p[0], p[1], p[2]),
+        new THREE.Quaternion(p[4], p[5], p[6], p[3]), new THREE.Vector3(1, 1, 1));
+      const relative = {};
+      execution.frames.fixed.forEach((f) => { relative[f.body] = matrix(f.X_RB); });
+      execution.frames.sampled.forEach((b, slot) => { relative[b] = matrix(samples.poses[k].slice(7 * slot, 7 * slot + 7)); });
+      const drawnPoses = viewer.playback.drawnBodyPoses(r);
+      let worst = drawnPoses.length === viewer.document.robot_model.bodies.length ? 0 : Infinity;
+      drawnPoses.forEach((pose, b) => {
+        const expected = new THREE.Vector3().setFromMatrixPosition(root.clone().multiply(relative[b]));
+        worst = Math.max(worst, expected.distanceTo(new THREE.Vector3(pose[0], pose[1], pose[2])));
+      });
+      return worst;
+    }, [motion.robot, k]);
+    assert.ok(gap < 1e-9, 'drawn body off the sample by ' + gap + ' m');
+    await page.close();
+  });
+
+  test('carries the parts with the gripper and leaves them where they are released', async () => {
+    const {page} = await openPage(browser, file('chair-played.html'));
+    const execution = plans.chairExecution;
+    // side_a: grasped (for its hand-off), then carried to attach_back, released there.
+    const part = await page.evaluate(() => window.tenonViewer.document.parts.findIndex((p) => p.name === 'side_a'));
+    const lying = await page.evaluate((p) => window.tenonViewer.document.execution.parts[p][0].X_WP, part);
+    const firstGrasp = execution.events.find((e) => e.kind === 'grasp' && e.assembly === 'side_a');
+    await slide(page, firstGrasp.t / 2);
+    const before = await page.evaluate((p) => window.tenonViewer.playback.drawnPartPose(p), part);
+    for (let c = 0; c < 3; ++c) assert.ok(Math.abs(before[c] - lying[c]) < 1e-9, 'side_a lies where it lies');
+    // While carried: fixed in the holder's gripper frame, which moves.
+    const carry = execution.motions.find((m) => m.purpose === 'carry' && m.input === 'side_a');
+    const inGripper = [];
+    for (const s of [0.2, 0.8]) {
+      await slide(page, carry.start + s * (carry.end - carry.start));
+      inGripper.push(await page.evaluate(([p, r]) => {
+        const viewer = window.tenonViewer;
+        const gripper = viewer.document.execution.frames.gripper;
+        const body = viewer.playback.drawnBodyPoses(r)[gripper.body];
+        const X = (q) => new THREE.Matrix4().compose(new THREE.Vector3(q[0], q[1], q[2]), new THREE.Quaternion(q[4], q[5], q[6], q[3]), new THREE.Vector3(1, 1, 1));
+        const X_WG = X(body).multiply(X(gripper.X_BG));
+        const X_GP = new THREE.Matrix4().getInverse(X_WG).multiply(X(viewer.playback.drawnPartPose(p)));
+        return {X_GP: new THREE.Vector3().setFromMatrixPosition(X_GP).toArray(), X_WP: viewer.playback.drawnPartPose(p)};
+      }, [part, carry.robot]));
+    }
+    const moved = Math.hypot(inGripper[1].X_WP[0] - inGripper[0].X_WP[0], inGripper[1].X_WP[1] - inGripper[0].X_WP[1]);
+    assert.ok(moved > 0.05, 'side_a moves with the robot (' + moved + ' m)');
+    for (let c = 0; c < 3; ++c) assert.ok(Math.abs(inGripper[1].X_GP[c] - inGripper[0].X_GP[c]) < 1e-5, 'side_a fixed in the gripper');
+    // After the chair's last release, side_a stands where the C++ side put it at that release.
+    const last = execution.events[execution.events.length - 1];
+    const phase = await page.evaluate((p) => { const phases = window.tenonViewer.document.execution.parts[p]; return phases[phases.length - 1]; }, part);
+    assert.equal(phase.holder, null);
+    await slide(page, (last.t + execution.makespan) / 2);
+    const after = await page.evaluate((p) => window.tenonViewer.playback.drawnPartPose(p), part);
+    for (let c = 0; c < 3; ++c) assert.ok(Math.abs(after[c] - phase.X_WP[c]) < 1e-9, 'side_a stands where it was let go');
+    await page.close();
+  });
+
+  test('the panel names the robot that moves and the operation it serves', async () => {
+    const {page} = await openPage(browser, file('chair-played.html'));
+    const {motion, t} = carryTime();
+    await slide(page, t);
+    const text = await page.evaluate(() => window.tenonViewer.playback.panelText());
+    assert.match(text, new RegExp('Moving: robot ' + motion.robot + ', for ' + motion.operation + ': carries ' + motion.input));
+    assert.match(text, new RegExp(t.toFixed(2) + ' s of ' + plans.chairExecution.makespan.toFixed(2) + ' s'));
+    assert.equal(await page.$eval('#time-text', (node) => node.textContent), t.toFixed(2) + ' s / ' + plans.chairExecution.makespan.toFixed(2) + ' s');
+    assert.equal(await page.$eval('#timeline li.serving', (node) => node.textContent.replace(/^\d+ /, '')), motion.operation);
+    await page.close();
+  });
+
+  test('play advances the time and moves the robots; pause stops it', async () => {
+    const {page} = await openPage(browser, file('chair-played.html'));
+    await slide(page, 1);
+    const before = await page.evaluate(() => window.tenonViewer.playback.drawnBodyPoses(1));
+    await page.selectOption('#speed', '8');
+    await page.click('#play');
+    assert.equal(await page.evaluate(() => window.tenonViewer.playback.playing()), true);
+    await page.waitForFunction(() => window.tenonViewer.playback.time() > 1.5);
+    await page.keyboard.press(' ');
+    assert.equal(await page.evaluate(() => window.tenonViewer.playback.playing()), false);
+    const paused = await page.evaluate(() => window.tenonViewer.playback.time());
+    assert.ok(paused > 1.5, 'time ' + paused);
+    const after = await page.evaluate(() => window.tenonViewer.playback.drawnBodyPoses(1));
+    assert.ok(Math.hypot(after[0][0] - before[0][0], after[0][1] - before[0][1]) > 0.01, 'robot 1 drove (it moves first)');
+    assert.equal(await page.evaluate(() => window.tenonViewer.playback.time()), paused, 'paused stays');
+    await page.close();
+  });
+
+  test('a screenshot at one time differs from one at another', async () => {
+    const {page} = await openPage(browser, file('chair-played.html'));
+    await slide(page, 0);
+    const first = decodePng(await page.locator('#canvas').screenshot());
+    await slide(page, carryTime().t);
+    const second = decodePng(await page.locator('#canvas').screenshot());
+    assert.deepEqual([first.width, first.height], [second.width, second.height]);
+    let differing = 0;
+    for (let k = 0; k < first.width * first.height; ++k) {
+      const o = k * first.channels;
+      if (Math.abs(first.pixels[o] - second.pixels[o]) + Math.abs(first.pixels[o + 1] - second.pixels[o + 1]) + Math.abs(first.pixels[o + 2] - second.pixels[o + 2]) > 30) differing++;
+    }
+    assert.ok(differing > 0.002 * first.width * first.height, differing + ' pixels differ');
+    await page.close();
+  });
+
+  test('the operations can still be stepped through, and E comes back to the execution', async () => {
+    const {page, seen, address} = await openPage(browser, file('chair-played.html'));
+    await page.click('#timeline li:nth-child(11)');  // Execution, All, then the operations
+    assert.equal(await page.evaluate(() => window.tenonViewer.current()), 8);
+    assert.deepEqual(await drawn(page), {robots: 3, parts: 3, ghosts: 0});
+    await page.keyboard.press('e');
+    assert.equal(await page.evaluate(() => window.tenonViewer.current()), -2);
+    assert.equal((await drawn(page)).robots, 4);
+    assertQuiet(seen, address);
+    await page.close();
+  });
+
+  test('tenon render draws the execution at a time', () => {
+    const {t} = carryTime();
+    tenonOk(['render', example('chair.yaml'), file('chair.json'), '--execution', file('chair-execution.json'), '--time', String(t), '--size', '640x400', '--out', file('played.png')]);
+    const stats = colourStatistics(fs.readFileSync(file('played.png')), [0xe8731a]);
+    assert.deepEqual([stats.width, stats.height], [640, 400]);
+    assert.ok(stats.share[0] > 0.001, 'robot colour on ' + stats.share[0]);
   });
 });

@@ -5,16 +5,20 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <vector>
 
 #include "tenon/cli/commands.h"
 #include "tenon/core/error.h"
+#include "tenon/execution/execution_json.h"
 #include "tenon/io/problem_yaml.h"
+#include "tenon/plan/files.h"
 #include "tenon/plan/plan_json.h"
 #include "tenon/viewer/browser.h"
 #include "tenon/viewer/page.h"
+#include "tenon/viewer/playback.h"
 #include "tenon/viewer/scene_document.h"
 
 namespace tenon::cli {
@@ -25,6 +29,8 @@ namespace fs = std::filesystem;
 struct RenderOptions {
   std::string problem_file;
   std::string plan_file;
+  std::string execution_file;
+  std::optional<double> time;  // s into the execution
   std::string operation;
   bool all = false;
   std::string out;
@@ -74,8 +80,9 @@ void check_camera(const std::string& text) {
 }
 
 std::string fragment_for(const std::string& operation, const RenderOptions& options) {
-  std::string fragment =
-      "op=" + viewer::percent_encoded(operation) + "&render=1&size=" + options.size;
+  std::string fragment = (options.time ? "t=" + std::to_string(*options.time)
+                                       : "op=" + viewer::percent_encoded(operation)) +
+                         "&render=1&size=" + options.size;
   if (!options.camera.empty()) fragment += "&camera=" + viewer::percent_encoded(options.camera);
   if (options.no_labels) fragment += "&labels=0";
   return fragment;
@@ -85,6 +92,10 @@ std::string fragment_for(const std::string& operation, const RenderOptions& opti
 std::vector<std::pair<std::string, std::string>> pictures(const scene::Problem& problem,
                                                           const RenderOptions& options) {
   std::vector<std::pair<std::string, std::string>> result;
+  if (options.time) {
+    result.emplace_back("", options.out);
+    return result;
+  }
   if (options.all) {
     fs::create_directories(options.out_dir);
     for (const auto& operation : problem.operations) {
@@ -142,10 +153,26 @@ int run_render(const RenderOptions& options) {
   } catch (const Error& e) {
     throw Error(options.plan_file + ": " + e.what(), e.kind());
   }
+  std::optional<execution::ExecutionDocument> execution;
+  if (!options.execution_file.empty()) {
+    execution = execution::read_execution_file(options.execution_file);
+    try {
+      viewer::check_execution_fits(problem, plan, *execution,
+                                   plan::sha256_of_file(options.plan_file));
+    } catch (const Error& e) {
+      throw Error(options.execution_file + ": " + e.what(), e.kind());
+    }
+    if (options.time && (*options.time < 0 || *options.time > execution->makespan)) {
+      bad_option("--time: " + std::to_string(*options.time) + " s is outside the execution, 0 to " +
+                 std::to_string(execution->makespan) + " s");
+    }
+  }
   const auto shots = pictures(problem, options);
   const PageFolder folder;
   const std::string page = (folder.path() / "plan.html").string();
-  viewer::write_page(page, viewer::scene_document(problem, {.plan = &plan}));
+  viewer::write_page(page,
+                     viewer::scene_document(
+                         problem, {.plan = &plan, .execution = execution ? &*execution : nullptr}));
   for (const auto& [operation, png] : shots) {
     viewer::take_screenshot(chromium, {page, fragment_for(operation, options), width, height, png});
     std::cout << "wrote " << png << "\n";
@@ -164,13 +191,22 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("problem", options->problem_file, "problem file (YAML)")->required();
   sub->add_option("plan", options->plan_file, "plan file (JSON)")->required();
   auto* op = sub->add_option("--op", options->operation, "the operation to draw, by name");
+  auto* execution = sub->add_option("--execution", options->execution_file,
+                                    "an execution of the plan (tenon execute), for --time");
+  auto* time = sub->add_option("--time", options->time,
+                               "draw the execution at this time (s), instead of an operation")
+                   ->needs(execution)
+                   ->excludes(op);
   auto* all = sub->add_flag("--all", options->all, "draw every operation, one picture each");
   op->excludes(all);
-  auto* out = sub->add_option("--out", options->out, "the picture (PNG), with --op")->needs(op);
+  auto* out = sub->add_option("--out", options->out, "the picture (PNG), with --op or --time")
+                  ->excludes(all);
   auto* out_dir = sub->add_option("--out-dir", options->out_dir,
                                   "folder for the pictures, OPERATION.png each, with --all")
                       ->needs(all);
   op->needs(out);
+  time->needs(out);
+  time->excludes(all);
   all->needs(out_dir);
   sub->add_option("--size", options->size,
                   "picture size in pixels, WIDTHxHEIGHT (default 1280x800)");
@@ -178,9 +214,11 @@ Command add_render_command(CLI::App& app) {
                   "view direction AZIMUTH,ELEVATION[,DISTANCE]: degrees from +x toward +y, degrees "
                   "above the floor, metres from the operation's centre (default -120,35, fitted)");
   sub->add_flag("--no-labels", options->no_labels, "no labels over the robots");
-  sub->callback([op, all] {
-    if (op->count() == 0 && all->count() == 0) {
-      throw CLI::RequiredError("--op NAME with --out FILE, or --all with --out-dir DIR,");
+  sub->callback([op, all, time] {
+    if (op->count() == 0 && all->count() == 0 && time->count() == 0) {
+      throw CLI::RequiredError(
+          "--op NAME with --out FILE, --all with --out-dir DIR, or --execution FILE --time T with "
+          "--out FILE,");
     }
   });
   return {sub, [options] { return run_render(*options); }};
