@@ -468,6 +468,7 @@
   // The phase of part `part` at time t: the last that began at or before t.
   function phaseAt(part, t) {
     const phases = execution.parts[part];
+    if (phases.length === 0) return null;  // in no input: never drawn
     let k = 0;
     while (k + 1 < phases.length && phases[k + 1].t <= t) ++k;
     return phases[k];
@@ -528,7 +529,8 @@
       const owner = {kind: 'exec-part', part: p};
       const group = new THREE.Group();
       group.userData = Object.assign({}, owner);
-      const material = solid(assemblyColour(execution.parts[p][0].assembly), {roughness: 0.45});
+      const phases = execution.parts[p];
+      const material = solid(phases.length > 0 ? assemblyColour(phases[0].assembly) : '#888888', {roughness: 0.45});
       part.primitives.forEach(function (primitive) {
         group.add(primitiveMesh(primitive.shape, primitive.X_PS, material, owner, true));
       });
@@ -553,6 +555,8 @@
     });
     playback.parts.forEach(function (group, p) {
       const phase = phaseAt(p, t);
+      group.visible = phase !== null;
+      if (phase === null) return;
       if (phase.holder === null) {
         applyPose(group, phase.X_WP);
       } else {
@@ -573,7 +577,7 @@
     const held = execution.robots.map(function () { return null; });
     execution.parts.forEach(function (_, p) {
       const phase = phaseAt(p, t);
-      if (phase.holder !== null) held[phase.holder] = phase.assembly;
+      if (phase !== null && phase.holder !== null) held[phase.holder] = phase.assembly;
     });
     return held;
   }
