@@ -33,7 +33,8 @@ void check_execution_fits(const scene::Problem& problem, const plan::PlanDocumen
 // gripper frame, until that robot releases it. A part released while another robot still holds
 // its assembly (the inputs of an operation, or a hand-off) stays with that robot; else it stands
 // where it was let go. The part's pose at a grasp is where it is at that time, so that nothing
-// jumps. Assumes check_execution_fits passed.
+// jumps. Assumes check_execution_fits passed. Refers to the problem and the execution, which
+// must outlive it.
 class Playback {
  public:
   Playback(const scene::Problem& problem, const execution::ExecutionDocument& execution);
