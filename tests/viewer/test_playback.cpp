@@ -44,24 +44,34 @@ struct Played {
   Json document;  // the scene document's "execution" entry
 };
 
+// `tenon plan` stopped on a regrasp target, then `tenon execute`, then the scene document.
+std::unique_ptr<Played> play(const std::string& problem_file, int target_regrasps) {
+  auto p = std::make_unique<Played>();
+  p->plan_file = p->folder.file("plan.json");
+  p->execution_file = p->folder.file("execution.json");
+  const auto planned = run_tenon({"plan", problem_file, "--seed", "1", "--target-regrasps",
+                                  std::to_string(target_regrasps), "--time-limit", "1000",
+                                  "--quiet", "--out", p->plan_file});
+  EXPECT_EQ(planned.exit_code, 0) << planned.err;
+  const auto executed =
+      run_tenon({"execute", problem_file, p->plan_file, "--out", p->execution_file});
+  EXPECT_EQ(executed.exit_code, 0) << executed.err;
+  p->problem = io::load_problem(problem_file);
+  p->plan = plan::read_plan_file(p->plan_file);
+  p->execution = execution::read_execution_file(p->execution_file);
+  p->document =
+      scene_document(p->problem, {.plan = &p->plan, .execution = &p->execution}).at("execution");
+  return p;
+}
+
 const Played& small_pair() {
-  static const std::unique_ptr<Played> made = [] {
-    auto p = std::make_unique<Played>();
-    p->plan_file = p->folder.file("plan.json");
-    p->execution_file = p->folder.file("execution.json");
-    const auto planned = run_tenon({"plan", kSmallPair, "--seed", "1", "--target-regrasps", "0",
-                                    "--time-limit", "1000", "--quiet", "--out", p->plan_file});
-    EXPECT_EQ(planned.exit_code, 0) << planned.err;
-    const auto executed =
-        run_tenon({"execute", kSmallPair, p->plan_file, "--out", p->execution_file});
-    EXPECT_EQ(executed.exit_code, 0) << executed.err;
-    p->problem = io::load_problem(kSmallPair);
-    p->plan = plan::read_plan_file(p->plan_file);
-    p->execution = execution::read_execution_file(p->execution_file);
-    p->document =
-        scene_document(p->problem, {.plan = &p->plan, .execution = &p->execution}).at("execution");
-    return p;
-  }();
+  static const std::unique_ptr<Played> made = play(kSmallPair, 0);
+  return *made;
+}
+
+// The chair with one regrasp (a hand-off) and four robots; its execution takes a few seconds.
+const Played& chair() {
+  static const std::unique_ptr<Played> made = play(kSource + "/examples/chair.yaml", 1);
   return *made;
 }
 
@@ -160,8 +170,7 @@ TEST(ExecutionFile, ReadsBackWhatTheExecutionModuleWrote) {
   EXPECT_GT(played.execution.makespan, 0.0);
 }
 
-TEST(Playback, SamplesAtTheWaypointsAreTheModelsForwardKinematics) {
-  const Played& played = small_pair();
+void expect_samples_at_waypoints_are_forward_kinematics(const Played& played) {
   const DocumentRobot drawn = drawn_robots(played);
   const auto bodies = played.problem.team.model->bodies();
   for (std::size_t r = 0; r < played.execution.robots.size(); ++r) {
@@ -185,8 +194,7 @@ TEST(Playback, SamplesAtTheWaypointsAreTheModelsForwardKinematics) {
   }
 }
 
-TEST(Playback, TheInterpolationBetweenSamplesStaysNearTheForwardKinematics) {
-  const Played& played = small_pair();
+void expect_interpolation_near_forward_kinematics(const Played& played) {
   const DocumentRobot drawn = drawn_robots(played);
   const Playback playback(played.problem, played.execution);
   const auto bodies = played.problem.team.model->bodies();
@@ -217,8 +225,7 @@ TEST(Playback, TheInterpolationBetweenSamplesStaysNearTheForwardKinematics) {
 // Every part before its first grasp lies at its pick pose, stands still while nobody holds it,
 // moves rigidly with the gripper of the robot that grasped its assembly until that robot lets go,
 // and at every assembly operation sits at its planned place in the output.
-TEST(Playback, GraspAndReleaseAttachAndDetachTheAssemblyAtTheirTimes) {
-  const Played& played = small_pair();
+void expect_parts_attached_between_grasp_and_release(const Played& played) {
   const scene::Problem& problem = played.problem;
   const Playback playback(problem, played.execution);
   const double end = played.execution.makespan;
@@ -287,6 +294,32 @@ TEST(Playback, GraspAndReleaseAttachAndDetachTheAssemblyAtTheirTimes) {
       EXPECT_LT(rotation_distance(here, placed.X_WP), 1e-6) << problem.part(placed.part).name;
     }
   }
+}
+
+TEST(Playback, SamplesAtTheWaypointsAreTheModelsForwardKinematics) {
+  expect_samples_at_waypoints_are_forward_kinematics(small_pair());
+}
+
+TEST(Playback, TheInterpolationBetweenSamplesStaysNearTheForwardKinematics) {
+  expect_interpolation_near_forward_kinematics(small_pair());
+}
+
+TEST(Playback, GraspAndReleaseAttachAndDetachTheAssemblyAtTheirTimes) {
+  expect_parts_attached_between_grasp_and_release(small_pair());
+}
+
+TEST(PlaybackSlow, TheChairsSamplesInterpolationAndParts) {
+  const Played& played = chair();
+  ASSERT_EQ(played.execution.robots.size(), 4U);
+  expect_samples_at_waypoints_are_forward_kinematics(played);
+  expect_interpolation_near_forward_kinematics(played);
+  expect_parts_attached_between_grasp_and_release(played);
+  // The page's growth stays bounded: the samples per waypoint, and the entry's size.
+  const auto samples = played.document.at("sampling").at("samples").get<std::size_t>();
+  std::size_t waypoints = 0;
+  for (const auto& robot : played.execution.robots) waypoints += robot.waypoints.size();
+  EXPECT_LT(samples, 20 * waypoints);
+  EXPECT_LT(played.document.dump().size(), 1'500'000U);
 }
 
 TEST(Playback, TheHandOffPassesThePlateFromOneRobotToTheOther) {
