@@ -28,6 +28,7 @@ struct MotionGoal {
   std::string input;
   int exempt_item = -1;  // the item grasped at the goal or released at the start
   Pose X_WG_exempt = Pose::Identity();
+  double grasp_opening = 0.0;  // of an approach: the gripper's opening once it grasps
 };
 
 class Executor {
@@ -52,10 +53,23 @@ class Executor {
   void start(const TeamSchedule& schedule);
   void place_raw_inputs();
   void execute(const OperationStep& step);
-  void bring(const scene::Operation& op, OperationId operation, const InputTask& task);
+  MotionGoal arrival_goal(const scene::Operation& op, OperationId operation,
+                          const InputTask& task) const;
+  void bring_all(const OperationStep& step);
+  void arrive(WorldState& world, const MotionGoal& goal, const InputTask& task,
+              std::vector<int>& placed) const;
+  void complete_arrival(const scene::Operation& op, OperationId operation, const InputTask& task,
+                        const MotionGoal& goal, const MotionResult& result);
   void assemble(const OperationStep& step);
+  void depart_all(const OperationStep& step);
+  MotionGoal departure_goal(const OperationStep& step, int robot) const;
+  void let_go(WorldState& world, int robot) const;
   void release(const OperationStep& step, int robot);
+  void release_event(const OperationStep& step, int robot);
   void move(const MotionGoal& goal);
+  MotionResult plan_in(const WorldState& world, const MotionGoal& goal,
+                       const std::vector<int>& placed);
+  void apply(const MotionGoal& goal, const MotionResult& result);
   void grasp(int robot, int item, const std::string& operation, const std::string& input,
              const plan::PlannedInput& planned, double opening);
   void hand_off(const OperationStep& step);
@@ -148,33 +162,93 @@ void Executor::place_raw_inputs() {
 }
 
 void Executor::execute(const OperationStep& step) {
-  const scene::Operation& op = problem_.operation(step.operation);
-  for (const InputTask& task : step.inputs) bring(op, step.operation, task);
+  bring_all(step);
   assemble(step);
-  for (int robot : step.released) {
-    if (step.hand_off && step.hand_off->giver == robot) {
-      hand_off(step);
-    } else {
-      release(step, robot);
-    }
-  }
+  depart_all(step);
 }
 
-void Executor::bring(const scene::Operation& op, OperationId operation, const InputTask& task) {
+MotionGoal Executor::arrival_goal(const scene::Operation& op, OperationId operation,
+                                  const InputTask& task) const {
   const plan::PlannedInput& planned = planned_input(problem_, plan_, operation, task.input);
   const std::string& input = input_name(op, task.input);
   MotionGoal goal{task.robot, planned.q, "carry", op.name, input, -1, Pose::Identity()};
   if (task.arrival == Arrival::kPicked) {
-    const int item = item_of(input);
     goal.purpose = "approach";
     goal.q.gripper_opening = open_;
-    goal.exempt_item = item;
+    goal.exempt_item = item_of(input);
     goal.X_WG_exempt = world_.gripper_pose(planned.q);
-    move(goal);
-    grasp(task.robot, item, op.name, input, planned, planned.q.gripper_opening);
+    goal.grasp_opening = planned.q.gripper_opening;
+  }
+  return goal;
+}
+
+// The world as it is once `task`'s robot stands at its goal holding its input.
+void Executor::arrive(WorldState& world, const MotionGoal& goal, const InputTask& task,
+                      std::vector<int>& placed) const {
+  RobotState& robot = world.robots[static_cast<std::size_t>(goal.robot)];
+  const Pose X_WG_before = world_.gripper_pose(robot.q);
+  const double opening = robot.q.gripper_opening;
+  robot.q = goal.q;
+  robot.q.gripper_opening = opening;
+  if (task.arrival == Arrival::kPicked) {
+    robot.held_item = goal.exempt_item;
+    robot.q.gripper_opening = goal.grasp_opening;
     return;
   }
-  move(goal);
+  if (robot.held_item < 0) return;
+  const Pose X_move = world_.gripper_pose(robot.q) * X_WG_before.inverse();
+  for (auto& entry : world.items[static_cast<std::size_t>(robot.held_item)].parts) {
+    entry.second = X_move * entry.second;
+  }
+  placed.push_back(robot.held_item);
+}
+
+// The arrival order: backward, as late as it can be. Of the inputs still to arrive, the last one
+// is the latest in input order whose motion is found with all the others already in place; its
+// path, planned in exactly the world it will meet, is kept, and the rest is ordered the same way.
+// Adding robots can only block a motion, never free one, so when any order lets every robot in,
+// this one does (up to the motion planner's own misses). When no input left can arrive last, the
+// latest one is recorded as not planned.
+void Executor::bring_all(const OperationStep& step) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  std::vector<std::size_t> remaining(step.inputs.size());
+  for (std::size_t k = 0; k < remaining.size(); ++k) remaining[k] = k;
+  std::vector<MotionGoal> goals;
+  for (const InputTask& task : step.inputs) {
+    goals.push_back(arrival_goal(op, step.operation, task));
+  }
+  std::vector<std::pair<std::size_t, MotionResult>> backwards;
+  while (!remaining.empty()) {
+    std::optional<std::pair<std::size_t, MotionResult>> chosen;
+    for (auto candidate = remaining.rbegin(); candidate != remaining.rend(); ++candidate) {
+      WorldState world = state_;
+      std::vector<int> placed;
+      for (std::size_t other : remaining) {
+        if (other != *candidate) arrive(world, goals[other], step.inputs[other], placed);
+      }
+      MotionResult result = plan_in(world, goals[*candidate], placed);
+      const bool found = result.found();
+      if (found || !chosen) chosen.emplace(*candidate, std::move(result));
+      if (found) break;
+    }
+    remaining.erase(std::find(remaining.begin(), remaining.end(), chosen->first));
+    backwards.push_back(std::move(*chosen));
+  }
+  for (auto entry = backwards.rbegin(); entry != backwards.rend(); ++entry) {
+    const InputTask& task = step.inputs[entry->first];
+    complete_arrival(op, step.operation, task, goals[entry->first], entry->second);
+  }
+}
+
+void Executor::complete_arrival(const scene::Operation& op, OperationId operation,
+                                const InputTask& task, const MotionGoal& goal,
+                                const MotionResult& result) {
+  apply(goal, result);
+  if (task.arrival == Arrival::kPicked) {
+    const plan::PlannedInput& planned = planned_input(problem_, plan_, operation, task.input);
+    grasp(task.robot, goal.exempt_item, op.name, goal.input, planned, planned.q.gripper_opening);
+    return;
+  }
   placed_items_.push_back(robot_state(task.robot).held_item);
 }
 
@@ -191,15 +265,26 @@ void Executor::grasp(int robot, int item, const std::string& operation, const st
 }
 
 void Executor::move(const MotionGoal& goal) {
-  RobotState& state = robot_state(goal.robot);
-  MotionChecker checker(problem_, world_, state_, goal.robot, goal.exempt_item, goal.X_WG_exempt);
+  apply(goal, plan_in(state_, goal, placed_items_));
+}
+
+// Plans the goal's motion in `world`, with `placed` the items already brought to the operation.
+MotionResult Executor::plan_in(const WorldState& world, const MotionGoal& goal,
+                               const std::vector<int>& placed) {
+  const RobotState& state = world.robots[static_cast<std::size_t>(goal.robot)];
+  MotionChecker checker(problem_, world_, world, goal.robot, goal.exempt_item, goal.X_WG_exempt);
   if (goal.purpose == "carry" || goal.purpose == "hand_off_carry") {
-    checker.allow_contact_near(placed_items_, world_.gripper_pose(goal.q));
+    checker.allow_contact_near(placed, world_.gripper_pose(goal.q));
     checker.allow_lift_off(world_.gripper_pose(state.q));
   }
   MotionOptions motion = options_.motion;
   motion.seed = options_.seed * 0x100000001b3ULL + motions_++;
-  const MotionResult result = plan_motion(checker, area_, state.q, goal.q, motion);
+  return plan_motion(checker, area_, state.q, goal.q, motion);
+}
+
+// Records the motion planned from where the goal's robot stands now, and moves it there.
+void Executor::apply(const MotionGoal& goal, const MotionResult& result) {
+  RobotState& state = robot_state(goal.robot);
   const Pose X_WG_before = world_.gripper_pose(state.q);
   MotionRecord record{goal.robot, goal.purpose, goal.operation, goal.input,        now_,
                       now_,       true,         result.failure, result.iterations, 0};
@@ -255,14 +340,66 @@ void Executor::assemble(const OperationStep& step) {
       {now_, "assemble", -1, op.name, "", problem_.assembly(op.output).name, "", -1, {}});
 }
 
-void Executor::release(const OperationStep& step, int robot) {
-  const scene::Operation& op = problem_.operation(step.operation);
-  RobotState& state = robot_state(robot);
-  const int item = state.held_item;
-  auto& holders = state_.items[static_cast<std::size_t>(item)].holders;
+// The departure order: forward, as early as it can be. Of the robots still to let go (the giver
+// of a hand-off last, the transfer's robot staying), the first to leave is the earliest in
+// input order whose way out is found with the others still standing; fewer robots standing can
+// only make a way out easier, so the later ones are tried again after each departure. When none
+// can leave, the earliest is recorded as not planned.
+void Executor::depart_all(const OperationStep& step) {
+  std::vector<int> remaining;
+  for (int robot : step.released) {
+    if (!(step.hand_off && step.hand_off->giver == robot)) remaining.push_back(robot);
+  }
+  while (!remaining.empty()) {
+    std::optional<std::pair<int, MotionResult>> chosen;
+    for (int candidate : remaining) {
+      WorldState world = state_;
+      let_go(world, candidate);
+      MotionResult result = plan_in(world, departure_goal(step, candidate), {});
+      const bool found = result.found();
+      if (found || !chosen) chosen.emplace(candidate, std::move(result));
+      if (found || remaining.size() == 1) break;
+    }
+    remaining.erase(std::find(remaining.begin(), remaining.end(), chosen->first));
+    const MotionGoal goal = departure_goal(step, chosen->first);
+    release_event(step, chosen->first);
+    apply(goal, chosen->second);
+  }
+  if (step.hand_off) hand_off(step);
+}
+
+void Executor::let_go(WorldState& world, int robot) const {
+  RobotState& state = world.robots[static_cast<std::size_t>(robot)];
+  auto& holders = world.items[static_cast<std::size_t>(state.held_item)].holders;
   holders.erase(std::remove(holders.begin(), holders.end(), robot), holders.end());
   state.held_item = -1;
   state.q.gripper_opening = open_;
+}
+
+// Back to its start pose, from where it lets go of what it held.
+MotionGoal Executor::departure_goal(const OperationStep& step, int robot) const {
+  const scene::Operation& op = problem_.operation(step.operation);
+  const RobotState& state = state_.robots[static_cast<std::size_t>(robot)];
+  std::string input;
+  for (const InputTask& task : step.inputs) {
+    if (task.robot == robot) input = input_name(op, task.input);
+  }
+  const RobotConfiguration home =
+      stow_configuration(*problem_.team.model, start_[static_cast<std::size_t>(robot)]);
+  return {robot, home, "depart", op.name, input, state.held_item, world_.gripper_pose(state.q)};
+}
+
+void Executor::release(const OperationStep& step, int robot) {
+  const MotionGoal goal = departure_goal(step, robot);
+  release_event(step, robot);
+  move(goal);
+}
+
+void Executor::release_event(const OperationStep& step, int robot) {
+  const scene::Operation& op = problem_.operation(step.operation);
+  RobotState& state = robot_state(robot);
+  const int item = state.held_item;
+  let_go(state_, robot);
   record_waypoint(robot);
   std::string input;
   for (const InputTask& task : step.inputs) {
@@ -277,9 +414,6 @@ void Executor::release(const OperationStep& step, int robot) {
                               "",
                               -1,
                               {}});
-  const RobotConfiguration home =
-      stow_configuration(*problem_.team.model, start_[static_cast<std::size_t>(robot)]);
-  move({robot, home, "depart", op.name, input, item, world_.gripper_pose(state.q)});
 }
 
 void Executor::hand_off(const OperationStep& step) {

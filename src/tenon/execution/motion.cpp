@@ -37,14 +37,18 @@ RobotConfiguration interpolate(const RobotConfiguration& a, const RobotConfigura
 
 namespace {
 
+// An even number of steps, twice what a step of twice the options' size needs: the states checked
+// then include every state a check at twice the step (the validator's) visits along the segment,
+// so that a grazing contact between two of the planner's samples cannot fall on one of the
+// validator's.
 int steps_between(const RobotConfiguration& a, const RobotConfiguration& b,
                   const MotionOptions& options) {
-  double steps = std::hypot(b.base.x - a.base.x, b.base.y - a.base.y) / options.base_step;
-  steps = std::max(steps, std::abs(wrap_angle(b.base.yaw - a.base.yaw)) / options.angle_step);
+  double steps = std::hypot(b.base.x - a.base.x, b.base.y - a.base.y) / (2 * options.base_step);
+  steps = std::max(steps, std::abs(wrap_angle(b.base.yaw - a.base.yaw)) / (2 * options.angle_step));
   for (int j = 0; j < a.arm.size; ++j) {
-    steps = std::max(steps, std::abs(b.arm[j] - a.arm[j]) / options.angle_step);
+    steps = std::max(steps, std::abs(b.arm[j] - a.arm[j]) / (2 * options.angle_step));
   }
-  return std::max(1, static_cast<int>(std::ceil(steps)));
+  return 2 * std::max(1, static_cast<int>(std::ceil(steps)));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
@@ -228,6 +229,12 @@ class ExecutionChecker {
     report_.violations.push_back({kind, operation, input, message});
   }
   static std::string robot_name(int r) { return "robot " + std::to_string(r); }
+  // When the segment being checked starts, to find it in the file.
+  std::string during_segment() const {
+    char text[48];
+    std::snprintf(text, sizeof text, " (on its path from t = %.3f s)", segment_start_);
+    return text;
+  }
 
   void check_team();
   void place_raw_inputs();
@@ -272,6 +279,7 @@ class ExecutionChecker {
   std::map<int, std::pair<std::string, int>> grasp_of_;  // robot -> (part, grasp index)
   std::map<std::string, int> assembled_;
   std::set<std::string> said_;
+  double segment_start_ = 0.0;
   ExecutionReport report_;
 };
 
@@ -607,6 +615,7 @@ void ExecutionChecker::on_segment(int robot, std::size_t k) {
   const int n = std::max(1, static_cast<int>(std::ceil(steps)));
   const Zones zones = zones_for(robot, a.t, b.t);
   const std::vector<Standing> around = standing(robot, a.t);
+  segment_start_ = a.t;
   for (int s = 0; s <= n; ++s) {
     check_state(robot, between(a.q, b.q, static_cast<double>(s) / n), carried, zones, around);
   }
@@ -664,8 +673,10 @@ void ExecutionChecker::check_state(int robot, const RobotConfiguration& q,
                                    const std::vector<std::pair<PartId, Pose>>& carried_X_GP,
                                    const Zones& zones, const std::vector<Standing>& around) {
   const std::string who = robot_name(robot);
-  if (!model_.within_limits(q.arm)) add("joint_limits", "", "", who + " leaves its joint limits");
-  if (model_.self_collides(q)) add("self_collision", "", "", who + " collides with itself");
+  if (!model_.within_limits(q.arm))
+    add("joint_limits", "", "", who + " leaves its joint limits" + during_segment());
+  if (model_.self_collides(q))
+    add("self_collision", "", "", who + " collides with itself" + during_segment());
   robot::WorldBodies posed;
   world_.world_bodies(q, posed);
   const auto bodies = model_.bodies();
@@ -675,7 +686,8 @@ void ExecutionChecker::check_state(int robot, const RobotConfiguration& q,
     const auto role = bodies[b].role;
     if (role != BodyRole::kBase &&
         geometry::intersects(bodies[b].geometry, posed.X_WB[b], floor_, Pose::Identity())) {
-      add("floor", "", "", who + "'s " + bodies[b].name + " reaches into the floor");
+      add("floor", "", "",
+          who + "'s " + bodies[b].name + " reaches into the floor" + during_segment());
     }
     const bool gripper = role == BodyRole::kPalm || role == BodyRole::kFinger;
     for (const Standing& other : around) {
@@ -683,7 +695,7 @@ void ExecutionChecker::check_state(int robot, const RobotConfiguration& q,
       if (gripper && gripper_zone && zones.gripper_items.count(other.item) != 0) continue;
       if (geometry::intersects(bodies[b].geometry, posed.X_WB[b], *other.body, other.X_WB)) {
         add(kind_of(other.what), "", "",
-            who + "'s " + bodies[b].name + " collides with " + other.what);
+            who + "'s " + bodies[b].name + " collides with " + other.what + during_segment());
       }
     }
   }
@@ -707,7 +719,8 @@ void ExecutionChecker::check_carried(int robot, const RobotConfiguration& q,
     const geometry::Aabb box = part.body.local_aabb().transformed(X_WP);
     if (!lifting && geometry::intersects(part.body, X_WP, floor_, Pose::Identity())) {
       add("carried", "", "",
-          "part '" + part.name + "' carried by " + who + " reaches into the floor");
+          "part '" + part.name + "' carried by " + who + " reaches into the floor" +
+              during_segment());
     }
     for (const Standing& other : around) {
       if (!box.overlaps(other.box)) continue;
@@ -715,7 +728,8 @@ void ExecutionChecker::check_carried(int robot, const RobotConfiguration& q,
       if (inserting && zones.insertion_items.count(other.item) != 0) continue;
       if (geometry::intersects(part.body, X_WP, *other.body, other.X_WB)) {
         add("carried", "", "",
-            "part '" + part.name + "' carried by " + who + " collides with " + other.what);
+            "part '" + part.name + "' carried by " + who + " collides with " + other.what +
+                during_segment());
       }
     }
     for (std::size_t b = 0; b < bodies.size(); ++b) {
@@ -724,7 +738,8 @@ void ExecutionChecker::check_carried(int robot, const RobotConfiguration& q,
       if (box.overlaps(posed.body_aabbs[b]) &&
           geometry::intersects(part.body, X_WP, bodies[b].geometry, posed.X_WB[b])) {
         add("carried", "", "",
-            "part '" + part.name + "' carried by " + who + " collides with its " + bodies[b].name);
+            "part '" + part.name + "' carried by " + who + " collides with its " + bodies[b].name +
+                during_segment());
       }
     }
   }

@@ -274,16 +274,15 @@ class ReachabilityChecker {
     }
   }
 
-  // An empty-handed robot comes and goes with its gripper open.
-  void check(const Surroundings& around, const geometry::Aabb& workspace,
-             const RobotConfiguration& planned_q, const std::string& operation,
-             const std::string& input, const std::string& when) {
+  // Why the robot cannot get out, or nothing; an empty-handed robot comes and goes with its
+  // gripper open.
+  std::optional<std::string> trapped(const Surroundings& around, const geometry::Aabb& workspace,
+                                     const RobotConfiguration& planned_q) {
     ++report_.configurations_checked;
     RobotConfiguration q = planned_q;
     if (around.carried_X_GP.empty()) q.gripper_opening = world_.model().gripper().max_opening;
     Escape escape(problem_, world_, around, workspace, options_);
-    if (auto reason = escape.search(q))
-      report_.trapped.push_back({operation, input, when, *reason});
+    return escape.search(q);
   }
 
   void check_operation(OperationId operation);
@@ -327,35 +326,87 @@ void ReachabilityChecker::check_operation(OperationId operation) {
       }
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {  // arrivals, in input order
-    const RobotConfiguration& q = entries[i]->q;
-    Surroundings around = with_obstacles(q);
-    for (std::size_t j = 0; j < i; ++j) {
-      add_parts(around, parts[j]);
-      add_robot(around, entries[j]->q);
+  const auto listing = [&](const std::vector<std::size_t>& inputs, std::size_t except) {
+    std::string text;
+    for (std::size_t j : inputs) {
+      if (j != except) text += (text.empty() ? "'" : ", '") + names[j] + "'";
     }
-    if (brought[i]) {
-      carry(around, q, parts[i]);
-    } else {
-      add_parts(around, parts[i]);
+    return text.empty() ? std::string("no other input") : text;
+  };
+  // Arrivals, ordered backwards: the last to arrive is the latest input, in input order, that
+  // gets in with all the others in place; then the same among the rest.
+  std::vector<std::size_t> remaining;
+  for (std::size_t i = 0; i < n; ++i) remaining.push_back(i);
+  while (!remaining.empty()) {
+    std::vector<std::pair<std::size_t, std::string>> reasons;
+    for (auto candidate = remaining.rbegin(); candidate != remaining.rend(); ++candidate) {
+      const std::size_t i = *candidate;
+      Surroundings around = with_obstacles(entries[i]->q);
+      for (std::size_t j : remaining) {
+        if (j == i) continue;
+        add_parts(around, parts[j]);
+        add_robot(around, entries[j]->q);
+      }
+      if (brought[i]) {
+        carry(around, entries[i]->q, parts[i]);
+      } else {
+        add_parts(around, parts[i]);
+      }
+      auto reason = trapped(around, workspace, entries[i]->q);
+      if (!reason) {
+        reasons.clear();
+        remaining.erase(std::next(candidate).base());
+        break;
+      }
+      reasons.emplace_back(i, *reason);
     }
-    check(around, workspace, q, op.name, names[i], "arrival");
+    if (reasons.empty()) continue;
+    for (auto it = reasons.rbegin(); it != reasons.rend(); ++it) {
+      report_.trapped.push_back({op.name, names[it->first], "arrival",
+                                 "no arrival order lets it in: with " +
+                                     listing(remaining, it->first) + " in place, " + it->second});
+    }
+    break;
   }
-  for (std::size_t i = 0; i < n; ++i) {  // departures: in input order, the transfer's robot last
-    if (carrier && i == *carrier) continue;
-    const RobotConfiguration& q = entries[i]->q;
-    Surroundings around = with_obstacles(q);
-    for (std::size_t j = 0; j < n; ++j) {
-      add_parts(around, parts[j]);
-      if (j > i || (carrier && j == *carrier)) add_robot(around, entries[j]->q);
+  // Departures, ordered forwards: the first to leave is the earliest input, in input order, that
+  // gets out with the others standing; then the same among the rest; the transfer's robot last.
+  remaining.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(carrier && i == *carrier)) remaining.push_back(i);
+  }
+  while (!remaining.empty()) {
+    std::vector<std::pair<std::size_t, std::string>> reasons;
+    for (auto candidate = remaining.begin(); candidate != remaining.end(); ++candidate) {
+      const std::size_t i = *candidate;
+      Surroundings around = with_obstacles(entries[i]->q);
+      for (std::size_t j = 0; j < n; ++j) {
+        add_parts(around, parts[j]);
+        const bool standing = std::find(remaining.begin(), remaining.end(), j) != remaining.end();
+        if (j != i && (standing || (carrier && j == *carrier))) add_robot(around, entries[j]->q);
+      }
+      auto reason = trapped(around, workspace, entries[i]->q);
+      if (!reason) {
+        reasons.clear();
+        remaining.erase(candidate);
+        break;
+      }
+      reasons.emplace_back(i, *reason);
     }
-    check(around, workspace, q, op.name, names[i], "departure");
+    if (reasons.empty()) continue;
+    for (const auto& [i, reason] : reasons) {
+      report_.trapped.push_back({op.name, names[i], "departure",
+                                 "no departure order lets it out: with the robots of " +
+                                     listing(remaining, i) + " standing, " + reason});
+    }
+    break;
   }
   if (carrier) {
     const RobotConfiguration& q = entries[*carrier]->q;
     Surroundings around = with_obstacles(q);
     for (std::size_t j = 0; j < n; ++j) carry(around, q, parts[j]);
-    check(around, workspace, q, op.name, names[*carrier], "departure");
+    if (auto reason = trapped(around, workspace, q)) {
+      report_.trapped.push_back({op.name, names[*carrier], "departure", *reason});
+    }
   }
 }
 
