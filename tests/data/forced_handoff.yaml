@@ -25,7 +25,7 @@ obstacles:
       - {box: [0.17, 0.01, 0.07], pose: {xyz: [0, -0.04, 0]}}
   # Around the rod's +x half at the join: roof, floor and two walls.
   - name: sleeve
-    pose: {xyz: [1.085, 0.015, 0.30]}
+    pose: {xyz: [1.085, 0.3, 0.30]}
     shapes:
       - {box: [0.17, 0.09, 0.01], pose: {xyz: [0, 0, 0.03]}}
       - {box: [0.17, 0.09, 0.01], pose: {xyz: [0, 0, -0.03]}}
@@ -39,4 +39,4 @@ operations:
     pose: {xyz: [1.0, 0.0, 0.10]}
     inputs:
       - {assembly: plate, pose: {xyz: [0, 0, 0.06]}}
-      - {assembly: rod, pose: {xyz: [0, 0.015, 0.20]}}
+      - {assembly: rod, pose: {xyz: [0, 0.3, 0.20]}}

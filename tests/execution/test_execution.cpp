@@ -182,6 +182,106 @@ TEST(ExecuteCommand, WritesTheFileAndRefusesAnInvalidPlan) {
   EXPECT_EQ(wrong.exit_code, 2) << wrong.err;
 }
 
+// The instant of an event: the robot's configuration then, the last waypoint at or before it.
+robot::RobotConfiguration configuration_at(const RobotTrack& track, double t) {
+  robot::RobotConfiguration q = track.waypoints.front().q;
+  for (const auto& waypoint : track.waypoints) {
+    if (waypoint.t <= t) q = waypoint.q;
+  }
+  return q;
+}
+
+const ExecutionEvent* find_event(const ExecutionDocument& execution, const std::string& kind,
+                                 const std::string& operation, const std::string& assembly) {
+  for (const auto& event : execution.events) {
+    if (event.kind == kind && event.operation == operation && event.assembly == assembly) {
+      return &event;
+    }
+  }
+  return nullptr;
+}
+
+// forced_handoff: the rod's pick and the join share no grasp, so the plan must regrasp it, and
+// the execution realizes the regrasp as a hand-off between two robots.
+TEST(HandOff, ForcedRegraspIsHandedOverBetweenTwoRobotsAndValidates) {
+  TempFolder folder;
+  const std::string problem_file = kSource + "/tests/data/forced_handoff.yaml";
+  const auto [problem, plan] = plan_of(problem_file, folder);
+  ASSERT_GE(plan.regrasps, 1);
+  const auto* pair = planned_pair(plan, "pick_rod", "join");
+  ASSERT_NE(pair, nullptr);
+  ASSERT_FALSE(pair->transfer);
+  const auto& picked =
+      planned_input(problem, plan, *problem.find_operation("pick_rod"), InputIndex(0));
+  const auto& joined = planned_input(problem, plan, *problem.find_operation("join"), InputIndex(1));
+  ASSERT_EQ(joined.assembly, "rod");
+  ASSERT_NE(picked.grasp_index, joined.grasp_index);
+
+  const auto execution = plan_execution(problem, plan, ExecutionOptions{});
+  EXPECT_EQ(execution.unplanned(), 0);
+  // The giver grasps the rod with the pick's grasp; the taker with the join's, at the hand-off.
+  const ExecutionEvent* give_grasp = find_event(execution, "grasp", "pick_rod", "rod");
+  const ExecutionEvent* take_grasp = find_event(execution, "grasp", "join", "rod");
+  const ExecutionEvent* give_release = find_event(execution, "release", "pick_rod", "rod");
+  ASSERT_NE(give_grasp, nullptr);
+  ASSERT_NE(take_grasp, nullptr);
+  ASSERT_NE(give_release, nullptr);
+  const int giver = give_grasp->robot;
+  const int taker = take_grasp->robot;
+  EXPECT_NE(giver, taker);
+  EXPECT_EQ(give_release->robot, giver);
+  EXPECT_EQ(give_grasp->grasp_index, picked.grasp_index.value());
+  EXPECT_EQ(take_grasp->grasp_index, joined.grasp_index.value());
+  EXPECT_EQ(take_grasp->input, "rod");
+  // Take-grasp before give-release, at one instant.
+  EXPECT_LT(take_grasp - execution.events.data(), give_release - execution.events.data());
+  EXPECT_DOUBLE_EQ(take_grasp->t, give_release->t);
+  // One hand-off pose: both grippers put the rod at the same place.
+  const auto world = robot::RobotInWorld::on_floor(*problem.team.model, problem.floor_height);
+  const double t = take_grasp->t;
+  const Pose X_WP_giver =
+      world.gripper_pose(configuration_at(execution.robots[static_cast<std::size_t>(giver)], t)) *
+      picked.X_PG.inverse();
+  const Pose X_WP_taker =
+      world.gripper_pose(configuration_at(execution.robots[static_cast<std::size_t>(taker)], t)) *
+      joined.X_PG.inverse();
+  EXPECT_LT(translation_distance(X_WP_giver, X_WP_taker), 2e-3);
+  EXPECT_LT((X_WP_giver.linear() - X_WP_taker.linear()).norm(), 1e-2);
+  int carries = 0, approaches = 0;
+  for (const auto& motion : execution.motions) {
+    carries += motion.purpose == "hand_off_carry" && motion.robot == giver && motion.planned;
+    approaches += motion.purpose == "hand_off_approach" && motion.robot == taker && motion.planned;
+  }
+  EXPECT_EQ(carries, 1);
+  EXPECT_EQ(approaches, 1);
+
+  // The command's file passes the independent check.
+  const std::string plan_file = (folder.path() / "plan.json").string();
+  const std::string out = (folder.path() / "execution.json").string();
+  const auto written = run_tenon({"execute", problem_file, plan_file, "--out", out});
+  ASSERT_EQ(written.exit_code, 0) << written.err;
+  const auto checked = run_tenon({"validate", problem_file, plan_file, "--execution", out});
+  EXPECT_EQ(checked.exit_code, 0) << checked.out << checked.err;
+  EXPECT_NE(checked.out.find("valid execution"), std::string::npos) << checked.out;
+}
+
+// unrealizable_handoff: a rod too short for two grippers; its regrasp has no hand-off, and the
+// command says which regrasp, with exit 3.
+TEST(HandOff, UnrealizableHandOffIsReportedNamingTheRegrasp) {
+  TempFolder folder;
+  const std::string problem_file = kSource + "/tests/data/unrealizable_handoff.yaml";
+  const auto [problem, plan] = plan_of(problem_file, folder);
+  ASSERT_GE(plan.regrasps, 1);
+  const std::string plan_file = (folder.path() / "plan.json").string();
+  const std::string out = (folder.path() / "execution.json").string();
+  const auto result = run_tenon({"execute", problem_file, plan_file, "--out", out});
+  EXPECT_EQ(result.exit_code, 3) << result.err;
+  EXPECT_NE(result.err.find("no hand-off found for the regrasp of 'rod' between 'pick_rod' and "
+                            "'join'"),
+            std::string::npos)
+      << result.err;
+}
+
 TEST(ExecutionSlow, ChairAllMotionsPlanned) {
   TempFolder folder;
   const auto [problem, plan] = plan_of(kSource + "/examples/chair.yaml", folder);

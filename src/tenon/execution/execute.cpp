@@ -89,6 +89,13 @@ class Executor {
     document_.robots[static_cast<std::size_t>(robot)].waypoints.push_back(
         {now_, state_.robots[static_cast<std::size_t>(robot)].q});
   }
+  // A robot that stood still since its last waypoint stood there until now: its gripper opening
+  // changes at this instant, not over the time it stood.
+  void hold_until_now(int robot) {
+    if (document_.robots[static_cast<std::size_t>(robot)].waypoints.back().t < now_) {
+      record_waypoint(robot);
+    }
+  }
   RobotState& robot_state(int robot) { return state_.robots[static_cast<std::size_t>(robot)]; }
   const std::string& input_name(const scene::Operation& op, InputIndex input) const {
     return problem_.assembly(op.input(input).assembly).name;
@@ -255,6 +262,7 @@ void Executor::complete_arrival(const scene::Operation& op, OperationId operatio
 void Executor::grasp(int robot, int item, const std::string& operation, const std::string& input,
                      const plan::PlannedInput& planned, double opening) {
   RobotState& state = robot_state(robot);
+  hold_until_now(robot);
   state.q.gripper_opening = opening;
   state.held_item = item;
   state_.items[static_cast<std::size_t>(item)].holders.push_back(robot);
@@ -290,10 +298,7 @@ void Executor::apply(const MotionGoal& goal, const MotionResult& result) {
                       now_,       true,         result.failure, result.iterations, 0};
   RobotConfiguration target = goal.q;
   target.gripper_opening = state.q.gripper_opening;
-  // It stood still since its last waypoint: say so, for the motion starts now.
-  if (document_.robots[static_cast<std::size_t>(goal.robot)].waypoints.back().t < now_) {
-    record_waypoint(goal.robot);
-  }
+  hold_until_now(goal.robot);  // the motion starts now
   if (result.found()) {
     const auto times = time_path(result.path, document_.velocity_limits, now_);
     for (std::size_t k = 1; k < result.path.size(); ++k) {
@@ -399,6 +404,7 @@ void Executor::release_event(const OperationStep& step, int robot) {
   const scene::Operation& op = problem_.operation(step.operation);
   RobotState& state = robot_state(robot);
   const int item = state.held_item;
+  hold_until_now(robot);
   let_go(state_, robot);
   record_waypoint(robot);
   std::string input;
@@ -494,6 +500,14 @@ std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
   const Pose X_WA = item.parts.front().second;
   std::vector<Mat3> rotations{X_WA.linear()};
   for (int k = 0; k < 4; ++k) rotations.push_back(rot_z(k * kPi / 2) * X_WA_consumer.linear());
+  // Then tipped over, so that two grasps from the same side of the item can come from opposite
+  // sides of it (from above, say), where two robots have room.
+  for (const Mat3& upright : {X_WA.linear(), X_WA_consumer.linear()}) {
+    for (const double angle : {kPi / 2, -kPi / 2, kPi}) {
+      rotations.push_back(rot_x(angle) * upright);
+      rotations.push_back(rot_y(angle) * upright);
+    }
+  }
   std::vector<Pose> poses;
   for (const Mat3& rotation : rotations) {
     double bottom = 1e300;  // of the turned item, relative to its frame's height
@@ -502,7 +516,7 @@ std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
       const Pose X_turned = make_pose(Vec3::Zero(), rotation) * X_AP;
       bottom = std::min(bottom, problem_.part(id).body.local_aabb().transformed(X_turned).min.z());
     }
-    for (const double clearance : {0.05, 0.15, 0.25}) {
+    for (const double clearance : {0.05, 0.15, 0.25, 0.35, 0.45}) {
       for (const double distance : {0.0, 0.8, 1.4}) {
         for (int k = 0; k < (distance == 0.0 ? 1 : 8); ++k) {
           const double angle = k * kPi / 4;
