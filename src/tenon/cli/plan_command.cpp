@@ -279,6 +279,7 @@ int plan_reachable(const PlanOptions& options, const planners::RunOptions& run,
   planners::PlannerOptions planner_options = run.planner_options;
   planner_options.threads = options.threads;
   const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
+  validate::ReachabilityCache proven;  // what every round's check found, by operation
   for (int round = 1, struck = 0;; ++round) {
     auto progress = std::make_shared<planners::PlannerProgress>();
     planners::GraspCsp csp(problem, domains);
@@ -289,7 +290,13 @@ int plan_reachable(const PlanOptions& options, const planners::RunOptions& run,
     if (!result.best) return finish(options, run, csp, result);
     const auto plan = planners::make_plan_document(
         csp, result, run.planner, run.planner_options.seed, recorded_options(run, csp.problem()));
-    const auto report = validate::check_reachability(problem, plan);
+    const auto report = validate::check_reachability(problem, plan, {}, &proven);
+    if (!options.quiet) {
+      std::cerr << "tenon: reachability: round " << round << ": "
+                << count(report.configurations_checked, "arrival or departure check") << ", "
+                << count(report.operations_cached, "operation") << " known from earlier "
+                << "rounds\n";
+    }
     if (report.reachable()) {
       if (!options.quiet) {
         std::cerr << "tenon: reachability: no trapped robot after " << count(round, "round") << ", "

@@ -5,6 +5,7 @@
 #include <optional>
 #include <queue>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "tenon/geometry/collision.h"
@@ -222,14 +223,31 @@ using PlacedParts = std::vector<std::pair<PartId, Pose>>;  // X_WP
 class ReachabilityChecker {
  public:
   ReachabilityChecker(const scene::Problem& problem, const plan::PlanDocument& plan,
-                      const ReachabilityOptions& options)
+                      const ReachabilityOptions& options, ReachabilityCache* cache)
       : problem_(problem),
         plan_(plan),
         options_(options),
+        cache_(cache),
         world_(robot::RobotInWorld::on_floor(*problem.team.model, problem.floor_height)) {}
 
   ReachabilityReport run() {
-    for (std::size_t o = 0; o < problem_.operations.size(); ++o) check_operation(OperationId(o));
+    for (std::size_t o = 0; o < problem_.operations.size(); ++o) {
+      const OperationId operation(o);
+      const std::string key = cache_ ? cache_key(operation) : std::string();
+      if (cache_ && !key.empty()) {
+        if (const auto* known = cache_->find(key)) {
+          report_.trapped.insert(report_.trapped.end(), known->begin(), known->end());
+          ++report_.operations_cached;
+          continue;
+        }
+      }
+      const std::size_t before = report_.trapped.size();
+      check_operation(operation);
+      if (cache_ && !key.empty()) {
+        cache_->store(key, {report_.trapped.begin() + static_cast<std::ptrdiff_t>(before),
+                            report_.trapped.end()});
+      }
+    }
     return std::move(report_);
   }
 
@@ -287,9 +305,33 @@ class ReachabilityChecker {
 
   void check_operation(OperationId operation);
 
+  // The transfer's input of the operation's output, by name, or empty.
+  std::string carried_on(const scene::Operation& op) const {
+    for (const auto& pair : plan_.pairs) {
+      if (pair.producer == op.name && pair.transfer) return pair.via_input;
+    }
+    return {};
+  }
+
+  // All an operation's check depends on; empty when the plan lacks one of its inputs.
+  std::string cache_key(OperationId operation) const {
+    const scene::Operation& op = problem_.operation(operation);
+    std::ostringstream key;
+    key << std::hexfloat << op.name << '|' << carried_on(op);
+    for (const auto& input : op.inputs) {
+      const auto* entry = planned(op.name, problem_.assembly(input.assembly).name);
+      if (entry == nullptr) return {};
+      const RobotConfiguration& q = entry->q;
+      key << '|' << q.base.x << ',' << q.base.y << ',' << q.base.yaw << ',' << q.gripper_opening;
+      for (int j = 0; j < q.arm.size; ++j) key << ',' << q.arm[j];
+    }
+    return key.str();
+  }
+
   const scene::Problem& problem_;
   const plan::PlanDocument& plan_;
   const ReachabilityOptions& options_;
+  ReachabilityCache* cache_;
   const robot::RobotInWorld world_;
   ReachabilityReport report_;
 };
@@ -413,8 +455,9 @@ void ReachabilityChecker::check_operation(OperationId operation) {
 }  // namespace
 
 ReachabilityReport check_reachability(const scene::Problem& problem, const plan::PlanDocument& plan,
-                                      const ReachabilityOptions& options) {
-  return ReachabilityChecker(problem, plan, options).run();
+                                      const ReachabilityOptions& options,
+                                      ReachabilityCache* cache) {
+  return ReachabilityChecker(problem, plan, options, cache).run();
 }
 
 }  // namespace tenon::validate

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,28 @@ struct ReachabilityOptions {
 
 struct ReachabilityReport {
   std::vector<TrappedRobot> trapped;
-  int configurations_checked = 0;
+  int configurations_checked = 0;  // searches run (not counting what the cache answered)
+  int operations_cached = 0;       // operations the cache answered
   [[nodiscard]] bool reachable() const { return trapped.empty(); }
+};
+
+// What checks of earlier plans proved, per operation: its trapped robots given its planned
+// configurations (base, joints, opening of every input) and which input's robot a transfer keeps.
+// Nothing else enters an operation's check, so a later plan that keeps them gets the same answer
+// without a search: `tenon plan --reachability` keeps one across its rounds.
+class ReachabilityCache {
+ public:
+  [[nodiscard]] const std::vector<TrappedRobot>* find(const std::string& key) const {
+    const auto found = results_.find(key);
+    return found == results_.end() ? nullptr : &found->second;
+  }
+  void store(const std::string& key, std::vector<TrappedRobot> trapped) {
+    results_[key] = std::move(trapped);
+  }
+  [[nodiscard]] std::size_t size() const { return results_.size(); }
+
+ private:
+  std::map<std::string, std::vector<TrappedRobot>> results_;
 };
 
 // Checks every configuration of the plan for reachability, with its own search (no motion planner
@@ -49,7 +70,9 @@ struct ReachabilityReport {
 // workspace (its parts' box, widened by workspace_margin). A robot is reported trapped when neither
 // arm pose lets the search out; the search is resolution-complete only, so a very tight way out may
 // be missed (reported as trapped).
+// With a cache, operations it knows are answered from it and the others are added to it.
 ReachabilityReport check_reachability(const scene::Problem& problem, const plan::PlanDocument& plan,
-                                      const ReachabilityOptions& options = {});
+                                      const ReachabilityOptions& options = {},
+                                      ReachabilityCache* cache = nullptr);
 
 }  // namespace tenon::validate
