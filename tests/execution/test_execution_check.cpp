@@ -210,6 +210,9 @@ TEST(Reachability, TrappedRobotIsReportedByOperationInputAndReason) {
     EXPECT_EQ(trapped.operation, "close_pen");
     EXPECT_EQ(trapped.input, "latch");  // the robot inside the pen; the gate's robot is outside
     EXPECT_NE(trapped.reason.find("no collision-free way out"), std::string::npos);
+    // The input order would shut the latch's robot out behind the gate; arriving first, before
+    // the gate, it gets in. Only its way out is closed.
+    EXPECT_EQ(trapped.when, "departure") << trapped.reason;
   }
   const auto cli = run_tenon({"validate", problem, plan, "--reachability"});
   EXPECT_EQ(cli.exit_code, 4) << cli.out;
@@ -240,6 +243,29 @@ TEST(Reachability, PlanWithReachabilityHasNoTrappedRobotAndExecutes) {
   ASSERT_EQ(executed.exit_code, 0) << executed.err;
   const auto validated = run_tenon({"validate", problem, plan, "--execution", execution});
   EXPECT_EQ(validated.exit_code, 0) << validated.out;
+}
+
+// A second check with the cache of the first searches nothing and finds the same.
+TEST(Reachability, CacheAnswersWhatWasProven) {
+  TempFolder folder;
+  const std::string problem_file = kSource + "/tests/data/trapped_pen.yaml";
+  const std::string plan_file = (folder.path() / "plan.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem_file, "--out", plan_file}).exit_code, 0);
+  const auto problem = io::load_problem(problem_file);
+  const auto plan = plan::read_plan_file(plan_file);
+  ReachabilityCache cache;
+  const auto first = check_reachability(problem, plan, {}, &cache);
+  EXPECT_EQ(first.operations_cached, 0);
+  EXPECT_EQ(cache.size(), problem.operations.size());
+  const auto second = check_reachability(problem, plan, {}, &cache);
+  EXPECT_EQ(second.configurations_checked, 0);
+  EXPECT_EQ(second.operations_cached, static_cast<int>(problem.operations.size()));
+  ASSERT_EQ(second.trapped.size(), first.trapped.size());
+  for (std::size_t k = 0; k < first.trapped.size(); ++k) {
+    EXPECT_EQ(second.trapped[k].input, first.trapped[k].input);
+    EXPECT_EQ(second.trapped[k].when, first.trapped[k].when);
+    EXPECT_EQ(second.trapped[k].reason, first.trapped[k].reason);
+  }
 }
 
 TEST(Reachability, SmallPairHasNoTrappedRobot) {
