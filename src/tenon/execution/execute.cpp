@@ -528,6 +528,11 @@ std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
       }
     }
   }
+  // Last, where the item is (the giver stays) and where the consumer holds it (the receiver
+  // takes it at its planned configuration): for a large assembly in a crowded cell, where no
+  // pose in the air nearby admits both robots.
+  poses.push_back(X_WA);
+  poses.push_back(X_WA_consumer);
   return poses;
 }
 
