@@ -5,6 +5,7 @@
 #include <optional>
 #include <queue>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "tenon/geometry/collision.h"
@@ -222,14 +223,31 @@ using PlacedParts = std::vector<std::pair<PartId, Pose>>;  // X_WP
 class ReachabilityChecker {
  public:
   ReachabilityChecker(const scene::Problem& problem, const plan::PlanDocument& plan,
-                      const ReachabilityOptions& options)
+                      const ReachabilityOptions& options, ReachabilityCache* cache)
       : problem_(problem),
         plan_(plan),
         options_(options),
+        cache_(cache),
         world_(robot::RobotInWorld::on_floor(*problem.team.model, problem.floor_height)) {}
 
   ReachabilityReport run() {
-    for (std::size_t o = 0; o < problem_.operations.size(); ++o) check_operation(OperationId(o));
+    for (std::size_t o = 0; o < problem_.operations.size(); ++o) {
+      const OperationId operation(o);
+      const std::string key = cache_ ? cache_key(operation) : std::string();
+      if (cache_ && !key.empty()) {
+        if (const auto* known = cache_->find(key)) {
+          report_.trapped.insert(report_.trapped.end(), known->begin(), known->end());
+          ++report_.operations_cached;
+          continue;
+        }
+      }
+      const std::size_t before = report_.trapped.size();
+      check_operation(operation);
+      if (cache_ && !key.empty()) {
+        cache_->store(key, {report_.trapped.begin() + static_cast<std::ptrdiff_t>(before),
+                            report_.trapped.end()});
+      }
+    }
     return std::move(report_);
   }
 
@@ -274,23 +292,46 @@ class ReachabilityChecker {
     }
   }
 
-  // An empty-handed robot comes and goes with its gripper open.
-  void check(const Surroundings& around, const geometry::Aabb& workspace,
-             const RobotConfiguration& planned_q, const std::string& operation,
-             const std::string& input, const std::string& when) {
+  // Why the robot cannot get out, or nothing; an empty-handed robot comes and goes with its
+  // gripper open.
+  std::optional<std::string> trapped(const Surroundings& around, const geometry::Aabb& workspace,
+                                     const RobotConfiguration& planned_q) {
     ++report_.configurations_checked;
     RobotConfiguration q = planned_q;
     if (around.carried_X_GP.empty()) q.gripper_opening = world_.model().gripper().max_opening;
     Escape escape(problem_, world_, around, workspace, options_);
-    if (auto reason = escape.search(q))
-      report_.trapped.push_back({operation, input, when, *reason});
+    return escape.search(q);
   }
 
   void check_operation(OperationId operation);
 
+  // The transfer's input of the operation's output, by name, or empty.
+  std::string carried_on(const scene::Operation& op) const {
+    for (const auto& pair : plan_.pairs) {
+      if (pair.producer == op.name && pair.transfer) return pair.via_input;
+    }
+    return {};
+  }
+
+  // All an operation's check depends on; empty when the plan lacks one of its inputs.
+  std::string cache_key(OperationId operation) const {
+    const scene::Operation& op = problem_.operation(operation);
+    std::ostringstream key;
+    key << std::hexfloat << op.name << '|' << carried_on(op);
+    for (const auto& input : op.inputs) {
+      const auto* entry = planned(op.name, problem_.assembly(input.assembly).name);
+      if (entry == nullptr) return {};
+      const RobotConfiguration& q = entry->q;
+      key << '|' << q.base.x << ',' << q.base.y << ',' << q.base.yaw << ',' << q.gripper_opening;
+      for (int j = 0; j < q.arm.size; ++j) key << ',' << q.arm[j];
+    }
+    return key.str();
+  }
+
   const scene::Problem& problem_;
   const plan::PlanDocument& plan_;
   const ReachabilityOptions& options_;
+  ReachabilityCache* cache_;
   const robot::RobotInWorld world_;
   ReachabilityReport report_;
 };
@@ -327,43 +368,96 @@ void ReachabilityChecker::check_operation(OperationId operation) {
       }
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {  // arrivals, in input order
-    const RobotConfiguration& q = entries[i]->q;
-    Surroundings around = with_obstacles(q);
-    for (std::size_t j = 0; j < i; ++j) {
-      add_parts(around, parts[j]);
-      add_robot(around, entries[j]->q);
+  const auto listing = [&](const std::vector<std::size_t>& inputs, std::size_t except) {
+    std::string text;
+    for (std::size_t j : inputs) {
+      if (j != except) text += (text.empty() ? "'" : ", '") + names[j] + "'";
     }
-    if (brought[i]) {
-      carry(around, q, parts[i]);
-    } else {
-      add_parts(around, parts[i]);
+    return text.empty() ? std::string("no other input") : text;
+  };
+  // Arrivals, ordered backwards: the last to arrive is the latest input, in input order, that
+  // gets in with all the others in place; then the same among the rest.
+  std::vector<std::size_t> remaining;
+  for (std::size_t i = 0; i < n; ++i) remaining.push_back(i);
+  while (!remaining.empty()) {
+    std::vector<std::pair<std::size_t, std::string>> reasons;
+    for (auto candidate = remaining.rbegin(); candidate != remaining.rend(); ++candidate) {
+      const std::size_t i = *candidate;
+      Surroundings around = with_obstacles(entries[i]->q);
+      for (std::size_t j : remaining) {
+        if (j == i) continue;
+        add_parts(around, parts[j]);
+        add_robot(around, entries[j]->q);
+      }
+      if (brought[i]) {
+        carry(around, entries[i]->q, parts[i]);
+      } else {
+        add_parts(around, parts[i]);
+      }
+      auto reason = trapped(around, workspace, entries[i]->q);
+      if (!reason) {
+        reasons.clear();
+        remaining.erase(std::next(candidate).base());
+        break;
+      }
+      reasons.emplace_back(i, *reason);
     }
-    check(around, workspace, q, op.name, names[i], "arrival");
+    if (reasons.empty()) continue;
+    for (auto it = reasons.rbegin(); it != reasons.rend(); ++it) {
+      report_.trapped.push_back({op.name, names[it->first], "arrival",
+                                 "no arrival order lets it in: with " +
+                                     listing(remaining, it->first) + " in place, " + it->second});
+    }
+    break;
   }
-  for (std::size_t i = 0; i < n; ++i) {  // departures: in input order, the transfer's robot last
-    if (carrier && i == *carrier) continue;
-    const RobotConfiguration& q = entries[i]->q;
-    Surroundings around = with_obstacles(q);
-    for (std::size_t j = 0; j < n; ++j) {
-      add_parts(around, parts[j]);
-      if (j > i || (carrier && j == *carrier)) add_robot(around, entries[j]->q);
+  // Departures, ordered forwards: the first to leave is the earliest input, in input order, that
+  // gets out with the others standing; then the same among the rest; the transfer's robot last.
+  remaining.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(carrier && i == *carrier)) remaining.push_back(i);
+  }
+  while (!remaining.empty()) {
+    std::vector<std::pair<std::size_t, std::string>> reasons;
+    for (auto candidate = remaining.begin(); candidate != remaining.end(); ++candidate) {
+      const std::size_t i = *candidate;
+      Surroundings around = with_obstacles(entries[i]->q);
+      for (std::size_t j = 0; j < n; ++j) {
+        add_parts(around, parts[j]);
+        const bool standing = std::find(remaining.begin(), remaining.end(), j) != remaining.end();
+        if (j != i && (standing || (carrier && j == *carrier))) add_robot(around, entries[j]->q);
+      }
+      auto reason = trapped(around, workspace, entries[i]->q);
+      if (!reason) {
+        reasons.clear();
+        remaining.erase(candidate);
+        break;
+      }
+      reasons.emplace_back(i, *reason);
     }
-    check(around, workspace, q, op.name, names[i], "departure");
+    if (reasons.empty()) continue;
+    for (const auto& [i, reason] : reasons) {
+      report_.trapped.push_back({op.name, names[i], "departure",
+                                 "no departure order lets it out: with the robots of " +
+                                     listing(remaining, i) + " standing, " + reason});
+    }
+    break;
   }
   if (carrier) {
     const RobotConfiguration& q = entries[*carrier]->q;
     Surroundings around = with_obstacles(q);
     for (std::size_t j = 0; j < n; ++j) carry(around, q, parts[j]);
-    check(around, workspace, q, op.name, names[*carrier], "departure");
+    if (auto reason = trapped(around, workspace, q)) {
+      report_.trapped.push_back({op.name, names[*carrier], "departure", *reason});
+    }
   }
 }
 
 }  // namespace
 
 ReachabilityReport check_reachability(const scene::Problem& problem, const plan::PlanDocument& plan,
-                                      const ReachabilityOptions& options) {
-  return ReachabilityChecker(problem, plan, options).run();
+                                      const ReachabilityOptions& options,
+                                      ReachabilityCache* cache) {
+  return ReachabilityChecker(problem, plan, options, cache).run();
 }
 
 }  // namespace tenon::validate
