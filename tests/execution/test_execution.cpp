@@ -11,6 +11,7 @@
 #include "tenon/core/error.h"
 #include "tenon/execution/execute.h"
 #include "tenon/execution/execution_json.h"
+#include "tenon/execution/hand_off_timing.h"
 #include "tenon/execution/team.h"
 #include "tenon/io/problem_writer.h"
 #include "tenon/io/problem_yaml.h"
@@ -254,12 +255,24 @@ TEST(HandOff, ForcedRegraspIsHandedOverBetweenTwoRobotsAndValidates) {
   }
   EXPECT_EQ(carries, 1);
   EXPECT_EQ(approaches, 1);
+  // Its time, for --regrasp-cost: from the giver's carry to the receiver holding the rod.
+  const auto timings = hand_off_timings(execution);
+  ASSERT_EQ(timings.size(), 1U);
+  EXPECT_EQ(timings[0].producer, "pick_rod");
+  EXPECT_EQ(timings[0].assembly, "rod");
+  EXPECT_EQ(timings[0].giver, giver);
+  EXPECT_EQ(timings[0].receiver, taker);
+  EXPECT_GT(timings[0].seconds(), 0.0);
+  EXPECT_DOUBLE_EQ(timings[0].end_time, take_grasp->t);
+  EXPECT_DOUBLE_EQ(mean_hand_off_seconds(timings), timings[0].seconds());
 
   // The command's file passes the independent check.
   const std::string plan_file = (folder.path() / "plan.json").string();
   const std::string out = (folder.path() / "execution.json").string();
   const auto written = run_tenon({"execute", problem_file, plan_file, "--out", out});
   ASSERT_EQ(written.exit_code, 0) << written.err;
+  EXPECT_NE(written.err.find("hand-offs: 1,"), std::string::npos) << written.err;
+  EXPECT_NE(written.err.find("--regrasp-cost"), std::string::npos) << written.err;
   const auto checked = run_tenon({"validate", problem_file, plan_file, "--execution", out});
   EXPECT_EQ(checked.exit_code, 0) << checked.out << checked.err;
   EXPECT_NE(checked.out.find("valid execution"), std::string::npos) << checked.out;
@@ -280,6 +293,9 @@ TEST(HandOff, UnrealizableHandOffIsReportedNamingTheRegrasp) {
                             "'join'"),
             std::string::npos)
       << result.err;
+  // A hand-off that was not found has no time to feed --regrasp-cost.
+  EXPECT_EQ(result.err.find("hand-offs:"), std::string::npos) << result.err;
+  EXPECT_TRUE(hand_off_timings(plan_execution(problem, plan, ExecutionOptions{})).empty());
 }
 
 TEST(ExecutionSlow, ChairAllMotionsPlanned) {

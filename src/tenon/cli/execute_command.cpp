@@ -1,3 +1,4 @@
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "tenon/core/text.h"
 #include "tenon/execution/execute.h"
 #include "tenon/execution/execution_json.h"
+#include "tenon/execution/hand_off_timing.h"
 #include "tenon/io/problem_yaml.h"
 #include "tenon/plan/files.h"
 #include "tenon/plan/plan_json.h"
@@ -24,6 +26,12 @@ struct ExecuteOptions {
   std::size_t iterations = execution::MotionOptions{}.iterations;
   std::shared_ptr<ResolutionFlags> resolution;  // the steps the plan was made at
 };
+
+std::string seconds_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", seconds);
+  return text;
+}
 
 int run_execute(const ExecuteOptions& options) {
   plan::check_output_file(options.out_file, {options.problem_file, options.plan_file});
@@ -47,6 +55,17 @@ int run_execute(const ExecuteOptions& options) {
   std::cerr << "tenon: " << document.motions.size() << " motions of " << document.robots.size()
             << " robots, makespan " << document.makespan << " s; " << unplanned
             << " not planned; execution written to " << options.out_file << "\n";
+  const auto hand_offs = execution::hand_off_timings(document);
+  for (const auto& hand_off : hand_offs) {
+    std::cerr << "  hand-off of " << hand_off.assembly << " after " << hand_off.producer
+              << ": robot " << hand_off.giver << " to robot " << hand_off.receiver << ", "
+              << seconds_text(hand_off.seconds()) << " s\n";
+  }
+  if (!hand_offs.empty()) {
+    std::cerr << "tenon: hand-offs: " << hand_offs.size() << ", "
+              << seconds_text(execution::mean_hand_off_seconds(hand_offs))
+              << " s each on average (what tenon plan --regrasp-cost takes)\n";
+  }
   for (const auto& motion : document.motions) {
     if (motion.planned) continue;
     std::cerr << "  robot " << motion.robot << " " << motion.purpose << " for operation "

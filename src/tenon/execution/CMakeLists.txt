@@ -6,6 +6,7 @@ find_path(TENON_OMPL_INCLUDE_DIR ompl/config.h PATH_SUFFIXES ompl-1.5 ompl REQUI
 find_library(TENON_OMPL_LIBRARY NAMES ompl REQUIRED)
 tenon_module(execution
   SOURCES team.cpp world.cpp motion.cpp execute.cpp execution_json.cpp execution_read.cpp
+    hand_off_timing.cpp
   DEPENDS tenon::scene tenon::plan
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 target_include_directories(tenon_execution SYSTEM PRIVATE ${TENON_OMPL_INCLUDE_DIR})
