@@ -149,8 +149,12 @@ TEST(ChainRobot, AnalyticYouBotIkIsChecked) {
   const Pose X_WG = generic->gripper_pose(q);
   EXPECT_FALSE(generic->inverse_kinematics(X_WG, q.base).empty());
   EXPECT_THROW(make_chain_robot(testing::ur5e_chain(), options), InputError);
+  // Without the closed form, a mobile base takes its placements from a reachability map.
   options.analytic = nullptr;
-  EXPECT_THROW(make_chain_robot(testing::youbot_chain(), options), InputError);  // mobile, no map
+  options.reach_map.samples = 20'000;
+  const auto mapped = make_chain_robot(testing::youbot_chain(), options);
+  ASSERT_NE(chain_robot_map(*mapped).map, nullptr);
+  EXPECT_FALSE(chain_robot_map(*mapped).map->bearing_free());  // joint 1 turns 338 degrees only
 }
 
 // FK(IK(X)) = X within 1e-6 for every solution, all within limits, on reachable poses (FK of

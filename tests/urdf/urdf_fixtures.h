@@ -42,4 +42,18 @@ inline ChainRobotOptions ur5e_options() {
   return options;
 }
 
+// The UR5e-class arm on its omnidirectional platform, as a mobile manipulator.
+inline KinematicChain ur5e_mobile_chain(const std::string& file = kRobots +
+                                                                  "ur5e-mobile/ur5e-mobile.urdf") {
+  return read_urdf(file, {.base_link = "base_footprint", .tool_link = "tool0"});
+}
+
+inline ChainRobotOptions ur5e_mobile_options() {
+  ChainRobotOptions options = ur5e_options();
+  options.name = "ur5e-mobile";
+  options.base = BaseMode::kMobile;
+  options.ik_restarts = 4;
+  return options;
+}
+
 }  // namespace tenon::robot::testing

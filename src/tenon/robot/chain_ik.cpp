@@ -1,6 +1,7 @@
 // Numerical inverse kinematics of a kinematic chain: Levenberg-Marquardt from seeded restarts.
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "tenon/core/random.h"
 #include "tenon/robot/chain_robot.h"
@@ -133,20 +134,38 @@ bool distinct(const KinematicChain& chain, const JointVector& q,
 
 }  // namespace
 
+bool chain_ik_descent(const KinematicChain& chain, const Pose& X_TG, const Pose& X_BG,
+                      const JointVector& initial, JointVector& solution) {
+  const std::vector<JointLimit> limits = chain.arm_limits();
+  solution = clamped(initial, limits);
+  const Vec6 e = descend(chain, X_TG, X_BG, limits, solution);
+  return e.head<3>().norm() <= kPositionTolerance && e.tail<3>().norm() <= kRotationTolerance;
+}
+
 std::vector<IkSolution> chain_inverse_kinematics(const KinematicChain& chain, const Pose& X_TG,
-                                                 const Pose& X_BG, std::uint64_t seed,
-                                                 int restarts) {
+                                                 const Pose& X_BG, std::uint64_t seed, int restarts,
+                                                 std::span<const JointVector> extra_starts) {
   const std::vector<JointLimit> limits = chain.arm_limits();
   Rng rng(seed);
   std::vector<IkSolution> solutions;
+  const auto keep = [&](JointVector q, const Vec6& e, int branch) {
+    if (e.head<3>().norm() > kPositionTolerance || e.tail<3>().norm() > kRotationTolerance) {
+      return;
+    }
+    q = one_per_turn(chain, limits, q);
+    if (distinct(chain, q, solutions)) solutions.push_back({q, branch});
+  };
+  // The given starts first: a base placement was verified from one of them, so its solution is
+  // found whatever the restarts find.
+  for (std::size_t s = 0; s < extra_starts.size(); ++s) {
+    JointVector q = clamped(extra_starts[s], limits);
+    const Vec6 e = descend(chain, X_TG, X_BG, limits, q);
+    keep(q, e, restarts + static_cast<int>(s));
+  }
   for (int restart = 0; restart < restarts; ++restart) {
     JointVector q = start(limits, restart, rng);
     const Vec6 e = descend(chain, X_TG, X_BG, limits, q);
-    if (e.head<3>().norm() > kPositionTolerance || e.tail<3>().norm() > kRotationTolerance) {
-      continue;
-    }
-    q = one_per_turn(chain, limits, q);
-    if (distinct(chain, q, solutions)) solutions.push_back({q, restart});
+    keep(q, e, restart);
   }
   std::sort(solutions.begin(), solutions.end(), [](const IkSolution& a, const IkSolution& b) {
     return std::lexicographical_compare(a.arm.values.begin(), a.arm.values.begin() + a.arm.size,

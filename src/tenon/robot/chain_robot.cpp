@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 
 #include "tenon/core/error.h"
 #include "tenon/core/random.h"
@@ -78,6 +81,14 @@ class ChainRobot final : public RobotModel {
   void name_pairs();
   void check_analytic() const;
   RobotConfiguration random_configuration(Rng& rng) const;
+  // What the reachability map's cache key hashes besides the map options: the description file's
+  // text, the chain as read (links, joints, limits), X_TG and the base link in the floor frame.
+  std::string map_description() const;
+  // G in the floor frame under the base, and in the base link.
+  static Pose X_FG_of(const Pose& X_WG, const PlanarPose& base);
+  Pose X_BG_of(const Pose& X_WG, const PlanarPose& base) const;
+  std::vector<PlanarPose> map_placements(const Pose& X_WG,
+                                         const BasePlacementResolution& resolution) const;
 
   KinematicChain chain_;
   ChainRobotOptions options_;
@@ -86,7 +97,11 @@ class ChainRobot final : public RobotModel {
   std::vector<RobotBody> bodies_;
   std::vector<int> body_link_;  // the link of each body; the fingers' is the tool link
   std::vector<std::pair<int, int>> pairs_;
-  bool lift_only_ = false;  // X_RootBase is a pure lift along z
+  bool lift_only_ = false;     // X_RootBase is a pure lift along z
+  CachedReachabilityMap map_;  // base: mobile without an analytic model
+
+ public:
+  [[nodiscard]] const CachedReachabilityMap& reach_map() const { return map_; }
 };
 
 ChainRobot::ChainRobot(KinematicChain chain, const ChainRobotOptions& options)
@@ -100,11 +115,6 @@ ChainRobot::ChainRobot(KinematicChain chain, const ChainRobotOptions& options)
   if (options_.base == BaseMode::kMobile && !options_.mounts.empty()) {
     throw InputError({chain_.source, 0, 0}, "mounts are for base: fixed; a mobile base has none");
   }
-  if (options_.base == BaseMode::kMobile && options_.analytic == nullptr) {
-    throw InputError({chain_.source, 0, 0},
-                     "base: mobile needs base placements, which tenon has so far only for the "
-                     "youBot's closed form (analytic_ik: youbot); mount the arm with base: fixed");
-  }
   add_bodies();
   add_gripper();
   if (options_.self_collision_pairs.empty()) {
@@ -113,6 +123,53 @@ ChainRobot::ChainRobot(KinematicChain chain, const ChainRobotOptions& options)
     name_pairs();
   }
   if (options_.analytic != nullptr) check_analytic();
+  if (options_.base == BaseMode::kMobile && options_.analytic == nullptr) {
+    if (chain_.arm_joints.empty()) {
+      throw InputError({chain_.source, 0, 0},
+                       "base: mobile needs an arm: the chain from the base link to the tool link "
+                       "has no moving joint");
+    }
+    map_ = cached_reachability_map(chain_, options_.X_TG, base_link_pose({}), options_.reach_map,
+                                   map_description(), options_.cache_dir);
+    if (!map_.warning.empty()) std::cerr << "tenon: warning: " << map_.warning << "\n";
+  }
+}
+
+std::string ChainRobot::map_description() const {
+  std::ostringstream out;
+  out << std::hexfloat;
+  out << "kinematic chain from " << chain_.links.front().name << " to "
+      << chain_.links[static_cast<std::size_t>(chain_.tool_link)].name << "\n";
+  if (std::ifstream in(chain_.source, std::ios::binary); in) {
+    out << "description text:\n" << in.rdbuf() << "\n";
+  }
+  const auto matrix = [&out](const Pose& X) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) out << X.matrix()(r, c) << ' ';
+    }
+    out << "\n";
+  };
+  for (const ChainJoint& joint : chain_.joints) {
+    out << "joint " << joint.name << ' ' << static_cast<int>(joint.type) << ' ' << joint.parent_link
+        << ' ' << joint.child_link << ' ' << joint.axis.transpose() << ' ' << joint.lower << ' '
+        << joint.upper << ' ';
+    matrix(joint.X_PJ);
+  }
+  out << "arm";
+  for (int j : chain_.arm_joints) out << ' ' << j;
+  out << "\nX_TG ";
+  matrix(options_.X_TG);
+  out << "X_FB ";
+  matrix(base_link_pose({}));
+  return out.str();
+}
+
+Pose ChainRobot::X_FG_of(const Pose& X_WG, const PlanarPose& base) {
+  return make_pose(Vec3(base.x, base.y, 0), rot_z(base.yaw)).inverse(Eigen::Isometry) * X_WG;
+}
+
+Pose ChainRobot::X_BG_of(const Pose& X_WG, const PlanarPose& base) const {
+  return base_link_pose(base).inverse(Eigen::Isometry) * X_WG;
 }
 
 Pose ChainRobot::base_link_pose(const PlanarPose& base) const {
@@ -287,13 +344,84 @@ Pose ChainRobot::gripper_pose(const RobotConfiguration& q) const {
 std::vector<IkSolution> ChainRobot::inverse_kinematics(const Pose& X_WG,
                                                        const PlanarPose& base) const {
   if (options_.analytic != nullptr) return options_.analytic->inverse_kinematics(X_WG, base);
-  const Pose X_BG = base_link_pose(base).inverse(Eigen::Isometry) * X_WG;
+  const Pose X_BG = X_BG_of(X_WG, base);
+  if (map_.map != nullptr) {
+    if (const std::optional<JointVector> seed = map_.map->seed(X_FG_of(X_WG, base))) {
+      return chain_inverse_kinematics(chain_, options_.X_TG, X_BG, options_.seed,
+                                      options_.ik_restarts, std::span(&*seed, 1));
+    }
+  }
   return chain_inverse_kinematics(chain_, options_.X_TG, X_BG, options_.seed, options_.ik_restarts);
+}
+
+namespace {
+
+void check_resolution(const BasePlacementResolution& resolution) {
+  if (!(resolution.distance_step > 0) || !(resolution.yaw_step > 0)) {
+    std::ostringstream message;
+    message << "base placement resolution: expected distance_step > 0 and yaw_step > 0, got "
+            << resolution.distance_step << " and " << resolution.yaw_step;
+    throw InputError({}, message.str());
+  }
+}
+
+struct MapGrid {
+  int distances = 0;
+  int angles = 0;
+};
+
+MapGrid map_grid(const ReachabilityMap& map, const BasePlacementResolution& resolution) {
+  check_resolution(resolution);
+  const double reach = map.max_reach();
+  return {checked_sample_count(std::ceil(reach / resolution.distance_step), reach,
+                               resolution.distance_step, kMaxSamplesPerAxis,
+                               "base distance_step (m), distances of the base from the gripper"),
+          checked_sample_count(std::ceil(2 * kPi / resolution.yaw_step - 1e-9), 2 * kPi,
+                               resolution.yaw_step, kMaxSamplesPerAxis,
+                               "base yaw_step (rad), headings around the gripper")};
+}
+
+}  // namespace
+
+// The grid: the pivot at distance r from G's vertical, on the line that makes the angle alpha
+// with G's horizontal heading, and the base turned so that G's bearing from the pivot is beta.
+std::vector<PlanarPose> ChainRobot::map_placements(
+    const Pose& X_WG, const BasePlacementResolution& resolution) const {
+  const ReachabilityMap& map = *map_.map;
+  const MapGrid grid = map_grid(map, resolution);
+  // Height and tilt do not change with the base pose: G's pose in the world gives them.
+  const ReachabilityMap::Heading h = map.heading(X_WG);
+  if (!map.has_prefix(h.prefix)) return {};
+  const double angle_step = 2 * kPi / grid.angles;
+  const Vec3& pivot_F = map.pivot();
+  std::vector<PlanarPose> placements;
+  JointVector solution;
+  for (int k = 0; k < grid.distances; ++k) {
+    const double r = (k + 0.5) * resolution.distance_step;
+    for (int j = 0; j < grid.angles; ++j) {
+      const double line = h.heading - (j + 0.5) * angle_step;  // from the pivot toward G
+      const double pivot_x = h.p_F.x() - r * std::cos(line),
+                   pivot_y = h.p_F.y() - r * std::sin(line);
+      for (int l = 0; l < grid.angles; ++l) {
+        const double yaw = line - (l + 0.5) * angle_step;
+        const double c = std::cos(yaw), s = std::sin(yaw);
+        const PlanarPose base{pivot_x - (c * pivot_F.x() - s * pivot_F.y()),
+                              pivot_y - (s * pivot_F.x() + c * pivot_F.y()), wrap_angle(yaw)};
+        const std::optional<JointVector> seed = map.seed(X_FG_of(X_WG, base));
+        if (!seed) continue;
+        if (chain_ik_descent(chain_, options_.X_TG, X_BG_of(X_WG, base), *seed, solution)) {
+          placements.push_back(base);
+        }
+      }
+    }
+  }
+  return placements;
 }
 
 std::vector<PlanarPose> ChainRobot::base_placements(
     const Pose& X_WG, const BasePlacementResolution& resolution) const {
   if (options_.analytic != nullptr) return options_.analytic->base_placements(X_WG, resolution);
+  if (map_.map != nullptr) return map_placements(X_WG, resolution);
   std::vector<PlanarPose> reachable;
   for (const PlanarPose& mount : options_.mounts) {
     if (!inverse_kinematics(X_WG, mount).empty()) reachable.push_back(mount);
@@ -303,10 +431,20 @@ std::vector<PlanarPose> ChainRobot::base_placements(
 
 double ChainRobot::base_placement_work_bound(const BasePlacementResolution& resolution) const {
   if (options_.analytic != nullptr) return options_.analytic->base_placement_work_bound(resolution);
+  if (map_.map != nullptr) {
+    const MapGrid grid = map_grid(*map_.map, resolution);
+    return static_cast<double>(grid.distances) * grid.angles * grid.angles;
+  }
   return static_cast<double>(options_.mounts.size());
 }
 
 }  // namespace
+
+ChainRobotMapInfo chain_robot_map(const RobotModel& model) {
+  const auto* robot = dynamic_cast<const ChainRobot*>(&model);
+  if (robot == nullptr) return {};
+  return {robot->reach_map().map, robot->reach_map().origin, robot->reach_map().file};
+}
 
 std::shared_ptr<const RobotModel> make_chain_robot(KinematicChain chain,
                                                    const ChainRobotOptions& options) {

@@ -2,11 +2,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "tenon/robot/kinematic_chain.h"
+#include "tenon/robot/reachability_map.h"
 #include "tenon/robot/robot_model.h"
 
 namespace tenon::robot {
@@ -16,7 +18,8 @@ namespace tenon::robot {
 //   URDF root on the floor, lifted by mount_height) and base_placements() offers every mount from
 //   which the gripper pose is reachable. With no mounts given, the one mount is (0, 0, 0).
 //   kMobile: R is the floor under a planar base (like the youBot); the base pose (x, y, yaw) moves
-//   the URDF root on the floor. Base placements come from an analytic model (analytic_ik).
+//   the URDF root on the floor. Base placements come from an analytic model (analytic_ik) when
+//   given, else from the arm's inverse-reachability map (reachability_map.h).
 enum class BaseMode { kFixed, kMobile };
 
 // A parallel gripper given by numbers: the fingers are boxes of finger_size whose inner faces
@@ -48,6 +51,10 @@ struct ChainRobotOptions {
   // When set, inverse_kinematics() and base_placements() are this model's (the youBot's closed
   // form); its forward kinematics must agree with the chain's (checked, else InputError).
   std::shared_ptr<const RobotModel> analytic;
+  // base: mobile without an analytic model: the inverse-reachability map's sampling (its seed is
+  // `seed`), and the folder its cache file is kept in (empty: not cached).
+  ReachabilityMapOptions reach_map;
+  std::string cache_dir;
 };
 
 // The generic robot model over a kinematic chain (for instance one read by read_urdf).
@@ -69,13 +76,35 @@ struct ChainRobotOptions {
 // inside the limits, and unlike the ones already found (by more than 1e-5 in some joint). A
 // chain of fewer than 6 joints reaches only the poses its kinematics allows; others yield no
 // solution. The solutions are sorted by joint values; branch is the restart that found them.
+//
+// A mobile base without an analytic model: base_placements(X_WG, resolution) walks the base poses
+// around G on a grid of the map's own coordinates (the pivot's distance from G at distance_step,
+// the heading relative to the line and the base's bearing at yaw_step or the next smaller step
+// that divides the turn), keeps those whose map cell is occupied, and verifies each by one
+// Levenberg-Marquardt descent from the cell's configuration. inverse_kinematics() starts from that
+// configuration too, before its restarts, so every returned base pose has an IK solution.
 std::shared_ptr<const RobotModel> make_chain_robot(KinematicChain chain,
                                                    const ChainRobotOptions& options);
 
 // The numerical IK alone, for tests and benchmarks: every distinct solution for the pose X_BG of
 // G in the base link.
+// extra_starts are descended from first (branch restarts + their index).
 std::vector<IkSolution> chain_inverse_kinematics(const KinematicChain& chain, const Pose& X_TG,
-                                                 const Pose& X_BG, std::uint64_t seed,
-                                                 int restarts);
+                                                 const Pose& X_BG, std::uint64_t seed, int restarts,
+                                                 std::span<const JointVector> extra_starts = {});
+
+// One descent of the numerical IK from `initial` (clamped to the limits): true, with the joint
+// values in `solution`, when it reaches X_BG within the IK's tolerances.
+bool chain_ik_descent(const KinematicChain& chain, const Pose& X_TG, const Pose& X_BG,
+                      const JointVector& initial, JointVector& solution);
+
+// The map a mobile chain robot uses (nullptr for the others), and whether it was read from its
+// cache file, for tests and benchmarks.
+struct ChainRobotMapInfo {
+  std::shared_ptr<const ReachabilityMap> map;
+  MapOrigin origin = MapOrigin::kComputed;
+  std::string file;
+};
+ChainRobotMapInfo chain_robot_map(const RobotModel& model);
 
 }  // namespace tenon::robot

@@ -34,6 +34,7 @@ RobotOptionSpec text(std::string name, std::string value, std::string help) {
 
 std::vector<RobotOptionSpec> urdf_options() {
   const ParametricGripper gripper;
+  const ReachabilityMapOptions reach_map;
   return {
       text("urdf", "", "The URDF file, relative to the problem file."),
       text("base_link", "base_link", "The link the arm starts from; fixed to the URDF root."),
@@ -70,6 +71,12 @@ std::vector<RobotOptionSpec> urdf_options() {
              "base: mobile: top speed of the base, for timing motions (tenon execute)."),
       number("base_yaw_rate", "rad/s", OptionBound::kNonNegative, 0,
              "base: mobile: top turning rate of the base, for timing motions (tenon execute)."),
+      number("reach_map_samples", "", OptionBound::kPositive, reach_map.samples,
+             "base: mobile: joint configurations sampled for the inverse-reachability map."),
+      number("reach_map_distance_step", "m", OptionBound::kPositive, reach_map.distance_step,
+             "base: mobile: the map's bins of G's height and horizontal distance."),
+      number("reach_map_angle_step", "rad", OptionBound::kPositive, reach_map.angle_step,
+             "base: mobile: the map's bins of G's tilt, heading and bearing."),
   };
 }
 
@@ -154,6 +161,11 @@ ChainRobotOptions chain_options(const RobotOptionValues& values) {
   options.base_speed = values.number("base_speed");
   options.base_yaw_rate = values.number("base_yaw_rate");
   options.seed = static_cast<std::uint64_t>(whole(values, "ik_seed"));
+  options.reach_map = {.samples = whole(values, "reach_map_samples"),
+                       .distance_step = values.number("reach_map_distance_step"),
+                       .angle_step = values.number("reach_map_angle_step"),
+                       .seed = options.seed};
+  options.cache_dir = user_cache_dir();
   const std::string& analytic = values.text("analytic_ik");
   if (analytic == "youbot") {
     options.analytic = make_youbot({.max_gripper_opening = options.gripper.max_opening});
