@@ -13,6 +13,7 @@
 #include "tenon/plan/plan_json.h"
 #include "tenon/planners/plan_export.h"
 #include "tenon/planners/registry.h"
+#include "tenon/robot/chain_robot.h"
 #include "tenon/robot/robot_in_world.h"
 #include "tenon/validate/validate.h"
 
@@ -170,7 +171,7 @@ TEST(CellArms, GraspIdentityIncludesTheArm) {
 // The writer writes the urdf options back as given; read back next to the example, they give the
 // same robots.
 TEST(CellArms, ReadsBackEqual) {
-  for (const char* example : {"cell-arms.yaml", "chair-urdf.yaml"}) {
+  for (const char* example : {"cell-arms.yaml", "chair-urdf.yaml", "cell-mobile.yaml"}) {
     const scene::Problem loaded = io::load_problem(kExamples + example);
     const scene::Problem back =
         io::load_problem_from_string(io::to_yaml(loaded), kExamples + "written.yaml");
@@ -181,6 +182,37 @@ TEST(CellArms, ReadsBackEqual) {
               loaded.team.model->self_collision_pairs().size())
         << example;
   }
+}
+
+// The cell of three mobile manipulators: the optimum is two regrasps (four of the six transfers
+// kept), which the exact planner proves; the plan validates and names no arm, since mobile robots
+// are interchangeable.
+TEST(CellMobile, ExactOptimum) {
+  const testing::LoadedProblem& p = testing::loaded(kExamples + "cell-mobile.yaml");
+  const robot::RobotModel& model = *p.problem.team.model;
+  ASSERT_TRUE(model.fixed_mounts().empty());
+  ASSERT_NE(robot::chain_robot_map(model).map, nullptr);
+  ASSERT_TRUE(p.domains.empty_variables().empty());
+  const planners::PlannerResult result = exact_optimum(p);
+  ASSERT_TRUE(result.best.has_value());
+  EXPECT_TRUE(result.optimal);
+  EXPECT_EQ(result.regrasps, 2);
+  EXPECT_EQ(result.transfers, 4);
+  planners::GraspCsp csp(p.problem, p.domains);
+  const auto document =
+      planners::make_plan_document(csp, result, std::string(planners::kExactPlanner), 1, {});
+  const auto report = validate::validate_plan(p.problem, document);
+  EXPECT_TRUE(report.valid());
+  EXPECT_EQ(report.transfers_checked, 4);
+  for (const auto& operation : document.operations) {
+    for (const auto& input : operation.inputs) {
+      EXPECT_EQ(input.arm, 0) << operation.name;
+      EXPECT_EQ(model.arm_of(input.q.base), -1);
+    }
+  }
+  EXPECT_EQ(plan::to_json(document).find("\"arm\": "), std::string::npos);
+  std::printf("[ figures  ] cell-mobile, exact: %d regrasps, optimal %d, %d transfers\n",
+              result.regrasps, result.optimal ? 1 : 0, result.transfers);
 }
 
 TEST(CellArms, CountMustMatchTheMounts) {
