@@ -1,8 +1,10 @@
 // Robots from URDF files: the numerical IK per solve (and the solutions it finds per reachable
-// pose) against the youBot's closed form, and domain building for the cell of fixed arms against
-// the chair.
+// pose) against the youBot's closed form; the mobile UR5e-class arm's reachability map (built cold,
+// read warm from its cache file) and its base placements per gripper pose; and domain building for
+// the cells of fixed and of mobile arms against the chair.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,72 @@ void BM_IkYouBotClosedForm(benchmark::State& state) {
 }
 BENCHMARK(BM_IkYouBotClosedForm)->Unit(benchmark::kMicrosecond);
 
+KinematicChain ur5e_mobile_chain() {
+  return read_urdf(kSource + "/data/robots/ur5e-mobile/ur5e-mobile.urdf",
+                   {"base_footprint", "tool0"});
+}
+
+ChainRobotOptions ur5e_mobile_options(const std::string& cache_dir) {
+  ChainRobotOptions options;
+  options.base = BaseMode::kMobile;
+  options.X_TG = make_pose(Vec3(0, 0, 0.095));
+  options.ik_restarts = 4;
+  options.cache_dir = cache_dir;
+  return options;
+}
+
+std::string bench_cache_dir() {
+  return (std::filesystem::temp_directory_path() / "tenon-bench-reachability").string();
+}
+
+// The map built from nothing (no cache folder): sampling and binning.
+void BM_ReachMapBuildCold(benchmark::State& state) {
+  const KinematicChain chain = ur5e_mobile_chain();
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    const auto robot = make_chain_robot(chain, ur5e_mobile_options(""));
+    cells = chain_robot_map(*robot).map->cells().size();
+  }
+  state.counters["cells"] = static_cast<double>(cells);
+}
+BENCHMARK(BM_ReachMapBuildCold)->Unit(benchmark::kMillisecond);
+
+// The map read back from its cache file (written once before timing).
+void BM_ReachMapLoadWarm(benchmark::State& state) {
+  const KinematicChain chain = ur5e_mobile_chain();
+  const std::string folder = bench_cache_dir();
+  (void)make_chain_robot(chain, ur5e_mobile_options(folder));
+  int read = 0, runs = 0;
+  for (auto _ : state) {
+    const auto robot = make_chain_robot(chain, ur5e_mobile_options(folder));
+    read += chain_robot_map(*robot).origin == MapOrigin::kRead ? 1 : 0;
+    ++runs;
+  }
+  state.counters["read_from_cache"] = static_cast<double>(read) / runs;
+}
+BENCHMARK(BM_ReachMapLoadWarm)->Unit(benchmark::kMillisecond);
+
+// Base placements of reachable gripper poses at the default resolution and at cell-mobile's.
+void BM_BasePlacementsUr5eMobile(benchmark::State& state) {
+  const auto robot = make_chain_robot(ur5e_mobile_chain(), ur5e_mobile_options(bench_cache_dir()));
+  const std::vector<Pose> poses = reachable_poses(*robot, 64);
+  const BasePlacementResolution resolution{state.range(0) / 1000.0,
+                                           static_cast<double>(state.range(1)) * kPi / 180};
+  std::size_t i = 0, placements = 0, calls = 0;
+  for (auto _ : state) {
+    placements += robot->base_placements(poses[i], resolution).size();
+    ++calls;
+    i = (i + 1) % poses.size();
+  }
+  state.counters["placements_per_pose"] =
+      static_cast<double>(placements) / static_cast<double>(calls);
+  state.counters["work_bound"] = robot->base_placement_work_bound(resolution);
+}
+BENCHMARK(BM_BasePlacementsUr5eMobile)
+    ->Args({40, 20})
+    ->Args({150, 45})
+    ->Unit(benchmark::kMillisecond);
+
 void build_domains_of(benchmark::State& state, const std::string& example) {
   const scene::Problem problem = io::load_problem(kSource + "/examples/" + example);
   domain::DomainOptions options;
@@ -94,6 +162,12 @@ void BM_DomainsCellArms(benchmark::State& state) {
   build_domains_of(state, "cell-arms.yaml");
 }
 BENCHMARK(BM_DomainsCellArms)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// With the map in the cache (the first run of the example builds it).
+void BM_DomainsCellMobile(benchmark::State& state) {
+  build_domains_of(state, "cell-mobile.yaml");
+}
+BENCHMARK(BM_DomainsCellMobile)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_DomainsChair(benchmark::State& state) {
   build_domains_of(state, "chair.yaml");
