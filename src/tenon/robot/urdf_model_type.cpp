@@ -166,6 +166,16 @@ ChainRobotOptions chain_options(const RobotOptionValues& values) {
                        .angle_step = values.number("reach_map_angle_step"),
                        .seed = options.seed};
   options.cache_dir = user_cache_dir();
+  const auto in_range = [&values](const std::string& name, double low, double high,
+                                  const std::string& range) {
+    const double value = values.number(name);
+    if (!(value >= low && value <= high)) {
+      throw InputError(values.where(name),
+                       name + " must be between " + range + ", got " + number_text(value));
+    }
+  };
+  in_range("reach_map_distance_step", 1e-3, 10, "0.001 and 10 m");
+  in_range("reach_map_angle_step", 2 * kPi / 1023, kPi, "2 pi / 1023 and pi rad");
   const std::string& analytic = values.text("analytic_ik");
   if (analytic == "youbot") {
     options.analytic = make_youbot({.max_gripper_opening = options.gripper.max_opening});
