@@ -9,6 +9,7 @@
 
 #include "tenon/core/error.h"
 #include "tenon/core/random.h"
+#include "tenon/io/problem_yaml.h"
 #include "urdf/urdf_fixtures.h"
 
 namespace tenon::robot {
@@ -258,6 +259,27 @@ TEST(MobileUr5e, UnreachableAndBadResolution) {
   EXPECT_TRUE(model->base_placements(make_pose(Vec3(0, 0, 3.0)), {0.1, 0.5}).empty());
   EXPECT_THROW((void)model->base_placements(Pose::Identity(), {0.0, 0.5}), InputError);
   EXPECT_THROW((void)model->base_placement_work_bound({0.1, -1.0}), InputError);
+}
+
+// Map options out of range are refused at their line of the problem file, before any map is built.
+TEST(MobileUr5e, MapOptionsOutOfRangeAreRefused) {
+  const std::string example = std::string(TENON_SOURCE_DIR) + "/examples/cell-mobile.yaml";
+  std::string text = bytes_of(example);
+  const std::string restarts = "  ik_restarts: 4\n";
+  ASSERT_NE(text.find(restarts), std::string::npos);
+  for (const char* bad :
+       {"reach_map_angle_step: 0.001", "reach_map_distance_step: 20", "reach_map_samples: 1.5"}) {
+    std::string changed = text;
+    changed.replace(changed.find(restarts), restarts.size(), restarts + "  " + bad + "\n");
+    try {
+      io::load_problem_from_string(changed, example);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cell-mobile.yaml:"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
