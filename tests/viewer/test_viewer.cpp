@@ -81,6 +81,9 @@ void expect_same_shape(const Json& shapes, const Json& index, const geometry::Sh
     ASSERT_EQ(drawn.at("type"), "cylinder") << what;
     EXPECT_EQ(drawn.at("radius").get<double>(), cylinder->radius) << what;
     EXPECT_EQ(drawn.at("length").get<double>(), cylinder->length) << what;
+  } else if (const auto* sphere = std::get_if<geometry::Sphere>(&shape)) {
+    ASSERT_EQ(drawn.at("type"), "sphere") << what;
+    EXPECT_EQ(drawn.at("radius").get<double>(), sphere->radius) << what;
   } else {
     ASSERT_EQ(drawn.at("type"), "mesh") << what;
   }
@@ -294,6 +297,23 @@ TEST(SceneDocument, ProblemOnlyWithDomainsHasSizesAndGhostsOnTheRaisedFloor) {
     }
   }
   EXPECT_GT(ghosts, 0u);
+}
+
+// A sphere is drawn as a sphere of its radius (the shelf's knob of frame_assembly.yaml).
+TEST(SceneDocument, ASphereIsDrawnAsASphere) {
+  const scene::Problem problem =
+      io::load_problem(std::string(TENON_SOURCE_DIR) + "/tests/data/frame_assembly.yaml");
+  const Json document = scene_document(problem, {});
+  int spheres = 0;
+  for (const Json& obstacle : document.at("obstacles")) {
+    for (const Json& primitive : obstacle.at("primitives")) {
+      if (primitive.at("name") != "knob") continue;
+      expect_same_shape(document.at("shapes"), primitive.at("shape"), geometry::Sphere{0.02},
+                        "knob");
+      ++spheres;
+    }
+  }
+  EXPECT_EQ(spheres, 1);
 }
 
 TEST(SceneDocument, PosesRoundTrip) {
