@@ -8,9 +8,10 @@
 
      The platform: one box 0.96 x 0.79 x 0.30 m standing on the floor, the arm's base on its top
      surface 0.30 m ahead of its centre, on its long axis (base_footprint's x). The size is that of
-     the common omnidirectional platforms that carry an arm of this class; the figures are those
-     Clearpath Robotics publishes for its Ridgeback (960 x 793 x 296 mm, rounded up to 0.30 m), and
-     the arm's place on it is our own choice. The wheels are inside the box; nothing sticks out.
+     the common omnidirectional platforms that carry an arm of this class: the footprint is the
+     chassis of Clearpath Robotics' Ridgeback as its published description gives it (ridgeback_description:
+     chassis_length 0.960 m, chassis_width 0.793 m, deck_height 0.280 m); the box's 0.30 m height
+     (the deck rounded up) and the arm's place on it are our own choices. The wheels are inside the box; nothing sticks out.
 
      Use it with base: mobile, base_link: base_footprint and tool_link: tool0: base_footprint is the
      floor under the platform's centre, x forward, z up. -->
