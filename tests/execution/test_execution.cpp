@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -139,12 +141,14 @@ void expect_refused(const scene::Problem& problem, const std::string& fragment) 
   }
 }
 
-TEST(ExecutableModels, MobileRobotsWithSpeedsAreAcceptedFixedArmsAndMissingSpeedsRefused) {
+TEST(ExecutableModels, MobileRobotsWithSpeedsAndFixedArmsAreAcceptedMissingSpeedsRefused) {
   EXPECT_NO_THROW(
       check_model_can_execute(*io::load_problem(kSource + "/examples/chair.yaml").team.model));
   const std::string urdf_chair = kSource + "/examples/chair-urdf.yaml";
   EXPECT_NO_THROW(check_model_can_execute(*io::load_problem(urdf_chair).team.model));
-  expect_refused(io::load_problem(kSource + "/examples/cell-arms.yaml"), "fixed mounts");
+  // Fixed arms never move their base, so they need no base speed.
+  EXPECT_NO_THROW(
+      check_model_can_execute(*io::load_problem(kSource + "/examples/cell-arms.yaml").team.model));
 
   std::string text = tenon::testing::slurp(urdf_chair);
   const std::string speed = "  base_speed: 0.8\n";
@@ -165,6 +169,76 @@ TEST(Execution, SmallPairAllMotionsPlannedAndSameSeedSameFile) {
   // One robot moves at a time: the motions follow one another.
   for (std::size_t m = 1; m < first.motions.size(); ++m) {
     EXPECT_GE(first.motions[m].start_time, first.motions[m - 1].end_time - 1e-12);
+  }
+}
+
+// Two arms on fixed mounts: each configuration is served by the arm on its mount, the bases never
+// leave the mounts, the arms start and end in their rest configuration, and every motion is
+// planned and timed with the URDF's joint velocity limits alone.
+TEST(FixedArms, SmallArmsEveryMotionPlannedOnItsOwnMount) {
+  TempFolder folder;
+  const auto [problem, plan] = plan_of(kSource + "/tests/data/small_arms.yaml", folder);
+  const robot::RobotModel& model = *problem.team.model;
+  const auto mounts = model.fixed_mounts();
+  ASSERT_EQ(mounts.size(), 2U);
+
+  const TeamSchedule schedule = assign_team(problem, plan);
+  for (const OperationStep& step : schedule.steps) {
+    for (const InputTask& task : step.inputs) {
+      const auto& planned = planned_input(problem, plan, step.operation, task.input);
+      EXPECT_EQ(task.robot, model.arm_of(planned.q.base)) << problem.operation(step.operation).name;
+    }
+  }
+
+  ExecutionOptions options;
+  const auto execution = plan_execution(problem, plan, options);
+  EXPECT_EQ(execution.unplanned(), 0);
+  EXPECT_GT(execution.makespan, 0.0);
+  ASSERT_EQ(execution.robots.size(), 2U);
+  for (std::size_t r = 0; r < execution.robots.size(); ++r) {
+    const RobotTrack& track = execution.robots[r];
+    const auto rest = stow_configuration(model, mounts[r]);
+    for (const Waypoint& waypoint : track.waypoints) {
+      EXPECT_EQ(waypoint.q.base.x, mounts[r].x);
+      EXPECT_EQ(waypoint.q.base.y, mounts[r].y);
+      EXPECT_EQ(waypoint.q.base.yaw, mounts[r].yaw);
+    }
+    for (const auto* end : {&track.waypoints.front(), &track.waypoints.back()}) {
+      for (int j = 0; j < rest.arm.size; ++j) EXPECT_EQ(end->q.arm[j], rest.arm[j]);
+    }
+  }
+  // Timed by the joints: every segment that moves takes as long as its slowest joint needs, and
+  // no longer (between motions, a standing arm's waypoints only mark how long it stood).
+  const auto limits = model.velocity_limits();
+  for (const RobotTrack& track : execution.robots) {
+    for (std::size_t k = 1; k < track.waypoints.size(); ++k) {
+      const auto& a = track.waypoints[k - 1];
+      const auto& b = track.waypoints[k];
+      double needed = 0.0;
+      for (int j = 0; j < a.q.arm.size; ++j) {
+        needed = std::max(needed, std::abs(b.q.arm[j] - a.q.arm[j]) / limits.joint_speed[j]);
+      }
+      if (needed > 0.0) EXPECT_NEAR(b.t - a.t, needed, 1e-9);
+    }
+  }
+  EXPECT_EQ(to_json_text(execution), to_json_text(plan_execution(problem, plan, options)));
+}
+
+TEST(FixedArms, StartPosesInTheProblemAreRefusedAtTheirLine) {
+  const std::string small_arms = kSource + "/tests/data/small_arms.yaml";
+  std::string text = tenon::testing::slurp(small_arms);
+  const std::string count = "  count: 2\n";
+  ASSERT_NE(text.find(count), std::string::npos);
+  text.insert(text.find(count) + count.size(),
+              "  start: [{x: 0, y: -1, yaw: 0}, {x: 1, y: -1, yaw: 0}]\n");
+  try {
+    (void)io::load_problem_from_string(text, small_arms);
+    FAIL() << "robots.start was accepted for fixed arms";
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::kInput);
+    const std::string message = error.what();
+    EXPECT_NE(message.find("small_arms.yaml"), std::string::npos) << message;
+    EXPECT_NE(message.find("remove robots.start"), std::string::npos) << message;
   }
 }
 

@@ -175,6 +175,40 @@ TEST_F(SmallPairExecution, NotAnExecutionFileIsRefused) {
             2);
 }
 
+// Two arms on fixed mounts: the execution validates as written, and a base that leaves its mount
+// is a violation even where the path stays collision-free and slow enough.
+TEST(FixedArmsExecution, ValidatesAndAMovingBaseIsCaught) {
+  TempFolder folder;
+  const std::string problem_file = kSource + "/tests/data/small_arms.yaml";
+  const std::string plan_file = (folder.path() / "plan.json").string();
+  const std::string execution_file = (folder.path() / "execution.json").string();
+  ASSERT_EQ(run_tenon({"plan", problem_file, "--out", plan_file}).exit_code, 0);
+  const auto executed = run_tenon({"execute", problem_file, plan_file, "--out", execution_file});
+  ASSERT_EQ(executed.exit_code, 0) << executed.err;
+  const auto valid =
+      run_tenon({"validate", problem_file, plan_file, "--execution", execution_file});
+  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_NE(valid.out.find("valid execution"), std::string::npos) << valid.out;
+
+  json corrupted = json::parse(slurp(execution_file));
+  json& waypoints = corrupted["robots"][1]["waypoints"];
+  ASSERT_GE(waypoints.size(), 3U);
+  for (std::size_t k = 1; k + 1 < waypoints.size(); ++k) {
+    waypoints[k]["base"]["x"] = waypoints[k]["base"]["x"].get<double>() + 0.002;  // 2 mm
+  }
+  const auto report = validate_execution(io::load_problem(problem_file),
+                                         plan::read_plan_file(plan_file), corrupted.dump());
+  EXPECT_FALSE(report.valid());
+  EXPECT_TRUE(std::any_of(report.violations.begin(), report.violations.end(), [](const auto& v) {
+    return v.kind == "base" && v.message.find("fixed mount") != std::string::npos;
+  }));
+  const std::string bad = (folder.path() / "moved.json").string();
+  std::ofstream(bad) << corrupted.dump();
+  const auto cli = run_tenon({"validate", problem_file, plan_file, "--execution", bad});
+  EXPECT_EQ(cli.exit_code, 4) << cli.out << cli.err;
+  EXPECT_NE(cli.out.find("[base]"), std::string::npos) << cli.out;
+}
+
 TEST(ExecutionCheckSlow, ChairExecutesEndToEndAndValidates) {
   TempFolder folder;
   const std::string problem = kSource + "/examples/chair.yaml";

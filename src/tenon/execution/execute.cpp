@@ -81,7 +81,8 @@ class Executor {
   std::optional<HandOffPlace> hand_off_place(int giver, int receiver, int item,
                                              const plan::PlannedInput& taken,
                                              const Pose& X_WA_consumer);
-  std::vector<Pose> hand_off_candidates(const WorldItem& item, const Pose& X_WA_consumer) const;
+  std::vector<Pose> hand_off_candidates(const WorldItem& item, const Pose& X_WA_consumer, int giver,
+                                        int receiver) const;
   std::optional<RobotConfiguration> grasping_configuration(const WorldState& state, int robot,
                                                            int item, const Pose& X_WG,
                                                            double opening) const;
@@ -472,7 +473,7 @@ std::optional<Executor::HandOffPlace> Executor::hand_off_place(int giver, int re
   const auto part = problem_.find_part(taken.part);
   const Pose X_WA = held.parts.front().second;  // the item's frame: its first part
   const Pose X_WG_giver = world_.gripper_pose(robot_state(giver).q);
-  for (const Pose& X_WA_new : hand_off_candidates(held, X_WA_consumer)) {
+  for (const Pose& X_WA_new : hand_off_candidates(held, X_WA_consumer, giver, receiver)) {
     const Pose X_moved = X_WA_new * X_WA.inverse();
     const auto q_giver = grasping_configuration(state_, giver, -1, X_moved * X_WG_giver,
                                                 robot_state(giver).q.gripper_opening);
@@ -495,8 +496,8 @@ std::optional<Executor::HandOffPlace> Executor::hand_off_place(int giver, int re
 // Poses of the item's frame to try: beside where it is and where it stands, its lowest point a
 // little above the floor, as it is now or as the consumer holds it (turned about the vertical in
 // quarter turns).
-std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
-                                                const Pose& X_WA_consumer) const {
+std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item, const Pose& X_WA_consumer,
+                                                int giver, int receiver) const {
   const Pose X_WA = item.parts.front().second;
   std::vector<Mat3> rotations{X_WA.linear()};
   for (int k = 0; k < 4; ++k) rotations.push_back(rot_z(k * kPi / 2) * X_WA_consumer.linear());
@@ -509,6 +510,21 @@ std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item,
     }
   }
   std::vector<Pose> poses;
+  if (!problem_.team.model->fixed_mounts().empty()) {
+    // Arms on fixed mounts meet between their mounts: first poses there, at the height the item
+    // is held at now and above it, then the ones around where it is.
+    const PlanarPose& a = start_[static_cast<std::size_t>(giver)];
+    const PlanarPose& b = start_[static_cast<std::size_t>(receiver)];
+    for (const Mat3& rotation : rotations) {
+      for (const double between : {0.5, 0.4, 0.6}) {
+        for (const double rise : {0.0, 0.1, 0.2, 0.3}) {
+          const Vec3 at(a.x + between * (b.x - a.x), a.y + between * (b.y - a.y),
+                        X_WA.translation().z() + rise);
+          poses.push_back(make_pose(at, rotation));
+        }
+      }
+    }
+  }
   for (const Mat3& rotation : rotations) {
     double bottom = 1e300;  // of the turned item, relative to its frame's height
     for (const auto& [id, X_WP] : item.parts) {
@@ -546,6 +562,7 @@ std::optional<RobotConfiguration> Executor::grasping_configuration(const WorldSt
   const robot::BasePlacementResolution resolution{problem_.discretization.base_distance_step,
                                                   problem_.discretization.base_yaw_step};
   for (const PlanarPose& base : model.base_placements(X_RG, resolution)) {
+    if (!model.fixed_mounts().empty() && model.arm_of(base) != robot) continue;  // not its mount
     for (const robot::IkSolution& solution : model.inverse_kinematics(X_RG, base)) {
       const RobotConfiguration q{base, solution.arm, opening};
       if (checker.free(q)) return q;
@@ -556,17 +573,12 @@ std::optional<RobotConfiguration> Executor::grasping_configuration(const WorldSt
 
 }  // namespace
 
-// What the motion planner relies on: robots that drive to their work (fixed-base arms would need
-// their own schedule: an arm never leaves its mount) and a speed for every axis, to time paths.
+// What the motion planner relies on: a speed for every axis that moves, to time paths (an arm on
+// a fixed mount never moves its base, so it needs no base speed).
 void check_model_can_execute(const robot::RobotModel& model) {
-  if (!model.fixed_mounts().empty()) {
-    throw Error(
-        "tenon execute plans the motions of mobile robots only; the robots of this problem "
-        "are arms on fixed mounts (base: fixed), which it does not support yet",
-        ErrorKind::kInput);
-  }
   const robot::VelocityLimits limits = model.velocity_limits();
-  if (!(limits.base_speed > 0.0) || !(limits.base_yaw_rate > 0.0)) {
+  if (model.fixed_mounts().empty() &&
+      (!(limits.base_speed > 0.0) || !(limits.base_yaw_rate > 0.0))) {
     throw Error("robot model '" + std::string(model.name()) +
                     "' gives no top speed or turning rate for its base, which timing a motion "
                     "needs; give the robot's base_speed (m/s) and base_yaw_rate (rad/s)",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -65,9 +66,11 @@ bool segment_free(const MotionChecker& checker, const RobotConfiguration& a,
 namespace {
 
 // Between OMPL's compound state (SE(2), then the arm joints) and a robot configuration.
+// An arm on a fixed mount keeps `fixed_base` in every state: its SE(2) part is pinned there.
 struct StateCodec {
   int joints = 0;
   double gripper_opening = 0.0;
+  std::optional<PlanarPose> fixed_base;
 
   void to_state(const RobotConfiguration& q, ob::State* state) const {
     auto* compound = state->as<ob::CompoundState>();
@@ -82,7 +85,7 @@ struct StateCodec {
     const auto* se2 = compound->as<ob::SE2StateSpace::StateType>(0);
     const auto* arm = compound->as<ob::RealVectorStateSpace::StateType>(1);
     RobotConfiguration q;
-    q.base = {se2->getX(), se2->getY(), se2->getYaw()};
+    q.base = fixed_base ? *fixed_base : PlanarPose{se2->getX(), se2->getY(), se2->getYaw()};
     q.arm.size = joints;
     for (int j = 0; j < joints; ++j) q.arm[j] = arm->values[j];
     q.gripper_opening = gripper_opening;
@@ -105,6 +108,7 @@ class SeededSampler : public ob::StateSampler {
     RobotConfiguration q;
     q.base = {generator_.uniform(area_.min_x, area_.max_x),
               generator_.uniform(area_.min_y, area_.max_y), generator_.uniform(-kPi, kPi)};
+    if (codec_.fixed_base) q.base = *codec_.fixed_base;
     q.arm.size = codec_.joints;
     for (int j = 0; j < codec_.joints; ++j) {
       const auto& limit = limits_[static_cast<std::size_t>(j)];
@@ -207,12 +211,21 @@ MotionResult search(const MotionChecker& checker, const DriveArea& area,
                     const MotionOptions& options) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const robot::RobotModel& model = checker.model();
-  const StateCodec codec{model.num_arm_joints(), from.gripper_opening};
-  auto space = make_space(model, area);
+  StateCodec codec{model.num_arm_joints(), from.gripper_opening, std::nullopt};
+  DriveArea drive = area;
+  if (!model.fixed_mounts().empty()) {
+    // The base stays on its mount: the SE(2) bounds shrink to a sliver around it (OMPL needs
+    // some extent) and every state decodes to the mount itself, so only the joints are searched.
+    codec.fixed_base = from.base;
+    constexpr double kSliver = 1e-6;
+    drive = {from.base.x - kSliver, from.base.x + kSliver, from.base.y - kSliver,
+             from.base.y + kSliver};
+  }
+  auto space = make_space(model, drive);
   const std::vector<robot::JointLimit> limits(model.joint_limits().begin(),
                                               model.joint_limits().end());
-  space->setStateSamplerAllocator([area, limits, codec, &options](const ob::StateSpace* s) {
-    return std::make_shared<SeededSampler>(s, area, limits, codec, options.seed);
+  space->setStateSamplerAllocator([drive, limits, codec, &options](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, drive, limits, codec, options.seed);
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(
@@ -256,6 +269,12 @@ MotionResult plan_motion(const MotionChecker& checker, const DriveArea& area,
   RobotConfiguration to = to_given;
   to.gripper_opening = from.gripper_opening;
   MotionResult result;
+  if (!checker.model().fixed_mounts().empty() &&
+      (std::abs(from.base.x - to.base.x) > 1e-9 || std::abs(from.base.y - to.base.y) > 1e-9 ||
+       std::abs(wrap_angle(from.base.yaw - to.base.yaw)) > 1e-9)) {
+    result.failure = "the goal is on another mount: an arm on a fixed mount cannot move its base";
+    return result;
+  }
   if (auto hit = checker.collision(from)) {
     result.failure = "the start collides: " + *hit;
     return result;
@@ -284,9 +303,11 @@ std::vector<double> time_path(const std::vector<RobotConfiguration>& path,
     if (k > 0) {
       const auto& a = path[k - 1];
       const auto& b = path[k];
-      double duration = std::hypot(b.base.x - a.base.x, b.base.y - a.base.y) / limits.base_speed;
-      duration =
-          std::max(duration, std::abs(wrap_angle(b.base.yaw - a.base.yaw)) / limits.base_yaw_rate);
+      // A base that does not move takes no time, even with no speed (an arm on a fixed mount).
+      const double travel = std::hypot(b.base.x - a.base.x, b.base.y - a.base.y);
+      const double turn = std::abs(wrap_angle(b.base.yaw - a.base.yaw));
+      double duration = travel > 0.0 ? travel / limits.base_speed : 0.0;
+      if (turn > 0.0) duration = std::max(duration, turn / limits.base_yaw_rate);
       for (int j = 0; j < a.arm.size; ++j) {
         duration = std::max(duration, std::abs(b.arm[j] - a.arm[j]) / limits.joint_speed[j]);
       }

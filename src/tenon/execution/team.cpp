@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "tenon/core/error.h"
 #include "tenon/robot/robot_in_world.h"
@@ -42,8 +43,10 @@ geometry::Aabb scene_box(const scene::Problem& problem) {
 }  // namespace
 
 std::vector<PlanarPose> start_poses(const scene::Problem& problem) {
-  if (!problem.team.start.empty()) return problem.team.start;
   const robot::RobotModel& model = *problem.team.model;
+  const auto mounts = model.fixed_mounts();
+  if (!mounts.empty()) return {mounts.begin(), mounts.end()};
+  if (!problem.team.start.empty()) return problem.team.start;
   const auto world = robot::RobotInWorld::on_floor(model, problem.floor_height);
   robot::WorldBodies bodies;
   world.world_bodies(stow_configuration(model, PlanarPose{}), bodies);
@@ -147,7 +150,53 @@ class Scheduler {
     }
     std::stable_sort(children.begin(), children.end(),
                      [this](OperationId a, OperationId b) { return need(a) > need(b); });
-    return children;
+    if (model_.fixed_mounts().empty()) return children;
+    // Fixed arms cannot stand in for each other: a subtree whose output an arm keeps for the
+    // consumer must come after every sibling subtree that needs that arm too. Of the children
+    // left, the first in the order above whose keeping arm no other one needs goes next; when
+    // each one's arm is needed by another, no order works and staffing says so.
+    std::vector<OperationId> ordered;
+    while (!children.empty()) {
+      auto next = children.begin();
+      for (auto candidate = children.begin(); candidate != children.end(); ++candidate) {
+        const int keeper = keeping_arm(*candidate, operation);
+        const bool needed_elsewhere =
+            std::any_of(children.begin(), children.end(), [&](OperationId other) {
+              return other != *candidate && arms_used(other).count(keeper) != 0;
+            });
+        if (!needed_elsewhere) {
+          next = candidate;
+          break;
+        }
+      }
+      ordered.push_back(*next);
+      children.erase(next);
+    }
+    return ordered;
+  }
+
+  // The fixed arm that holds `producer`'s output into `consumer`: the one whose mount the
+  // consumer's configuration for that input stands on (whether carried on or handed over).
+  int keeping_arm(OperationId producer, OperationId consumer) const {
+    const auto& inputs = producers_[consumer.index()];
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      if (inputs[i] == producer) {
+        return model_.arm_of(planned_input(problem_, plan_, consumer, InputIndex(i)).q.base);
+      }
+    }
+    return -1;
+  }
+
+  // Every fixed arm the operations of the subtree under `operation` are configured on.
+  std::set<int> arms_used(OperationId operation) const {
+    std::set<int> arms;
+    const scene::Operation& op = problem_.operation(operation);
+    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
+      arms.insert(model_.arm_of(planned_input(problem_, plan_, operation, InputIndex(i)).q.base));
+      const OperationId producer = producers_[operation.index()][i];
+      if (producer.valid()) arms.merge(arms_used(producer));
+    }
+    return arms;
   }
 
   void visit(OperationId operation) {
@@ -168,6 +217,10 @@ class Scheduler {
     return InputIndex(0);
   }
   int free_robot_near(const PlanarPose& where, OperationId operation, InputIndex input) const;
+  // The robot that takes up an input configured with base pose `base`: for fixed arms the arm on
+  // that mount (it must be free), else the free robot nearest to it.
+  int free_robot_for(const PlanarPose& base, OperationId operation, InputIndex input) const;
+  [[noreturn]] void fail_arm_busy(int arm, OperationId operation, InputIndex input) const;
   [[noreturn]] void fail_staffing(OperationId operation, InputIndex input) const;
   void count_busy() {
     int busy = 0;
@@ -177,6 +230,7 @@ class Scheduler {
 
   const scene::Problem& problem_;
   const plan::PlanDocument& plan_;
+  const robot::RobotModel& model_ = *problem_.team.model;
   std::vector<std::vector<OperationId>> producers_;  // per operation, per input
   std::map<int, int> need_;
   std::vector<PlanarPose> start_;
@@ -201,8 +255,8 @@ OperationStep Scheduler::staff(OperationId operation) {
       task.robot = carrier_of_.at(task.producer.value());
     } else {
       task.arrival = Arrival::kPicked;
-      task.robot = free_robot_near(planned_input(problem_, plan_, operation, input).q.base,
-                                   operation, input);
+      task.robot =
+          free_robot_for(planned_input(problem_, plan_, operation, input).q.base, operation, input);
     }
     holding_[static_cast<std::size_t>(task.robot)] = op.name;
     location_[static_cast<std::size_t>(task.robot)] =
@@ -228,8 +282,12 @@ OperationStep Scheduler::staff(OperationId operation) {
   }
   if (hand_off) {
     const int giver = step.inputs.front().robot;
-    const int receiver = free_robot_near(location_[static_cast<std::size_t>(giver)],
-                                         output.consumer, consumer_input(op));
+    const InputIndex taken = consumer_input(op);
+    const int receiver =
+        model_.fixed_mounts().empty()
+            ? free_robot_near(location_[static_cast<std::size_t>(giver)], output.consumer, taken)
+            : free_robot_for(planned_input(problem_, plan_, output.consumer, taken).q.base,
+                             output.consumer, taken);
     holding_[static_cast<std::size_t>(receiver)] = op.name;
     location_[static_cast<std::size_t>(receiver)] = location_[static_cast<std::size_t>(giver)];
     step.hand_off = HandOff{giver, receiver};
@@ -255,6 +313,34 @@ int Scheduler::free_robot_near(const PlanarPose& where, OperationId operation,
   }
   if (best < 0) fail_staffing(operation, input);
   return best;
+}
+
+int Scheduler::free_robot_for(const PlanarPose& base, OperationId operation,
+                              InputIndex input) const {
+  if (model_.fixed_mounts().empty()) return free_robot_near(base, operation, input);
+  const int arm = model_.arm_of(base);
+  const scene::Operation& op = problem_.operation(operation);
+  if (arm < 0) {
+    throw Error("the plan's configuration for input '" +
+                    problem_.assembly(op.input(input).assembly).name + "' of operation '" +
+                    op.name + "' has its base on no arm's mount; is it a plan of this problem? " +
+                    "Check it with `tenon validate`",
+                ErrorKind::kInput);
+  }
+  if (holding_[static_cast<std::size_t>(arm)]) fail_arm_busy(arm, operation, input);
+  return arm;
+}
+
+void Scheduler::fail_arm_busy(int arm, OperationId operation, InputIndex input) const {
+  const scene::Operation& op = problem_.operation(operation);
+  throw InfeasibleError("operation '" + op.name + "' cannot be staffed: input '" +
+                        problem_.assembly(op.input(input).assembly).name +
+                        "' is planned for the arm on mount " + std::to_string(arm) +
+                        ", which still holds its input of '" +
+                        *holding_[static_cast<std::size_t>(arm)] +
+                        "'; an arm on a fixed mount serves only its own mount, so this plan "
+                        "cannot run in this order: plan again (a fixed arm is busy until the "
+                        "operation it holds for is done)");
 }
 
 void Scheduler::fail_staffing(OperationId operation, InputIndex input) const {

@@ -641,6 +641,11 @@ class ProblemLoader {
                            std::to_string(mounts) +
                            " mounts: fixed-base arms need one mount each (option mounts)");
     }
+    if (mounts > 0 && !team.start.empty()) {
+      throw InputError(source_.where(*map.get("start")),
+                       "robots.start gives start poses, but fixed-base arms start on their "
+                       "mounts (option mounts) in their rest configuration; remove robots.start");
+    }
     builder.set_team(std::move(team), source_.where(node));
   }
 

@@ -245,6 +245,7 @@ class ExecutionChecker {
   void on_assemble(const Event& event);
   void on_segment(int robot, std::size_t k);
   void check_velocity(int robot, const TimedConfiguration& a, const TimedConfiguration& b);
+  void check_mount(int robot);
   Zones zones_for(int robot, double t0, double t1) const;
   struct Standing {
     const geometry::CollisionBody* body;
@@ -283,6 +284,31 @@ class ExecutionChecker {
   ExecutionReport report_;
 };
 
+// An arm on a fixed mount: its start and every waypoint has its base on its own mount.
+void ExecutionChecker::check_mount(int robot) {
+  const auto mounts = model_.fixed_mounts();
+  if (mounts.empty() || robot >= static_cast<int>(mounts.size())) return;
+  const PlanarPose& mount = mounts[static_cast<std::size_t>(robot)];
+  const auto off = [&](const PlanarPose& base) {
+    return std::abs(base.x - mount.x) > options_.configuration_tolerance ||
+           std::abs(base.y - mount.y) > options_.configuration_tolerance ||
+           yaw_gap(base.yaw, mount.yaw) > options_.configuration_tolerance;
+  };
+  const Track& track = file_.robots[static_cast<std::size_t>(robot)];
+  if (off(track.start)) {
+    add("base", "", "",
+        robot_name(robot) + " is an arm on a fixed mount but starts away from its mount");
+  }
+  for (const auto& waypoint : track.waypoints) {
+    if (off(waypoint.q.base)) {
+      add("base", "", "",
+          robot_name(robot) + " is an arm on a fixed mount but its base leaves the mount at t = " +
+              std::to_string(waypoint.t) + " s");
+      return;
+    }
+  }
+}
+
 void ExecutionChecker::check_team() {
   if (static_cast<int>(file_.robots.size()) != problem_.team.count) {
     add("team", "", "",
@@ -299,6 +325,7 @@ void ExecutionChecker::check_team() {
       add("continuity", "", "",
           robot_name(static_cast<int>(r)) + " does not begin at its start pose at t = 0");
     }
+    check_mount(static_cast<int>(r));
     if (r < problem_.team.start.size()) {
       const PlanarPose& given = problem_.team.start[r];
       if (std::abs(given.x - track.start.x) > options_.configuration_tolerance ||
