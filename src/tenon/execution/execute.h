@@ -75,8 +75,8 @@ struct ExecutionOptions {
 };
 
 // Refuses, with an input error that says what to give, a robot model whose motions tenon cannot
-// plan or time: arms on fixed mounts, or a base or arm joint without a speed. plan_execution
-// calls it first.
+// time: a mobile base or an arm joint without a speed (an arm on a fixed mount needs no base
+// speed). plan_execution calls it first.
 void check_model_can_execute(const robot::RobotModel& model);
 
 // Runs the plan in simulation: assigns the team (assign_team, which may throw InfeasibleError),

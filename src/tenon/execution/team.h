@@ -20,7 +20,8 @@ inline constexpr double kParkingGap = 0.5;
 robot::RobotConfiguration stow_configuration(const robot::RobotModel& model,
                                              const PlanarPose& base);
 
-// Where each robot stands before the plan runs: the problem's `robots.start`, or else the default
+// Where each robot stands before the plan runs: for arms on fixed mounts their mounts; the
+// problem's `robots.start`, or else the default
 // parking row: robots side by side along world x, facing +x, starting at the scene's smallest x,
 // kParkingGap apart, with the row kParkingClearance in front of (at smaller y than) everything
 // the scene holds (obstacles and every operation's parts).
@@ -69,7 +70,9 @@ struct TeamSchedule {
 // it first). The operations run in post-order of the assembly tree, producers before their
 // consumer; the producers of one operation by how many robots their subtrees need, most first
 // (Sethi-Ullman order; a hand-off needs one robot more), ties in input order. A free robot is the
-// one nearest (base to base) to where it is needed, ties by lowest index. Throws InfeasibleError
+// one nearest (base to base) to where it is needed, ties by lowest index. Arms on fixed mounts:
+// the arm of a configuration is the one on its mount (RobotModel::arm_of), and of the producers
+// one whose output an arm keeps runs after the siblings that need that arm. Throws InfeasibleError
 // naming the operation and input that no robot is free for, and what every robot is doing.
 TeamSchedule assign_team(const scene::Problem& problem, const plan::PlanDocument& plan);
 
