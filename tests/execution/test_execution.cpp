@@ -224,6 +224,52 @@ TEST(FixedArms, SmallArmsEveryMotionPlannedOnItsOwnMount) {
   EXPECT_EQ(to_json_text(execution), to_json_text(plan_execution(problem, plan, options)));
 }
 
+// The default plan of cell-arms (seed 1) uses arm 1 for long_a at corner_a, which it carries on
+// into join, and for short_b at corner_b: only corner_b's subtree first lets arm 1 serve both, so
+// the schedule must put it first although input order and Sethi-Ullman order say corner_a.
+TEST(ExecutionSlow, FixedArmsCellArmsSiblingOrderFreesTheKeepingArm) {
+  TempFolder folder;
+  const auto [problem, plan] = plan_of(kSource + "/examples/cell-arms.yaml", folder);
+  const robot::RobotModel& model = *problem.team.model;
+  const TeamSchedule schedule = assign_team(problem, plan);
+  ASSERT_EQ(schedule.steps.size(), problem.operations.size());
+  std::vector<std::string> order;
+  for (const OperationStep& step : schedule.steps) {
+    order.push_back(problem.operation(step.operation).name);
+    std::set<int> arms;
+    for (const InputTask& task : step.inputs) {
+      EXPECT_EQ(task.robot,
+                model.arm_of(planned_input(problem, plan, step.operation, task.input).q.base));
+      EXPECT_TRUE(arms.insert(task.robot).second) << order.back();
+    }
+  }
+  // Whatever the plan's arm choices, each operation after its producers, join last.
+  EXPECT_EQ(order.back(), "join");
+  const auto at = [&](const std::string& name) {
+    return std::find(order.begin(), order.end(), name) - order.begin();
+  };
+  EXPECT_LT(at("corner_a"), at("join"));
+  EXPECT_LT(at("corner_b"), at("join"));
+  EXPECT_LT(at("pick_long_a"), at("corner_a"));
+  EXPECT_LT(at("pick_short_b"), at("corner_b"));
+  // The arm that keeps half_a into join is the one of join's half_a configuration; when corner_b
+  // needs it as well, corner_b's subtree comes first.
+  const auto arm_in = [&](const std::string& operation, const std::string& assembly) {
+    for (const auto& planned : plan.operations) {
+      if (planned.name != operation) continue;
+      for (const auto& input : planned.inputs) {
+        if (input.assembly == assembly) return model.arm_of(input.q.base);
+      }
+    }
+    return -2;
+  };
+  const int keeper = arm_in("join", "half_a");
+  if (keeper == arm_in("corner_b", "long_b") || keeper == arm_in("corner_b", "short_b")) {
+    EXPECT_LT(at("corner_b"), at("corner_a"));
+  }
+  EXPECT_EQ(keeper, arm_in("corner_b", "short_b")) << "the plan no longer exercises the reorder";
+}
+
 TEST(FixedArms, StartPosesInTheProblemAreRefusedAtTheirLine) {
   const std::string small_arms = kSource + "/tests/data/small_arms.yaml";
   std::string text = tenon::testing::slurp(small_arms);
