@@ -270,6 +270,21 @@ TEST(ExecutionSlow, FixedArmsCellArmsSiblingOrderFreesTheKeepingArm) {
   EXPECT_EQ(keeper, arm_in("corner_b", "short_b")) << "the plan no longer exercises the reorder";
 }
 
+// small_arms' first plan regrasps short_a in the arm that picked it: no second arm can take it,
+// so the regrasp is refused by name (exit 3), not executed as a hand-off of an arm to itself.
+TEST(FixedArms, RegraspWithinOneArmIsRefusedNamingIt) {
+  TempFolder folder;
+  const std::string problem_file = kSource + "/tests/data/small_arms.yaml";
+  const std::string plan_file = (folder.path() / "plan.json").string();
+  ASSERT_EQ(
+      run_tenon({"plan", problem_file, "--target-regrasps", "1", "--out", plan_file}).exit_code, 0);
+  const auto result = run_tenon(
+      {"execute", problem_file, plan_file, "--out", (folder.path() / "execution.json").string()});
+  EXPECT_EQ(result.exit_code, 3) << result.err;
+  EXPECT_NE(result.err.find("the regrasp of 'short_a'"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("a hand-off needs two arms"), std::string::npos) << result.err;
+}
+
 TEST(FixedArms, StartPosesInTheProblemAreRefusedAtTheirLine) {
   const std::string small_arms = kSource + "/tests/data/small_arms.yaml";
   std::string text = tenon::testing::slurp(small_arms);

@@ -283,6 +283,18 @@ OperationStep Scheduler::staff(OperationId operation) {
   if (hand_off) {
     const int giver = step.inputs.front().robot;
     const InputIndex taken = consumer_input(op);
+    if (!model_.fixed_mounts().empty()) {
+      const int arm = model_.arm_of(planned_input(problem_, plan_, output.consumer, taken).q.base);
+      if (arm == giver) {
+        throw InfeasibleError(
+            "the regrasp of '" + output.name + "' between '" + op.name + "' and '" +
+            problem_.operation(output.consumer).name + "' keeps it in arm " +
+            std::to_string(arm + 1) +
+            " with another grasp: a hand-off needs two arms, and a regrasp within one fixed "
+            "arm (setting the assembly down and grasping it again) is not supported; plan "
+            "again with fewer regrasps");
+      }
+    }
     const int receiver =
         model_.fixed_mounts().empty()
             ? free_robot_near(location_[static_cast<std::size_t>(giver)], output.consumer, taken)
@@ -334,9 +346,8 @@ int Scheduler::free_robot_for(const PlanarPose& base, OperationId operation,
 void Scheduler::fail_arm_busy(int arm, OperationId operation, InputIndex input) const {
   const scene::Operation& op = problem_.operation(operation);
   throw InfeasibleError("operation '" + op.name + "' cannot be staffed: input '" +
-                        problem_.assembly(op.input(input).assembly).name +
-                        "' is planned for the arm on mount " + std::to_string(arm) +
-                        ", which still holds its input of '" +
+                        problem_.assembly(op.input(input).assembly).name + "' is planned for arm " +
+                        std::to_string(arm + 1) + ", which still holds its input of '" +
                         *holding_[static_cast<std::size_t>(arm)] +
                         "'; an arm on a fixed mount serves only its own mount, so this plan "
                         "cannot run in this order: plan again (a fixed arm is busy until the "
