@@ -356,22 +356,13 @@ std::vector<IkSolution> ChainRobot::inverse_kinematics(const Pose& X_WG,
 
 namespace {
 
-void check_resolution(const BasePlacementResolution& resolution) {
-  if (!(resolution.distance_step > 0) || !(resolution.yaw_step > 0)) {
-    std::ostringstream message;
-    message << "base placement resolution: expected distance_step > 0 and yaw_step > 0, got "
-            << resolution.distance_step << " and " << resolution.yaw_step;
-    throw InputError({}, message.str());
-  }
-}
-
 struct MapGrid {
   int distances = 0;
   int angles = 0;
 };
 
 MapGrid map_grid(const ReachabilityMap& map, const BasePlacementResolution& resolution) {
-  check_resolution(resolution);
+  check_base_placement_resolution(resolution);
   const double reach = map.max_reach();
   return {checked_sample_count(std::ceil(reach / resolution.distance_step), reach,
                                resolution.distance_step, kMaxSamplesPerAxis,

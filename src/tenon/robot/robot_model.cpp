@@ -1,8 +1,20 @@
 #include "tenon/robot/robot_model.h"
 
 #include <cmath>
+#include <sstream>
+
+#include "tenon/core/error.h"
 
 namespace tenon::robot {
+
+void check_base_placement_resolution(const BasePlacementResolution& resolution) {
+  if (!(resolution.distance_step > 0) || !(resolution.yaw_step > 0)) {
+    std::ostringstream message;
+    message << "base placement resolution: expected distance_step > 0 and yaw_step > 0, got "
+            << resolution.distance_step << " and " << resolution.yaw_step;
+    throw InputError({}, message.str());
+  }
+}
 
 std::vector<geometry::Primitive> GripperGeometry::fingers(double opening) const {
   // The inner faces sit exactly at +-opening/2; the boxes grow outward from there.

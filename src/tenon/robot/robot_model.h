@@ -72,6 +72,10 @@ struct BasePlacementResolution {
   double yaw_step = 10.0 * kPi / 180;  // base heading (rad)
 };
 
+// Refuses (InputError) a resolution whose steps are not positive: base_placements() of every
+// model calls it first.
+void check_base_placement_resolution(const BasePlacementResolution& resolution);
+
 // How fast the robot may move, for timing its motions: the base's speed along the floor (m/s) and
 // turning rate (rad/s), and each arm joint's speed (rad/s, in joint_limits() order).
 struct VelocityLimits {

@@ -444,15 +444,6 @@ struct ReachFamily {
 // Keeps joint 1 off its limits by this much (rad), and the reach off the ends of its intervals (m).
 constexpr double kPlacementMargin = 1e-7;
 
-void check_resolution(const BasePlacementResolution& resolution) {
-  if (!(resolution.distance_step > 0) || !(resolution.yaw_step > 0)) {
-    std::ostringstream message;
-    message << "base placement resolution: expected distance_step > 0 and yaw_step > 0, got "
-            << resolution.distance_step << " and " << resolution.yaw_step;
-    throw InputError({}, message.str());
-  }
-}
-
 // Samples the base placements of one gripper pose: for each horizontal line through the wrist
 // point, the reach along it (both branches), then the base yaw.
 class YouBot::PlacementSampler {
@@ -668,7 +659,7 @@ void YouBot::PlacementSampler::sample_yaws(const Vec3& axis, const Families& fam
 
 std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
                                                 const BasePlacementResolution& resolution) const {
-  check_resolution(resolution);
+  check_base_placement_resolution(resolution);
   return PlacementSampler(*this, X_WG, resolution).sample();
 }
 
@@ -676,7 +667,7 @@ std::vector<PlanarPose> YouBot::base_placements(const Pose& X_WG,
 // per line, a scan of the reach span and, per reach sample (a few more for interval ends), the
 // yaw window of both families.
 double YouBot::base_placement_work_bound(const BasePlacementResolution& resolution) const {
-  check_resolution(resolution);
+  check_base_placement_resolution(resolution);
   const double span = 2 * (kUpperArm + kForearm);
   const double lines = std::ceil(kTwoPi / resolution.yaw_step);
   const double scan = span / std::min(resolution.distance_step / 2, 0.005) + 2;
