@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <set>
 
 #include "tenon/core/error.h"
 #include "tenon/execution/world.h"
@@ -150,22 +149,15 @@ void Executor::start(const TeamSchedule& schedule) {
 
 // Every input no operation produces lies at its place from the start: a part at its pick pose.
 void Executor::place_raw_inputs() {
-  std::set<std::pair<std::size_t, std::size_t>> produced;  // (operation, input)
-  for (const auto& pair : problem_.sequential_pairs) {
-    produced.insert({pair.consumer.index(), pair.consumer_input.index()});
-  }
-  for (std::size_t o = 0; o < problem_.operations.size(); ++o) {
-    const scene::Operation& op = problem_.operations[o];
-    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
-      if (produced.count({o, i}) != 0) continue;
-      const scene::OperationInput& input = op.inputs[i];
-      const scene::Assembly& assembly = problem_.assembly(input.assembly);
-      WorldItem item{assembly.name, {}, {}};
-      for (const auto& placed : assembly.parts) {
-        item.parts.emplace_back(placed.part, op.X_WO * input.X_OI * placed.X_AP);
-      }
-      state_.items.push_back(std::move(item));
+  for (const auto& [operation, index] : scene::unproduced_inputs(problem_)) {
+    const scene::Operation& op = problem_.operation(operation);
+    const scene::OperationInput& input = op.input(index);
+    const scene::Assembly& assembly = problem_.assembly(input.assembly);
+    WorldItem item{assembly.name, {}, {}};
+    for (const auto& placed : assembly.parts) {
+      item.parts.emplace_back(placed.part, op.X_WO * input.X_OI * placed.X_AP);
     }
+    state_.items.push_back(std::move(item));
   }
 }
 

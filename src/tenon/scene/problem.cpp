@@ -1,6 +1,7 @@
 #include "tenon/scene/problem.h"
 
 #include <map>
+#include <set>
 
 #include "tenon/scene/grasps.h"
 
@@ -118,6 +119,20 @@ std::string MeshGraspStats::summary() const {
   if (!contacts_dropped.empty()) text += "; contacts dropped: " + contacts_dropped;
   if (!poses_dropped.empty()) text += "; poses dropped: " + poses_dropped;
   return text;
+}
+
+std::vector<OperationInputRef> unproduced_inputs(const Problem& problem) {
+  std::set<std::pair<std::size_t, std::size_t>> produced;  // (operation, input)
+  for (const auto& pair : problem.sequential_pairs) {
+    produced.insert({pair.consumer.index(), pair.consumer_input.index()});
+  }
+  std::vector<OperationInputRef> inputs;
+  for (std::size_t o = 0; o < problem.operations.size(); ++o) {
+    for (std::size_t i = 0; i < problem.operations[o].inputs.size(); ++i) {
+      if (produced.count({o, i}) == 0) inputs.push_back({OperationId(o), InputIndex(i)});
+    }
+  }
+  return inputs;
 }
 
 }  // namespace tenon::scene

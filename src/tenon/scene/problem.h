@@ -227,6 +227,14 @@ struct PlacedPart {
 };
 std::vector<PlacedPart> operation_parts(const Problem& problem, OperationId operation);
 
+// Every operation input that no operation produces (a part picked where it lies, say), in
+// operation then input order: what lies at its place when the plan starts.
+struct OperationInputRef {
+  OperationId operation;
+  InputIndex input;
+};
+std::vector<OperationInputRef> unproduced_inputs(const Problem& problem);
+
 }  // namespace tenon::scene
 
 template <>

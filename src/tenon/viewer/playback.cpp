@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "tenon/core/error.h"
@@ -255,21 +254,14 @@ Playback::Playback(const scene::Problem& problem, const ExecutionDocument& execu
   }
   // Where the execution starts: every input no operation produces lies at its place (a part at
   // its pick pose), as the execution planner and the validator place them.
-  std::set<std::pair<std::size_t, std::size_t>> produced;  // (operation, input)
-  for (const auto& pair : problem.sequential_pairs) {
-    produced.insert({pair.consumer.index(), pair.consumer_input.index()});
-  }
-  for (std::size_t o = 0; o < problem.operations.size(); ++o) {
-    const scene::Operation& op = problem.operations[o];
-    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
-      if (produced.count({o, i}) != 0) continue;
-      const scene::Assembly& assembly = problem.assembly(op.inputs[i].assembly);
-      for (const auto& placed : assembly.parts) {
-        PartPhase phase;
-        phase.X_WP = op.X_WO * op.inputs[i].X_OI * placed.X_AP;
-        phase.assembly = static_cast<int>(op.inputs[i].assembly.index());
-        phases_[placed.part.index()] = {phase};
-      }
+  for (const auto& [operation, index] : scene::unproduced_inputs(problem)) {
+    const scene::Operation& op = problem.operation(operation);
+    const scene::OperationInput& input = op.input(index);
+    for (const auto& placed : problem.assembly(input.assembly).parts) {
+      PartPhase phase;
+      phase.X_WP = op.X_WO * input.X_OI * placed.X_AP;
+      phase.assembly = static_cast<int>(input.assembly.index());
+      phases_[placed.part.index()] = {phase};
     }
   }
   for (const ExecutionEvent& event : execution.events) apply(event);
