@@ -372,7 +372,8 @@ TEST(Plan, RecordsEveryOptionAndTheDiscretization) {
                       "base_distance_step", "base_yaw_step", "grasp_step", "label_arc_consistency",
                       "local_search", "max_reroutes", "min_conflicts_passes", "min_conflicts_start",
                       "min_conflicts_steps", "min_conflicts_walk", "planner", "regrasp_cost",
-                      "restart_nodes", "seed", "target_regrasps", "time_limit", "value_order"}));
+                      "restart_nodes", "seed", "target_regrasps", "time_limit", "value_order",
+                      "warm_start_passes"}));
 }
 
 // The flags come from the parameter descriptions, checks included; a bad value is invalid input.

@@ -78,6 +78,24 @@ struct RandomTree : ConcurrentCompatibility {
       if (i == 0) return best;
     }
   }
+  // Every assignment that satisfies the tables, in counting order.
+  [[nodiscard]] std::vector<Assignment> all_solutions() const {
+    std::vector<Assignment> solutions;
+    for (const std::size_t size : domain) {
+      if (size == 0) return solutions;
+    }
+    std::vector<std::size_t> value(domain.size(), 0);
+    while (true) {
+      if (holds(value)) {
+        Assignment a(domain.size());
+        for (std::size_t x = 0; x < value.size(); ++x) a.assign(VariableId(x), ValueId(value[x]));
+        solutions.push_back(a);
+      }
+      std::size_t i = domain.size();
+      while (i > 0 && ++value[i - 1] == domain[i - 1]) value[--i] = 0;
+      if (i == 0) return solutions;
+    }
+  }
   [[nodiscard]] std::vector<std::size_t> values_of(const Assignment& a) const {
     std::vector<std::size_t> value;
     for (std::size_t x = 0; x < domain.size(); ++x) value.push_back(a.value(VariableId(x)).index());
@@ -280,6 +298,66 @@ TEST(TreeElimination, StoppedEarlyKeepsAPlanAndAProvenLowerBound) {
     }
   }
   EXPECT_GT(stopped, 50);
+}
+
+// Plans found elsewhere (a local search) seed the searches and may end the run early: the answer
+// is still the brute force's optimum, never worse than the best known plan, and a known plan that
+// costs nothing is the answer at once, with no search.
+TEST(TreeElimination, KnownPlansGiveTheSameOptimum) {
+  Rng rng(29);
+  int seeded = 0;
+  int ended_at_once = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 1);
+    build(*t, /*concurrent=*/trial % 3 == 0);
+    const auto solutions = t->all_solutions();
+    if (solutions.empty()) continue;
+    ++seeded;
+    TreeSolveOptions options;
+    options.threads = trial % 3 == 0 ? 2 : 1;
+    double known_least = std::numeric_limits<double>::infinity();
+    for (int k = 1 + static_cast<int>(rng.below(3)); k > 0; --k) {
+      options.known_plans.push_back(solutions[rng.index(solutions.size())]);
+      known_least = std::min(known_least, t->cost(t->values_of(options.known_plans.back())));
+    }
+    std::uint64_t searches = 0;
+    options.on_search = [&](std::uint64_t) { ++searches; };
+    const TreeOutcome outcome = solve_tree(t->tree, options);
+    ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, outcome, t->brute_force_optimum()));
+    EXPECT_LE(outcome.cost, known_least);
+    if (known_least == 0.0) {
+      EXPECT_EQ(searches, 0U);
+      ++ended_at_once;
+    }
+  }
+  EXPECT_GT(seeded, 150);
+  EXPECT_GT(ended_at_once, 20);
+}
+
+TEST(TreeElimination, RefusesAKnownPlanThatBreaksAHardConstraintOrIsIncomplete) {
+  Model model;
+  model.add_variable(std::vector<std::int64_t>{0, 1});
+  model.add_variable(std::vector<std::int64_t>{0, 1});
+  model.add_hard_constraint(VariableId(0), VariableId(1),
+                            std::make_shared<FunctionOracle>(
+                                [](VariableId, ValueId u, VariableId, ValueId v) { return u != v; }));
+  TreeCsp tree{&model, {{VariableId(0), VariableId(1)}}, {std::nullopt}, nullptr};
+  TreeSolveOptions options;
+  Assignment clash(2);
+  clash.assign(VariableId(0), ValueId(1));
+  clash.assign(VariableId(1), ValueId(1));
+  options.known_plans = {clash};
+  EXPECT_THROW(solve_tree(tree, options), Error);
+  Assignment partial(2);
+  partial.assign(VariableId(0), ValueId(0));
+  options.known_plans = {partial};
+  EXPECT_THROW(solve_tree(tree, options), Error);
+  Assignment fine(2);
+  fine.assign(VariableId(0), ValueId(0));
+  fine.assign(VariableId(1), ValueId(1));
+  options.known_plans = {fine};
+  EXPECT_EQ(solve_tree(tree, options).status, TreeStatus::kOptimal);
 }
 
 TEST(TreeElimination, RefusesMalformedTrees) {

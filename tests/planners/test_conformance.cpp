@@ -403,7 +403,8 @@ TEST(PlannerRegistry, TheSuiteRunsEveryPlannerAndEveryChoiceOfItsOptions) {
   EXPECT_EQ(labels, (std::vector<std::string>{
                         "anytime", "anytime_local_search_complete",
                         "anytime_local_search_decomposed", "anytime_value_order_shuffled",
-                        "anytime_min_conflicts_start_best", "naive", "exact"}));
+                        "anytime_min_conflicts_start_best", "naive", "exact",
+                        "exact_value_order_shuffled", "exact_min_conflicts_start_best"}));
 }
 
 }  // namespace

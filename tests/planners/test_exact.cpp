@@ -1,7 +1,10 @@
-// The exact planner: the same plan with any thread count, a proven lower bound when stopped early,
-// and the regrasp-cost minimum of the weighted problems checked against the naive planner.
+// The exact planner, with its warm start (the anytime planner first) and without it (the
+// elimination alone): the same plan with any thread count, a proven lower bound when stopped
+// early, and the regrasp-cost minimum of the weighted problems checked against the naive planner.
 
 #include <gtest/gtest.h>
+
+#include <tuple>
 
 #include "planners/budget.h"
 #include "planners/small_problems.h"
@@ -24,14 +27,24 @@ std::vector<std::string> problems() {
   return names;
 }
 
-class Exact : public ::testing::TestWithParam<std::string> {
+// A problem, and the warm start's passes (0: the elimination alone).
+using ExactCase = std::tuple<std::string, std::uint64_t>;
+
+class Exact : public ::testing::TestWithParam<ExactCase> {
  protected:
-  const tenon::testing::LoadedProblem& p() const { return loaded(data_file(GetParam() + ".yaml")); }
+  const tenon::testing::LoadedProblem& p() const {
+    return loaded(data_file(std::get<0>(GetParam()) + ".yaml"));
+  }
+  [[nodiscard]] PlannerOptions options(int threads) const {
+    PlannerOptions options;
+    options.threads = threads;
+    options.warm_start_passes = std::get<1>(GetParam());
+    return options;
+  }
 
   PlannerResult solve(int threads, PlannerBudget budget = {.solver_calls = kFinishCalls}) const {
     GraspCsp csp(p().problem, p().domains);
-    return solve_within(*make_planner(kExactPlanner), csp, {.threads = threads},
-                        {.budget = budget});
+    return solve_within(*make_planner(kExactPlanner), csp, options(threads), {.budget = budget});
   }
 };
 
@@ -69,7 +82,7 @@ TEST_P(Exact, AWorkBudgetStopsAtTheSamePointWithAnyThreads) {
 // query's statistics, so that benchmarks compare them with the other planners'.
 TEST_P(Exact, CountsItsCollisionQueries) {
   GraspCsp csp(p().problem, p().domains);
-  const PlannerResult result = solve_within(*make_planner(kExactPlanner), csp, {.threads = 1},
+  const PlannerResult result = solve_within(*make_planner(kExactPlanner), csp, options(1),
                                             {.budget = {.solver_calls = kFinishCalls}});
   ASSERT_TRUE(result.optimal);
   const auto& statistics = csp.collision_query().statistics();
@@ -112,8 +125,14 @@ TEST_P(Exact, StoppedEarlyTheBoundIsProven) {
   EXPECT_GT(stopped, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(SmallProblems, Exact, ::testing::ValuesIn(problems()),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(SmallProblems, Exact,
+                         ::testing::Combine(::testing::ValuesIn(problems()),
+                                            ::testing::Values(std::uint64_t{0}, std::uint64_t{2})),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) +
+                                  (std::get<1>(info.param) == 0 ? "_elimination_alone"
+                                                                : "_warm_start");
+                         });
 
 }  // namespace
 }  // namespace tenon::planners

@@ -113,7 +113,8 @@ TEST(Parameters, DefaultsAreThoseOfTheOptionStructs) {
                                                     {"min_conflicts_start", "aligned"},
                                                     {"restart_nodes", "32"},
                                                     {"max_reroutes", "2"},
-                                                    {"min_conflicts_passes", "16"}};
+                                                    {"min_conflicts_passes", "16"},
+                                                    {"warm_start_passes", "2"}};
   EXPECT_EQ(texts, expected);
   for (const Parameter& parameter : parameters()) {
     EXPECT_EQ(parameter.check(parameter.default_text()), "") << parameter.name;

@@ -105,6 +105,11 @@ class TreeSolver {
     StopReason stop_reason = StopReason::kNone;
   };
   bool solve_alone();
+  void start_from_known_plans();
+  [[nodiscard]] bool bound_meets_best() const {
+    return outcome_.best && outcome_.lower_bound >= outcome_.cost - 1e-9 * std::max(1.0, outcome_.cost);
+  }
+  std::vector<ClusterSolution> known_solutions(std::size_t c, const ClusterCosts& costs) const;
   AloneOutcome search_alone(std::size_t c);
   void count_checks(const RowCache& rows) {
     std::lock_guard guard(search_lock_);
@@ -242,9 +247,18 @@ std::vector<Bitset> TreeSolver::full_domains(const RowCache& rows) const {
 TreeOutcome TreeSolver::solve() {
   check_tree();
   tables_.assign(tree_.clusters.size(), {});
-  if (solve_alone()) {
+  bool started = true;
+  if (options_.known_plans.empty()) {
+    started = solve_alone();
+  } else {
+    start_from_known_plans();
+  }
+  if (started) {
     bool complete = true;
     for (const std::size_t c : order_) {
+      // Costs are never negative, so a plan as cheap as the bound is optimal: no cluster left
+      // needs eliminating.
+      if (bound_meets_best()) break;
       if (!eliminate(c)) {
         complete = false;
         break;
@@ -291,6 +305,48 @@ bool TreeSolver::solve_alone() {
   outcome_.cost = tree_cost(tree_, alone_);
   if (options_.on_improvement) options_.on_improvement(alone_, outcome_.cost);
   return true;
+}
+
+// The known plans instead of phase 1: each is checked against every hard constraint, and the
+// cheapest becomes the best plan and the base of the plans read off later.
+void TreeSolver::start_from_known_plans() {
+  for (const Assignment& plan : options_.known_plans) {
+    if (plan.size() != model_.num_variables() || !plan.complete()) {
+      throw Error("solve_tree: a known plan does not assign every variable");
+    }
+    for (std::size_t h = 0; h < model_.num_hard_constraints(); ++h) {
+      const auto& constraint = model_.hard_constraint(HardConstraintId(h));
+      if (!model_.consistent(HardConstraintId(h), constraint.first, plan.value(constraint.first),
+                             plan.value(constraint.second))) {
+        throw Error("solve_tree: a known plan breaks a hard constraint");
+      }
+    }
+    const double cost = tree_cost(tree_, plan);
+    if (outcome_.best && cost >= outcome_.cost) continue;
+    outcome_.best = plan;
+    outcome_.cost = cost;
+  }
+  alone_ = *outcome_.best;
+}
+
+// The known plans' values in cluster c, at the costs of c's values, cheapest first (the first of
+// equal ones kept first), each assignment once.
+std::vector<ClusterSolution> TreeSolver::known_solutions(std::size_t c,
+                                                         const ClusterCosts& costs) const {
+  std::vector<ClusterSolution> solutions;
+  for (const Assignment& plan : options_.known_plans) {
+    ClusterSolution solution;
+    for (const VariableId x : tree_.clusters[c]) solution.values.push_back(plan.value(x).index());
+    const bool seen = std::any_of(solutions.begin(), solutions.end(), [&](const auto& s) {
+      return s.values == solution.values;
+    });
+    if (seen) continue;
+    solution.cost = costs.total(solution.values);
+    solutions.push_back(std::move(solution));
+  }
+  std::stable_sort(solutions.begin(), solutions.end(),
+                   [](const auto& a, const auto& b) { return a.cost < b.cost; });
+  return solutions;
 }
 
 // Some assignment of cluster c; from any thread.
@@ -375,11 +431,19 @@ bool TreeSolver::eliminate(std::size_t c) {
 bool TreeSolver::find_least(std::size_t c, RowCache& rows, const ClusterCosts& costs) {
   ClusterSearch search(rows, costs, options_.stop);
   const auto keep = [&](const ClusterSolution& s) { record(c, s, kInfinity, nullptr); };
-  Rng rng = probe_rng(c, -2);
-  std::optional<ClusterSolution> least =
-      search.probe(full_domains(rows), kInfinity, kProbeNodes, &rng);
-  count_search(search.nodes());
-  if (least) keep(*least);
+  std::optional<ClusterSolution> least;
+  // A known plan's part in c is a first bound where a dive could take long to find any (the
+  // grids' five-robot cells); the dive is for the clusters without one.
+  for (const ClusterSolution& known : known_solutions(c, costs)) {
+    keep(known);
+    if (!least) least = known;
+  }
+  if (!least) {
+    Rng rng = probe_rng(c, -2);
+    least = search.probe(full_domains(rows), kInfinity, kProbeNodes, &rng);
+    count_search(search.nodes());
+    if (least) keep(*least);
+  }
   const bool finished =
       search.run(full_domains(rows), least ? least->cost : kInfinity, false, keep);
   count_search(search.nodes());

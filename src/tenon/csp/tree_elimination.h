@@ -65,6 +65,12 @@ struct TreeSolveOptions {
   std::function<void(double)> on_lower_bound;
   // Each finished search of one cluster and the nodes it used; one call at a time.
   std::function<void(std::uint64_t)> on_search;
+  // Complete assignments that satisfy every hard constraint, found by other means (a local
+  // search). With some, the clusters are not solved alone first: the cheapest is the plan to beat
+  // and the base of every plan read off, and each one's values in a cluster seed that cluster's
+  // searches (a first bound for f*, and f(C, l) for every label they take). A plan that breaks a
+  // hard constraint or leaves a variable unassigned is an Error.
+  std::vector<Assignment> known_plans;
 };
 
 enum class TreeStatus {
@@ -100,8 +106,9 @@ struct TreeOutcome {
 // demand, cached and mirrored (the constraints are symmetric), forward checking, cost pruning, and
 // arc consistency with residual supports: on small domains while a first assignment is sought,
 // maintained on all domains while a label's f(C, l) is proven. The
-// best plan is read off from the root down after each cluster. The result does not depend on the
-// thread count. Throws Error when the tree is malformed.
+// best plan is read off from the root down after each cluster. The run ends as optimal as soon as
+// the proven lower bound reaches the best plan's cost (at once when a known plan costs nothing).
+// The result does not depend on the thread count. Throws Error when the tree is malformed.
 TreeOutcome solve_tree(const TreeCsp& tree, const TreeSolveOptions& options);
 
 }  // namespace tenon::csp

@@ -136,4 +136,9 @@ std::size_t RobotCollisionQuery::memo_bytes() const {
   return bytes;
 }
 
+void RobotCollisionQuery::release_memo() {
+  for (auto& table : tables_) table.reset();
+  dense_bytes_ = 0;
+}
+
 }  // namespace tenon::domain

@@ -52,6 +52,9 @@ class RobotCollisionQuery {
   void count_external(const Statistics& answered);
   // Bytes held by the memo tables.
   [[nodiscard]] std::size_t memo_bytes() const;
+  // Frees the memo tables, for a caller that asks no more questions through the memo (the exact
+  // planner after its warm start). Answers are asked again if needed; none changes.
+  void release_memo();
 
  private:
   // 2 bits per (u, v): 0 unknown, 1 free, 2 collide.

@@ -250,12 +250,15 @@ class ExactPlanner final : public Planner {
 
  protected:
   void run(Run& run) override {
+    std::vector<csp::Assignment> known_plans;
+    if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans)) return;
     const csp::TreeCsp base = grasp_tree(run.csp);
     const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains(),
                                                run.csp.problem().team.model->bodies());
     csp::TreeCsp tree = base;
     tree.compatibility = &compatibility;
     csp::TreeSolveOptions options;
+    options.known_plans = std::move(known_plans);
     options.threads = thread_count(run.options);
     options.stop = run.stop();
     options.on_improvement = [&run](const csp::Assignment& plan, double) {
@@ -273,6 +276,78 @@ class ExactPlanner final : public Planner {
   }
 
  private:
+  // The outer run's stop for the warm start, which also passes the inner run's new work on to the
+  // outer run's counters at every check, so that a work budget of the outer run counts the warm
+  // start too. The inner run checks it from its own thread only.
+  class WarmStartStop final : public StopCondition {
+   public:
+    WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner)
+        : outer_(outer), inner_(std::move(inner)) {}
+
+    [[nodiscard]] StopReason check() const override {
+      const std::uint64_t calls = inner_->solver_calls(), nodes = inner_->search_nodes();
+      if (calls > calls_seen_) {
+        outer_.count_solver_calls(calls - calls_seen_, nodes - nodes_seen_);
+        calls_seen_ = calls;
+        nodes_seen_ = nodes;
+      }
+      return outer_.stop_reason();
+    }
+
+   private:
+    Run& outer_;
+    std::shared_ptr<const PlannerProgress> inner_;
+    mutable std::uint64_t calls_seen_ = 0, nodes_seen_ = 0;
+  };
+
+  // Hands every better plan of the warm start to the outer run at once (the progress line and an
+  // interrupt see it) and keeps it for the elimination.
+  class WarmStartObserver final : public PlannerObserver {
+   public:
+    WarmStartObserver(Run& outer, std::vector<csp::Assignment>& plans)
+        : outer_(outer), plans_(plans) {}
+    void on_new_best(const plan::TracePoint& /*point*/, const csp::Assignment& best) override {
+      plans_.push_back(best);
+      outer_.offer(best, outer_.csp.transfer_count(best));
+    }
+    void on_progress(int /*best_regrasps*/, int transfers_imposed, double /*seconds*/) override {
+      outer_.progress(transfers_imposed);
+    }
+
+   private:
+    Run& outer_;
+    std::vector<csp::Assignment>& plans_;
+  };
+
+  // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, until it
+  // gives up on fewer regrasps: on the grids it finds plans far cheaper than the elimination's first
+  // ones within seconds, and a plan that costs nothing needs no proof. False when the run
+  // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
+  // to the elimination, which explains an infeasible operation.
+  static bool warm_start(Run& run, std::vector<csp::Assignment>& plans) {
+    PlannerOptions inner_options = run.options;
+    inner_options.local_search = LocalSearch::kMinConflicts;
+    inner_options.min_conflicts_passes = run.options.warm_start_passes;
+    auto inner_progress = std::make_shared<PlannerProgress>();
+    auto stop = std::make_shared<WarmStartStop>(run, inner_progress);
+    WarmStartObserver observer(run, plans);
+    const auto anytime = make_planner(kAnytimePlanner);
+    const PlannerResult inner = anytime->solve(run.csp, inner_options, stop, &observer,
+                                               inner_progress);
+    static_cast<void>(stop->check());  // passes on the last calls' work
+    // The elimination asks its own questions, without the memo.
+    run.csp.collision_query().release_memo();
+    if (const StopReason reason = run.stop_reason(); reason != StopReason::kNone) {
+      run.result.stopped_by = reason;
+      return false;
+    }
+    if (inner.status == PlannerResult::Status::kPlanFound && inner.regrasp_cost == 0.0) {
+      run.result.optimal = true;  // nothing costs less than nothing
+      return false;
+    }
+    return true;
+  }
+
   static void finish(Run& run, const csp::TreeOutcome& outcome) {
     switch (outcome.status) {
       case csp::TreeStatus::kOptimal:
@@ -320,12 +395,14 @@ const PlannerInfo& exact_planner_info() {
   static const PlannerInfo info{
       .name = kExactPlanner,
       .help =
-          "cluster-tree elimination over the assembly tree, leaves to root: the all-regrasps "
-          "plan first, then better ones; a finished run is optimal, a stopped one gives a proven "
-          "lower bound",
+          "Algorithm 1 with min-conflicts first for good plans, then cluster-tree elimination over "
+          "the assembly tree, leaves to root, for the proof; a finished run is optimal, a stopped "
+          "one gives a proven lower bound",
       .anytime = true,
       .proves_optimality = [](const PlannerOptions&) { return true; },
-      .parameters = {},
+      // The warm start's, which is the anytime planner with min-conflicts.
+      .parameters = {"warm_start_passes", "min_conflicts_steps", "min_conflicts_walk",
+                     "value_order", "min_conflicts_start", "restart_nodes", "max_reroutes"},
       .make = [] { return std::make_unique<ExactPlanner>(); },
   };
   return info;

@@ -50,6 +50,11 @@ struct PlannerOptions {
   // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
   // paper's start, the best plan as it is.
   bool align_labels = true;
+  // Exact: the anytime planner (with min-conflicts, whatever local_search says) runs first, with
+  // this many passes over the n-combinations of one n before it gives up (min_conflicts_passes);
+  // its plans are the ones to beat and seed the elimination. 0: off, the elimination starts from
+  // every operation solved alone.
+  std::uint64_t warm_start_passes = 2;
   // Threads of the planners that use several (exact); 0: one per hardware core. The result does
   // not depend on it, so it is not recorded with the other options.
   int threads = 0;

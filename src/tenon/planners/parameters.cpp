@@ -203,6 +203,11 @@ std::vector<Parameter> make_planner_parameters() {
                        "with new random choices, before it gives up on fewer regrasps (1: the "
                        "paper's single pass)"),
                  0.0, true),
+      field("warm_start_passes", &PlannerOptions::warm_start_passes,
+            "exact: the anytime planner (min-conflicts) runs first, giving up on fewer regrasps "
+            "after this many passes over all n-combinations for one n; its plans bound and seed "
+            "the elimination, and a plan as cheap as the proven bound ends the run (0: no warm "
+            "start)"),
   };
 }
 

@@ -82,9 +82,9 @@ void Planner::Run::progress(int transfers_imposed) {
   if (observer_) observer_->on_progress(result.regrasps, transfers_imposed, seconds());
 }
 
-void Planner::Run::count_solver_call(std::uint64_t nodes) {
-  ++result.solver_calls;
-  if (progress_) progress_->record_solver_call(nodes);
+void Planner::Run::count_solver_calls(std::uint64_t calls, std::uint64_t nodes) {
+  result.solver_calls += calls;
+  if (progress_) progress_->record_solver_calls(calls, nodes);
 }
 
 PlannerResult Planner::solve(GraspCsp& csp, const PlannerOptions& options,

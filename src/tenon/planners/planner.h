@@ -63,9 +63,10 @@ class PlannerProgress {
     last_improvement_.store(seconds);
   }
   // One finished call of a CSP solver and the search nodes it used (values tried or repair steps).
-  void record_solver_call(std::uint64_t nodes) {
+  void record_solver_call(std::uint64_t nodes) { record_solver_calls(1, nodes); }
+  void record_solver_calls(std::uint64_t calls, std::uint64_t nodes) {
     search_nodes_.fetch_add(nodes);
-    solver_calls_.fetch_add(1);
+    solver_calls_.fetch_add(calls);
   }
   // Called by Planner::solve: the work counters count one run.
   void start() {
@@ -148,7 +149,9 @@ class Planner {
     void raise_lower_bound(double bound);
     void progress(int transfers_imposed);
     // Counts one finished solver call (PlannerResult::solver_calls and the shared progress).
-    void count_solver_call(std::uint64_t nodes);
+    void count_solver_call(std::uint64_t nodes) { count_solver_calls(1, nodes); }
+    // Counts finished calls of a planner run inside this one.
+    void count_solver_calls(std::uint64_t calls, std::uint64_t nodes);
     [[nodiscard]] const std::optional<csp::Assignment>& best() const { return result.best; }
 
     PlannerResult result;
