@@ -13,6 +13,11 @@ namespace {
 // every run, so answers and plans do not depend on it.
 constexpr std::size_t kMaxDenseTableBytes = std::size_t{64} << 20;
 constexpr std::size_t kDenseBudgetBytes = std::size_t{256} << 20;
+// The most answers all hash maps keep together (about 40 bytes each, some 320 MB). Past it they
+// are all emptied and fill again with the answers asked from then on: a long run on the grids
+// asks about ever new pairs, and kept them all took more than 4 GB on Grid-4x4. When they are
+// emptied depends only on the questions asked, so answers and plans do not depend on it.
+constexpr std::size_t kSparseBudgetEntries = std::size_t{8} << 20;
 }  // namespace
 
 RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
@@ -76,9 +81,16 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
 void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool collide) {
   if (memo.dense) {
     memo.packed[cell >> 2] |= static_cast<std::uint8_t>((collide ? 2 : 1) << ((cell & 3) * 2));
-  } else {
-    memo.sparse.emplace(cell, collide);
+    return;
   }
+  if (sparse_entries_ >= kSparseBudgetEntries) {
+    for (auto& table : tables_) {
+      if (table && !table->dense) table->sparse = {};
+    }
+    sparse_entries_ = 0;
+    ++statistics_.memo_flushes;
+  }
+  if (memo.sparse.emplace(cell, collide).second) ++sparse_entries_;
 }
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
@@ -139,6 +151,7 @@ std::size_t RobotCollisionQuery::memo_bytes() const {
 void RobotCollisionQuery::release_memo() {
   for (auto& table : tables_) table.reset();
   dense_bytes_ = 0;
+  sparse_entries_ = 0;
 }
 
 }  // namespace tenon::domain

@@ -16,7 +16,7 @@ namespace tenon::domain {
 // with the two robots' bodies from a BodyPoseCache of bounded size. Answers are memoized in a
 // table per variable pair, allocated on first use: two bits per value pair while that is small
 // enough and all such tables fit a budget, beyond it a hash map that keeps only the answers past
-// the broad phase (most pairs of large domains end at the broad phase, which costs about what a
+// the broad phase, all hash maps within a budget of entries (most pairs of large domains end at the broad phase, which costs about what a
 // lookup costs, and keeping them all took gigabytes on Stairs-25).
 //
 // Not thread-safe: one instance per thread (it memoizes). The Domains must outlive it.
@@ -44,6 +44,7 @@ class RobotCollisionQuery {
     std::uint64_t memo_hits = 0;
     std::uint64_t broad_phase_rejects = 0;
     std::uint64_t narrow_phase_queries = 0;
+    std::uint64_t memo_flushes = 0;  // times the hash maps were emptied to stay in budget
   };
   // The body poses of the values the narrow phase compared.
   [[nodiscard]] const BodyPoseCache& body_poses() const { return poses_; }
@@ -65,7 +66,7 @@ class RobotCollisionQuery {
     bool dense = false;
   };
   PairTable& table(VariableId x, VariableId y);
-  static void remember(PairTable& memo, std::size_t cell, bool collide);
+  void remember(PairTable& memo, std::size_t cell, bool collide);
   // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
   [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
 
@@ -76,6 +77,7 @@ class RobotCollisionQuery {
   mutable BodyPoseCache poses_;                     // posing a value changes no answer
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
   std::size_t dense_bytes_ = 0;                     // of the dense tables
+  std::size_t sparse_entries_ = 0;                  // in all hash maps
   Statistics statistics_;
 };
 
