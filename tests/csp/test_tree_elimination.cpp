@@ -340,8 +340,8 @@ TEST(TreeElimination, RefusesAKnownPlanThatBreaksAHardConstraintOrIsIncomplete) 
   model.add_variable(std::vector<std::int64_t>{0, 1});
   model.add_variable(std::vector<std::int64_t>{0, 1});
   model.add_hard_constraint(VariableId(0), VariableId(1),
-                            std::make_shared<FunctionOracle>(
-                                [](VariableId, ValueId u, VariableId, ValueId v) { return u != v; }));
+                            std::make_shared<FunctionOracle>([](VariableId, ValueId u, VariableId,
+                                                                ValueId v) { return u != v; }));
   TreeCsp tree{&model, {{VariableId(0), VariableId(1)}}, {std::nullopt}, nullptr};
   TreeSolveOptions options;
   Assignment clash(2);

@@ -400,11 +400,11 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerConformance, ::testing::ValuesIn(al
 TEST(PlannerRegistry, TheSuiteRunsEveryPlannerAndEveryChoiceOfItsOptions) {
   std::vector<std::string> labels;
   for (const auto& variant : all_variants()) labels.push_back(variant.label());
-  EXPECT_EQ(labels, (std::vector<std::string>{
-                        "anytime", "anytime_local_search_complete",
-                        "anytime_local_search_decomposed", "anytime_value_order_shuffled",
-                        "anytime_min_conflicts_start_best", "naive", "exact",
-                        "exact_value_order_shuffled", "exact_min_conflicts_start_best"}));
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{
+                "anytime", "anytime_local_search_complete", "anytime_local_search_decomposed",
+                "anytime_value_order_shuffled", "anytime_min_conflicts_start_best", "naive",
+                "exact", "exact_value_order_shuffled", "exact_min_conflicts_start_best"}));
 }
 
 }  // namespace

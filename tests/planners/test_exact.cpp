@@ -129,9 +129,9 @@ INSTANTIATE_TEST_SUITE_P(SmallProblems, Exact,
                          ::testing::Combine(::testing::ValuesIn(problems()),
                                             ::testing::Values(std::uint64_t{0}, std::uint64_t{2})),
                          [](const auto& info) {
-                           return std::get<0>(info.param) +
-                                  (std::get<1>(info.param) == 0 ? "_elimination_alone"
-                                                                : "_warm_start");
+                           return std::get<0>(info.param) + (std::get<1>(info.param) == 0
+                                                                 ? "_elimination_alone"
+                                                                 : "_warm_start");
                          });
 
 }  // namespace

@@ -107,7 +107,8 @@ class TreeSolver {
   bool solve_alone();
   void start_from_known_plans();
   [[nodiscard]] bool bound_meets_best() const {
-    return outcome_.best && outcome_.lower_bound >= outcome_.cost - 1e-9 * std::max(1.0, outcome_.cost);
+    return outcome_.best &&
+           outcome_.lower_bound >= outcome_.cost - 1e-9 * std::max(1.0, outcome_.cost);
   }
   std::vector<ClusterSolution> known_solutions(std::size_t c, const ClusterCosts& costs) const;
   AloneOutcome search_alone(std::size_t c);
@@ -337,9 +338,8 @@ std::vector<ClusterSolution> TreeSolver::known_solutions(std::size_t c,
   for (const Assignment& plan : options_.known_plans) {
     ClusterSolution solution;
     for (const VariableId x : tree_.clusters[c]) solution.values.push_back(plan.value(x).index());
-    const bool seen = std::any_of(solutions.begin(), solutions.end(), [&](const auto& s) {
-      return s.values == solution.values;
-    });
+    const bool seen = std::any_of(solutions.begin(), solutions.end(),
+                                  [&](const auto& s) { return s.values == solution.values; });
     if (seen) continue;
     solution.cost = costs.total(solution.values);
     solutions.push_back(std::move(solution));

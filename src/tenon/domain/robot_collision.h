@@ -16,8 +16,9 @@ namespace tenon::domain {
 // with the two robots' bodies from a BodyPoseCache of bounded size. Answers are memoized in a
 // table per variable pair, allocated on first use: two bits per value pair while that is small
 // enough and all such tables fit a budget, beyond it a hash map that keeps only the answers past
-// the broad phase, all hash maps within a budget of entries (most pairs of large domains end at the broad phase, which costs about what a
-// lookup costs, and keeping them all took gigabytes on Stairs-25).
+// the broad phase, all hash maps within a budget of entries (most pairs of large domains end at the
+// broad phase, which costs about what a lookup costs, and keeping them all took gigabytes on
+// Stairs-25).
 //
 // Not thread-safe: one instance per thread (it memoizes). The Domains must outlive it.
 class RobotCollisionQuery {

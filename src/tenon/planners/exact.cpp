@@ -320,8 +320,8 @@ class ExactPlanner final : public Planner {
   };
 
   // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, until it
-  // gives up on fewer regrasps: on the grids it finds plans far cheaper than the elimination's first
-  // ones within seconds, and a plan that costs nothing needs no proof. False when the run
+  // gives up on fewer regrasps: on the grids it finds plans far cheaper than the elimination's
+  // first ones within seconds, and a plan that costs nothing needs no proof. False when the run
   // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
   // to the elimination, which explains an infeasible operation.
   static bool warm_start(Run& run, std::vector<csp::Assignment>& plans) {
@@ -332,8 +332,8 @@ class ExactPlanner final : public Planner {
     auto stop = std::make_shared<WarmStartStop>(run, inner_progress);
     WarmStartObserver observer(run, plans);
     const auto anytime = make_planner(kAnytimePlanner);
-    const PlannerResult inner = anytime->solve(run.csp, inner_options, stop, &observer,
-                                               inner_progress);
+    const PlannerResult inner =
+        anytime->solve(run.csp, inner_options, stop, &observer, inner_progress);
     static_cast<void>(stop->check());  // passes on the last calls' work
     // The elimination asks its own questions, without the memo.
     run.csp.collision_query().release_memo();
