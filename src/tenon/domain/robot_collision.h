@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -12,7 +13,8 @@ namespace tenon::domain {
 
 // "Do value u of variable x and value v of variable y put their robots in collision?" — the
 // constraint every solver asks millions of times. Answered by a whole-robot AABB reject (the
-// domains keep one box per value), then per-body AABB rejects and FCL on the link primitives,
+// domains keep one box per value), then per-body AABB rejects, a separating-axis test that proves
+// most overlapping box pairs apart, and FCL on the link primitives it leaves,
 // with the two robots' bodies from a BodyPoseCache of bounded size. Answers are memoized in a
 // table per variable pair, allocated on first use: two bits per value pair while that is small
 // enough and all such tables fit a budget, beyond it a hash map that keeps only the answers past
@@ -61,7 +63,14 @@ class RobotCollisionQuery {
  private:
   // 2 bits per (u, v): 0 unknown, 1 free, 2 collide.
   struct PairTable {
-    std::vector<std::uint8_t> packed;                // dense when small enough
+    // Dense when small enough: zeroed by calloc, whose large blocks are fresh pages that the
+    // system zeroes when first touched, so a table costs only the pages its answers reach (a
+    // zeroing pass over each new table took a tenth of a staircase run).
+    struct FreeBytes {
+      void operator()(std::uint8_t* bytes) const { std::free(bytes); }
+    };
+    std::unique_ptr<std::uint8_t[], FreeBytes> packed;
+    std::size_t packed_bytes = 0;
     std::unordered_map<std::uint64_t, bool> sparse;  // otherwise
     std::size_t columns = 0;
     bool dense = false;

@@ -5,92 +5,13 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
-#include <span>
 #include <thread>
-#include <variant>
 
 #include "tenon/csp/tree_elimination.h"
 #include "tenon/planners/planner.h"
 
 namespace tenon::planners {
 namespace {
-
-// Separation with this much room (m) is certain: FCL reports touching boxes as colliding, never
-// boxes this far apart.
-constexpr double kApartMargin = 1e-6;
-// Added to |R| so that near-parallel edges, whose cross product is near zero, cannot make an axis
-// look separating by rounding (Ericson, Real-Time Collision Detection, 4.4.1).
-constexpr double kParallelSlack = 1e-9;
-
-// Whether two boxes (half extents, world poses) are proven apart by a separating axis among the
-// 15 of the two boxes; false when no axis proves it, for FCL to decide. Most pairs of posed robots
-// whose boxes overlap are apart; proving it here costs a fraction of FCL's box-box test, which
-// also computes contact points.
-bool boxes_apart(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const Pose& X_WB) {
-  const Mat3 R = X_WA.linear().transpose() * X_WB.linear();
-  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
-  const Mat3 absR = (R.cwiseAbs().array() + kParallelSlack).matrix();
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(t[i]) > half_a[i] + half_b.dot(absR.row(i)) + kApartMargin) return true;
-  }
-  for (int j = 0; j < 3; ++j) {
-    if (std::abs(t.dot(R.col(j))) > half_a.dot(absR.col(j)) + half_b[j] + kApartMargin) {
-      return true;
-    }
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-    for (int j = 0; j < 3; ++j) {
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double ra = half_a[i1] * absR(i2, j) + half_a[i2] * absR(i1, j);
-      const double rb = half_b[j1] * absR(i, j2) + half_b[j2] * absR(i, j1);
-      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb + kApartMargin) return true;
-    }
-  }
-  return false;
-}
-
-// geometry::intersects on two bodies, primitive pair by primitive pair in the same order with the
-// same poses and boxes, with box pairs proven apart skipped before FCL: the same answer.
-bool bodies_intersect(const geometry::CollisionBody& a, const Pose& X_WA,
-                      const geometry::CollisionBody& b, const Pose& X_WB) {
-  if (a.empty() || b.empty()) return false;
-  if (!a.local_aabb().transformed(X_WA).overlaps(b.local_aabb().transformed(X_WB))) return false;
-  for (std::size_t i = 0; i < a.shapes().size(); ++i) {
-    const Pose X_WSa = X_WA * a.primitives()[i].X_FS;
-    const geometry::Aabb box_a = a.shapes()[i].local_aabb().transformed(X_WSa);
-    const auto* cuboid_a = std::get_if<geometry::Box>(&a.primitives()[i].shape);
-    for (std::size_t j = 0; j < b.shapes().size(); ++j) {
-      const Pose X_WSb = X_WB * b.primitives()[j].X_FS;
-      if (!box_a.overlaps(b.shapes()[j].local_aabb().transformed(X_WSb))) continue;
-      const auto* cuboid_b = std::get_if<geometry::Box>(&b.primitives()[j].shape);
-      if (cuboid_a != nullptr && cuboid_b != nullptr &&
-          boxes_apart(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
-        continue;
-      }
-      if (geometry::intersects(a.shapes()[i], X_WSa, b.shapes()[j], X_WSb)) return true;
-    }
-  }
-  return false;
-}
-
-// RobotCollisionQuery::bodies_collide with bodies_intersect for the bodies.
-bool robots_collide(std::span<const robot::RobotBody> bodies, const robot::WorldBodies& posed_u,
-                    const robot::WorldBodies& posed_v) {
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const auto& box_i = posed_u.body_aabbs[i];
-    if (!box_i.overlaps(posed_v.robot_aabb)) continue;
-    for (std::size_t j = 0; j < bodies.size(); ++j) {
-      if (!box_i.overlaps(posed_v.body_aabbs[j])) continue;
-      if (bodies_intersect(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
-                           posed_v.X_WB[j])) {
-        return true;
-      }
-    }
-  }
-  return false;
-}
 
 // Robots posed on first use and kept for the variables of the operations being solved, at most
 // kCapacity values at once (about 2.3 KB each for the youBot); past that a value is posed again
@@ -151,12 +72,8 @@ class PosedValues {
 // value. Counts what it answered, for the query's statistics.
 class CollisionCompatibility final : public csp::ConcurrentCompatibility {
  public:
-  CollisionCompatibility(const domain::RobotCollisionQuery& query, const domain::Domains& domains,
-                         std::span<const robot::RobotBody> bodies)
-      : query_(query),
-        domains_(domains),
-        bodies_(bodies.first(domains.bodies_per_robot)),
-        posed_(query, domains) {}
+  CollisionCompatibility(const domain::RobotCollisionQuery& query, const domain::Domains& domains)
+      : query_(query), domains_(domains), posed_(query, domains) {}
 
   bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) const override {
     queries_.fetch_add(1, std::memory_order_relaxed);
@@ -166,7 +83,7 @@ class CollisionCompatibility final : public csp::ConcurrentCompatibility {
     }
     narrow_phase_.fetch_add(1, std::memory_order_relaxed);
     robot::WorldBodies scratch_u, scratch_v;
-    return !robots_collide(bodies_, posed_.get(x, u, scratch_u), posed_.get(y, v, scratch_v));
+    return !query_.bodies_collide(posed_.get(x, u, scratch_u), posed_.get(y, v, scratch_v));
   }
 
   void answer_row(VariableId x, ValueId u, VariableId y, const csp::Bitset& asked,
@@ -184,7 +101,7 @@ class CollisionCompatibility final : public csp::ConcurrentCompatibility {
       if (!free) {
         ++narrow;
         if (posed_u == nullptr) posed_u = &posed_.get(x, u, scratch_u);
-        free = !robots_collide(bodies_, *posed_u, posed_.get(y, ValueId(v), scratch_v));
+        free = !query_.bodies_collide(*posed_u, posed_.get(y, ValueId(v), scratch_v));
       }
       if (!free) continue;
       consistent.set(v);
@@ -210,7 +127,6 @@ class CollisionCompatibility final : public csp::ConcurrentCompatibility {
  private:
   const domain::RobotCollisionQuery& query_;
   const domain::Domains& domains_;
-  std::span<const robot::RobotBody> bodies_;
   PosedValues posed_;
   mutable std::atomic<std::uint64_t> queries_{0};
   mutable std::atomic<std::uint64_t> broad_phase_rejects_{0};
@@ -253,8 +169,7 @@ class ExactPlanner final : public Planner {
     std::vector<csp::Assignment> known_plans;
     if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans)) return;
     const csp::TreeCsp base = grasp_tree(run.csp);
-    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains(),
-                                               run.csp.problem().team.model->bodies());
+    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
     csp::TreeCsp tree = base;
     tree.compatibility = &compatibility;
     csp::TreeSolveOptions options;
