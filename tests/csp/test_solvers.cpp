@@ -122,6 +122,29 @@ TEST(Propagation, RefutesOnlyInfeasibleProblems) {
   }
 }
 
+// Imposed constraints only ask for equal labels, so on labels alone propagation is complete:
+// it refutes exactly the instances that have no solution once their hard constraints are
+// dropped (the judge counts those from its own tables).
+TEST(Propagation, OnLabelsAloneRefutesExactlyWhatTheHardConstraintsDoNotDecide) {
+  int refuted = 0;
+  int kept = 0;
+  for (int seed = 0; seed < kRandomInstances; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(static_cast<std::uint64_t>(seed));
+    auto csp = make_random_csp(rng, {.min_variables = 2, .max_domain = 4});
+    csp->edges.clear();
+    const bool solvable_on_labels = csp->count_solutions() > 0;
+    const std::uint64_t calls_before = csp->oracle->calls();
+    const bool refutes = refuted_by_propagation(csp->model, csp->spec, /*labels_only=*/true);
+    EXPECT_EQ(csp->oracle->calls(), calls_before);
+    EXPECT_EQ(refutes, !solvable_on_labels);
+    refuted += refutes ? 1 : 0;
+    kept += refutes ? 0 : 1;
+  }
+  EXPECT_GT(refuted, kRandomInstances / 20);
+  EXPECT_GT(kept, kRandomInstances / 20);
+}
+
 // x: value 0 fits everything, value 1 nothing, value 2 only y. z is left out of the scoring.
 TEST(ValueScores, CountConflictsWithSampledValuesOfScoredNeighbours) {
   Model model;

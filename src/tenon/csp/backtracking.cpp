@@ -213,16 +213,16 @@ class Backtracker {
 
  public:
   // Root propagation only: true when it proves the spec infeasible.
-  bool refuted_at_root(bool labels_only) {
-    if (!labels_only && !detail::fixed_part_consistent(problem_, stats_)) return true;
-    if (filter_by_fixed(labels_only) == Propagation::kWipeout) return true;
+  bool refuted_at_root() {
+    if (!detail::fixed_part_consistent(problem_, stats_)) return true;
+    if (filter_by_fixed() == Propagation::kWipeout) return true;
     return enforce_label_support(/*trailing=*/false) == Propagation::kWipeout;
   }
 
  private:
   // Applies the label restrictions and prunes the free variables by the given values of their
   // fixed neighbours, once, for good.
-  Propagation filter_by_fixed(bool labels_only = false) {
+  Propagation filter_by_fixed() {
     for (std::size_t k = 0; k < problem_.free.size(); ++k) {
       const VariableId x = problem_.free[k];
       if (problem_.restricted[x.index()] != 0) domains_.keep_only(k, problem_.allowed[x.index()]);
@@ -233,7 +233,6 @@ class Backtracker {
         domains_.keep_only(k, model_.values_with_label(x, label));
         if (domains_.live_count(k) == 0) return Propagation::kWipeout;
       }
-      if (labels_only) continue;
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
         if (dense_[arc.other.index()] != kNotFree || !arc.hard.valid()) continue;
         const Propagation result = filter(k, arc.hard, problem_.given.value(arc.other));
@@ -455,13 +454,69 @@ SearchOutcome backtracking(const Model& model, const SearchSpec& spec, Rng& rng)
   return solve_groups_apart(model, spec, rng, /*prefer_given=*/false);
 }
 
+// Imposed constraints demand equal labels, so arc consistency over them leaves each free variable
+// of a class (free variables joined by imposed constraints) the labels that every member has, that
+// the label restrictions allow and that fixed neighbours hold; it wipes out exactly when that set
+// is empty. So this refutes exactly the specs that have no solution once the hard constraints are
+// dropped. Computed on label sets, without the domains, since min-conflicts asks it before every
+// local search.
+bool refuted_by_labels(const Model& model, const SearchSpec& spec) {
+  const detail::SearchProblem problem = detail::make_search_problem(model, spec);
+  for (SoftConstraintId c : problem.imposed) {
+    const SoftConstraint& constraint = model.soft_constraint(c);
+    const auto fixed = [&](VariableId x) {
+      return problem.is_free[x.index()] == 0 && problem.given.assigned(x);
+    };
+    if (fixed(constraint.first) && fixed(constraint.second) &&
+        !model.labels_match(c, constraint.first, problem.given.value(constraint.first),
+                            problem.given.value(constraint.second))) {
+      return true;
+    }
+  }
+  const std::size_t n_free = problem.free.size();
+  std::vector<std::int32_t> dense(model.num_variables(), kNotFree);
+  for (std::size_t k = 0; k < n_free; ++k)
+    dense[problem.free[k].index()] = static_cast<std::int32_t>(k);
+  detail::UnionFind classes(n_free);
+  for (std::size_t k = 0; k < n_free; ++k) {
+    for (const detail::Arc& arc : problem.arcs[problem.free[k].index()]) {
+      const std::int32_t j = dense[arc.other.index()];
+      if (arc.soft.valid() && j != kNotFree) classes.join(k, static_cast<std::size_t>(j));
+    }
+  }
+  std::vector<std::vector<std::int64_t>> common(n_free);
+  std::vector<char> seen(n_free, 0);
+  for (std::size_t k = 0; k < n_free; ++k) {
+    const VariableId x = problem.free[k];
+    std::vector<std::int64_t> labels;
+    if (problem.restricted[x.index()] != 0) {
+      for (ValueId v : problem.allowed[x.index()]) labels.push_back(model.label(x, v));
+      std::sort(labels.begin(), labels.end());
+      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    } else {
+      const auto all = model.distinct_labels(x);
+      labels.assign(all.begin(), all.end());
+    }
+    for (const detail::Arc& arc : problem.arcs[x.index()]) {
+      if (!arc.soft.valid() || dense[arc.other.index()] != kNotFree) continue;
+      const std::int64_t fixed = model.label(arc.other, problem.given.value(arc.other));
+      labels = detail::common_labels(labels, std::span<const std::int64_t>(&fixed, 1));
+    }
+    const std::size_t c = classes.root(k);
+    common[c] = seen[c] != 0 ? detail::common_labels(common[c], labels) : std::move(labels);
+    seen[c] = 1;
+    if (common[c].empty()) return true;
+  }
+  return false;
+}
+
 bool refuted_by_propagation(const Model& model, const SearchSpec& spec, bool labels_only) {
+  if (labels_only) return refuted_by_labels(model, spec);
   SearchSpec propagated = spec;
   propagated.label_arc_consistency = true;
   propagated.value_order = ValueOrder::kDomain;
   Rng unused(0);
-  return Backtracker(model, propagated, unused, /*prefer_given=*/false)
-      .refuted_at_root(labels_only);
+  return Backtracker(model, propagated, unused, /*prefer_given=*/false).refuted_at_root();
 }
 
 SearchOutcome complete_local_search(const Model& model, const SearchSpec& spec, Rng& rng) {

@@ -137,9 +137,10 @@ class Decomposer {
     pinned_.assign(members_.size(), 0);
     for (std::size_t c = 0; c < members_.size(); ++c) {
       for (VariableId x : members_[c]) {
-        const Labels labels = detail::distinct_labels(model_, x);
-        initial_domains_[c] =
-            x == members_[c].front() ? labels : detail::common_labels(initial_domains_[c], labels);
+        const auto labels = model_.distinct_labels(x);
+        initial_domains_[c] = x == members_[c].front()
+                                  ? Labels(labels.begin(), labels.end())
+                                  : detail::common_labels(initial_domains_[c], labels);
       }
     }
     for (VariableId x : problem_.free) {

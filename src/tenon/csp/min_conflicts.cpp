@@ -190,8 +190,9 @@ class MinConflicts {
     if (agree) return std::nullopt;
     std::vector<std::int64_t> common;
     for (std::size_t k : members) {
-      std::vector<std::int64_t> labels = detail::distinct_labels(model_, problem_.free[k]);
-      common = k == members.front() ? std::move(labels) : detail::common_labels(common, labels);
+      const auto labels = model_.distinct_labels(problem_.free[k]);
+      common = k == members.front() ? std::vector<std::int64_t>(labels.begin(), labels.end())
+                                    : detail::common_labels(common, labels);
     }
     std::optional<std::int64_t> chosen;
     std::size_t best = std::numeric_limits<std::size_t>::max();

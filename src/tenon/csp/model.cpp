@@ -24,6 +24,8 @@ VariableId Model::add_variable(std::vector<std::int64_t> labels) {
   for (std::size_t v : order) {
     index.sorted_labels.push_back(labels[v]);
     index.values.emplace_back(v);
+    if (index.distinct.empty() || index.distinct.back() != labels[v])
+      index.distinct.push_back(labels[v]);
   }
   domain_sizes_.push_back(labels.size());
   labels_.push_back(std::move(labels));
@@ -88,6 +90,10 @@ std::span<const ValueId> Model::values_with_label(VariableId x, std::int64_t lab
   const auto first = static_cast<std::size_t>(low - index.sorted_labels.begin());
   const auto count = static_cast<std::size_t>(high - low);
   return std::span<const ValueId>(index.values).subspan(first, count);
+}
+
+std::span<const std::int64_t> Model::distinct_labels(VariableId x) const {
+  return label_index_.at(x.index()).distinct;
 }
 
 const HardConstraint& Model::hard_constraint(HardConstraintId c) const {

@@ -79,6 +79,8 @@ class Model {
   [[nodiscard]] std::int64_t label(VariableId x, ValueId v) const;
   // The values of x with the given label, in increasing order.
   [[nodiscard]] std::span<const ValueId> values_with_label(VariableId x, std::int64_t label) const;
+  // The labels of x's values, each once, in increasing order.
+  [[nodiscard]] std::span<const std::int64_t> distinct_labels(VariableId x) const;
 
   [[nodiscard]] std::size_t num_hard_constraints() const { return hard_.size(); }
   [[nodiscard]] const HardConstraint& hard_constraint(HardConstraintId c) const;
@@ -104,6 +106,7 @@ class Model {
   struct LabelIndex {
     std::vector<std::int64_t> sorted_labels;
     std::vector<ValueId> values;  // parallel to sorted_labels
+    std::vector<std::int64_t> distinct;
   };
 
   std::vector<std::size_t> domain_sizes_;

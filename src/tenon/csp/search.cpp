@@ -23,18 +23,8 @@ std::string_view to_string(SearchStatus status) {
 
 namespace detail {
 
-std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x) {
-  std::vector<std::int64_t> labels;
-  labels.reserve(model.domain_size(x));
-  for (std::size_t v = 0; v < model.domain_size(x); ++v)
-    labels.push_back(model.label(x, ValueId(v)));
-  std::sort(labels.begin(), labels.end());
-  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-  return labels;
-}
-
-std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a,
-                                        const std::vector<std::int64_t>& b) {
+std::vector<std::int64_t> common_labels(std::span<const std::int64_t> a,
+                                        std::span<const std::int64_t> b) {
   std::vector<std::int64_t> both;
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
   return both;

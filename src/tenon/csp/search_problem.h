@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <numeric>
+#include <span>
 #include <vector>
 
 #include "tenon/core/stop.h"
@@ -81,11 +82,9 @@ class UnionFind {
   std::vector<std::size_t> parent_;
 };
 
-// The labels of x's values, each once, in increasing order.
-std::vector<std::int64_t> distinct_labels(const Model& model, VariableId x);
 // The labels in both sorted lists, sorted.
-std::vector<std::int64_t> common_labels(const std::vector<std::int64_t>& a,
-                                        const std::vector<std::int64_t>& b);
+std::vector<std::int64_t> common_labels(std::span<const std::int64_t> a,
+                                        std::span<const std::int64_t> b);
 
 SearchOutcome make_outcome(SearchStatus status, StopReason reason, Assignment assignment,
                            const SearchStats& stats);

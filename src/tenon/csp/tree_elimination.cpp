@@ -107,8 +107,7 @@ class TreeSolver {
   bool solve_alone();
   void start_from_known_plans();
   [[nodiscard]] bool bound_meets_best() const {
-    return outcome_.best &&
-           outcome_.lower_bound >= outcome_.cost - 1e-9 * std::max(1.0, outcome_.cost);
+    return outcome_.best && just_above(outcome_.lower_bound) >= outcome_.cost;
   }
   std::vector<ClusterSolution> known_solutions(std::size_t c, const ClusterCosts& costs) const;
   AloneOutcome search_alone(std::size_t c);

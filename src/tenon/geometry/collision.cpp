@@ -10,10 +10,12 @@
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "tenon/core/error.h"
 #include "tenon/geometry/solid_mesh.h"
@@ -32,6 +34,41 @@ struct CollisionShape::Impl {
 };
 
 namespace {
+
+// Separation with this much room (m) is certain: FCL reports touching boxes as colliding, never
+// boxes this far apart.
+constexpr double kApartMargin = 1e-6;
+// Added to |R| so that near-parallel edges, whose cross product is near zero, cannot make an axis
+// look separating by rounding (Ericson, Real-Time Collision Detection, 4.4.1).
+constexpr double kParallelSlack = 1e-9;
+
+// Whether two boxes (half extents, world poses) are proven apart by a separating axis among the
+// 15 of the two boxes; false when no axis proves it, for FCL to decide. Most box pairs of two
+// posed robots whose bounding boxes overlap are apart, and proving it here costs a fraction of
+// FCL's box-box test, which also computes contact points.
+bool boxes_apart(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const Pose& X_WB) {
+  const Mat3 R = X_WA.linear().transpose() * X_WB.linear();
+  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
+  const Mat3 absR = (R.cwiseAbs().array() + kParallelSlack).matrix();
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > half_a[i] + half_b.dot(absR.row(i)) + kApartMargin) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) > half_a.dot(absR.col(j)) + half_b[j] + kApartMargin) {
+      return true;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = half_a[i1] * absR(i2, j) + half_a[i2] * absR(i1, j);
+      const double rb = half_b[j1] * absR(i, j2) + half_b[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb + kApartMargin) return true;
+    }
+  }
+  return false;
+}
 
 std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
   if (const auto* b = std::get_if<Box>(&shape)) {
@@ -273,9 +310,15 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
   for (std::size_t i = 0; i < na; ++i) {
     const Pose X_WSa = X_WA * a.primitives()[i].X_FS;
     const Aabb box_a = a.shapes()[i].local_aabb().transformed(X_WSa);
+    const auto* cuboid_a = std::get_if<Box>(&a.primitives()[i].shape);
     for (std::size_t j = 0; j < nb; ++j) {
       const Pose X_WSb = X_WB * b.primitives()[j].X_FS;
       if (!box_a.overlaps(b.shapes()[j].local_aabb().transformed(X_WSb))) continue;
+      const auto* cuboid_b = std::get_if<Box>(&b.primitives()[j].shape);
+      if (cuboid_a != nullptr && cuboid_b != nullptr &&
+          boxes_apart(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
+        continue;
+      }
       if (intersects(a.shapes()[i], X_WSa, b.shapes()[j], X_WSb)) return true;
     }
   }
