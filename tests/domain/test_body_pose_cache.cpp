@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "tenon/core/random.h"
 #include "tenon/domain/body_pose_cache.h"
 #include "tenon/domain/robot_collision.h"
@@ -102,6 +104,37 @@ TEST(BodyPoseCache, CollisionAnswersDoNotDependOnTheCapacity) {
   }
   EXPECT_GT(collisions, 0);
   EXPECT_GT(tight.body_poses().misses(), roomy.body_poses().misses());
+}
+
+// The collision memo's open-addressing table against std::map: random cells, repeats, growth
+// well past its first size, and a clear.
+TEST(SparseAnswers, AnswersAsAMapDoesThroughGrowthAndClear) {
+  SparseAnswers table;
+  std::map<std::uint64_t, bool> oracle;
+  Rng rng(11);
+  for (int round = 0; round < 2; ++round) {
+    for (int i = 0; i < 20000; ++i) {
+      // Small and huge cells, many repeated, so hits, misses and collisions all occur.
+      const std::uint64_t cell =
+          rng.below(2) == 0 ? rng.below(5000) : (std::uint64_t{1} << 40) + rng.below(1U << 30);
+      const bool collide = rng.below(2) == 1;
+      const bool is_new = oracle.emplace(cell, collide).second;
+      EXPECT_EQ(table.insert(cell, collide), is_new);
+      const std::uint64_t probe = rng.below(6000);
+      const auto known = oracle.find(probe);
+      const std::optional<bool> found = table.find(probe);
+      ASSERT_EQ(found.has_value(), known != oracle.end()) << probe;
+      if (found) EXPECT_EQ(*found, known->second);
+    }
+    EXPECT_EQ(table.size(), oracle.size());
+    for (const auto& [cell, collide] : oracle) ASSERT_EQ(table.find(cell), collide);
+    EXPECT_GE(table.bytes(), 2 * table.size() * sizeof(std::uint64_t));
+    table.clear();
+    oracle.clear();
+    EXPECT_EQ(table.size(), 0u);
+    EXPECT_EQ(table.bytes(), 0u);
+    EXPECT_FALSE(table.find(0).has_value());
+  }
 }
 
 }  // namespace

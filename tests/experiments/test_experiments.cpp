@@ -143,6 +143,22 @@ TEST_P(SmallInstance, EveryDomainIsNonEmptyAndOperationsAreTight) {
 
 INSTANTIATE_TEST_SUITE_P(Examples, SmallInstance, ::testing::Values("stairs-4", "grid-2x2"));
 
+// The exact planner's row carries its proof: optimal, with the lower bound at the plan's cost.
+TEST(Bench, ExactRunRecordsItsProvenLowerBound) {
+  BenchConfig config;
+  config.problem_files = {std::string(TENON_SOURCE_DIR) + "/tests/data/small_pair.yaml"};
+  config.planners = {std::string(planners::kExactPlanner)};
+  config.budget = {.solver_calls = 100000};
+  config.time_limit = 3600.0;
+  const auto runs = run_bench(config);
+  ASSERT_EQ(runs.size(), 1u);
+  ASSERT_TRUE(runs[0].plan_valid) << runs[0].violations;
+  EXPECT_TRUE(runs[0].optimal);
+  EXPECT_EQ(runs[0].final_regrasps, 1);
+  EXPECT_EQ(runs[0].lower_bound, 1.0);
+  EXPECT_GT(runs[0].all_pairs, 0u);
+}
+
 TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   BenchConfig config;
   config.problem_files = {example_path("stairs-4")};
@@ -158,6 +174,18 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
   const auto runs = run_bench(config, progress);
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_GT(status_lines, 0);
+  // Every pair of configurations of two robots of one operation, counted from the domains.
+  const scene::Problem problem = io::load_problem(example_path("stairs-4"));
+  domain::DomainOptions options;
+  options.discretization = problem.discretization;
+  const domain::Domains domains = domain::build_domains(problem, options);
+  std::uint64_t all_pairs = 0;
+  for (const auto& a : domains.variables) {
+    for (const auto& b : domains.variables) {
+      if (a.id < b.id && a.operation == b.operation) all_pairs += a.values.size() * b.values.size();
+    }
+  }
+  ASSERT_GT(all_pairs, 0u);
   for (const auto& run : runs) {
     SCOPED_TRACE(run.seed);
     EXPECT_EQ(run.instance, "stairs-4");
@@ -173,6 +201,10 @@ TEST(Bench, ShortRunOnStairsFourValidatesEveryPlanAndWritesEveryColumn) {
     EXPECT_GT(run.domain_values, 0u);
     EXPECT_EQ(run.stopped_by, "budget");
     EXPECT_GE(run.solver_calls, 20u);
+    EXPECT_EQ(run.all_pairs, all_pairs);
+    EXPECT_GT(run.collision_queries, 0u);
+    EXPECT_LT(run.collision_queries, all_pairs);
+    EXPECT_EQ(run.lower_bound, 0.0);  // min-conflicts proves nothing
     EXPECT_EQ(run.planner_options.seed, run.seed);
   }
   EXPECT_EQ(runs[0].seed + 1, runs[1].seed);

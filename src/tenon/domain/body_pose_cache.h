@@ -2,8 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <list>
-#include <unordered_map>
+#include <vector>
 
 #include "tenon/core/ids.h"
 #include "tenon/domain/domain.h"
@@ -33,21 +32,29 @@ class BodyPoseCache {
   const robot::WorldBodies& bodies(VariableId x, ValueId u);
 
   [[nodiscard]] std::size_t capacity() const { return capacity_; }
-  [[nodiscard]] std::size_t size() const { return order_.size(); }
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
   // Times bodies() had to pose a value.
   [[nodiscard]] std::uint64_t misses() const { return misses_; }
 
  private:
+  // Entries form a doubly linked list by index, most recently used first; a value's slot is found
+  // by its flat index (the variable's offset plus the value), so a hit allocates and hashes
+  // nothing.
   struct Entry {
-    std::uint64_t key = 0;
+    std::size_t value = 0;  // flat index of the value it holds
+    std::int32_t previous = -1, next = -1;
     robot::WorldBodies bodies;
   };
+  void unlink(std::int32_t e);
+  void push_front(std::int32_t e);
 
   const Domains& domains_;
   robot::RobotInWorld world_;
   std::size_t capacity_;
-  std::list<Entry> order_;  // most recently used first
-  std::unordered_map<std::uint64_t, std::list<Entry>::iterator> index_;
+  std::vector<std::size_t> first_value_;  // per variable, into slot_of_
+  std::vector<std::int32_t> slot_of_;     // per value: its entry, or -1
+  std::vector<Entry> entries_;            // never more than capacity_, reserved up front
+  std::int32_t head_ = -1, tail_ = -1;
   std::uint64_t misses_ = 0;
 };
 

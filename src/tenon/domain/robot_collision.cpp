@@ -23,6 +23,51 @@ constexpr std::size_t kSparseBudgetEntries = std::size_t{8} << 20;
 
 }  // namespace
 
+std::size_t SparseAnswers::home(std::uint64_t cell) const {
+  // Fibonacci hashing (the top bits of the product): consecutive cells of a row land far apart.
+  return static_cast<std::size_t>((cell * 0x9E3779B97F4A7C15ULL) >> (64 - slot_bits_));
+}
+
+std::optional<bool> SparseAnswers::find(std::uint64_t cell) const {
+  if (slots_.empty()) return std::nullopt;
+  const std::uint64_t key = cell + 1;
+  for (std::size_t i = home(cell);; i = (i + 1) & (slots_.size() - 1)) {
+    const std::uint64_t slot = slots_[i];
+    if (slot == 0) return std::nullopt;
+    if ((slot >> 1) == key) return (slot & 1) != 0;
+  }
+}
+
+bool SparseAnswers::insert(std::uint64_t cell, bool collide) {
+  if (2 * (size_ + 1) > slots_.size()) grow();
+  const std::uint64_t key = cell + 1;
+  for (std::size_t i = home(cell);; i = (i + 1) & (slots_.size() - 1)) {
+    std::uint64_t& slot = slots_[i];
+    if (slot == 0) {
+      slot = (key << 1) | (collide ? 1 : 0);
+      ++size_;
+      return true;
+    }
+    if ((slot >> 1) == key) return false;
+  }
+}
+
+void SparseAnswers::grow() {
+  std::vector<std::uint64_t> old = std::move(slots_);
+  slot_bits_ = old.empty() ? 10 : slot_bits_ + 1;
+  slots_.assign(std::size_t{1} << slot_bits_, 0);
+  size_ = 0;
+  for (const std::uint64_t slot : old) {
+    if (slot != 0) insert((slot >> 1) - 1, (slot & 1) != 0);
+  }
+}
+
+void SparseAnswers::clear() {
+  slots_ = {};
+  size_ = 0;
+  slot_bits_ = 0;
+}
+
 RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::RobotModel& model,
                                          std::size_t posed_values)
     : domains_(domains),
@@ -72,9 +117,9 @@ bool RobotCollisionQuery::collide(VariableId x, ValueId u, VariableId y, ValueId
     return false;
   }
   if (!memo.dense) {
-    if (auto it = memo.sparse.find(cell); it != memo.sparse.end()) {
+    if (const std::optional<bool> known = memo.sparse.find(cell)) {
       ++statistics_.memo_hits;
-      return it->second;
+      return *known;
     }
   }
   ++statistics_.narrow_phase_queries;
@@ -90,12 +135,12 @@ void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool colli
   }
   if (sparse_entries_ >= kSparseBudgetEntries) {
     for (auto& table : tables_) {
-      if (table && !table->dense) table->sparse = {};
+      if (table && !table->dense) table->sparse.clear();
     }
     sparse_entries_ = 0;
     ++statistics_.memo_flushes;
   }
-  if (memo.sparse.emplace(cell, collide).second) ++sparse_entries_;
+  if (memo.sparse.insert(cell, collide)) ++sparse_entries_;
 }
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
@@ -148,7 +193,7 @@ std::size_t RobotCollisionQuery::memo_bytes() const {
   std::size_t bytes = 0;
   for (const auto& table : tables_) {
     if (!table) continue;
-    bytes += table->packed_bytes + table->sparse.size() * (sizeof(std::uint64_t) + 16);
+    bytes += table->packed_bytes + table->sparse.bytes();
   }
   return bytes;
 }

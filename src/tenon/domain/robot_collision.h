@@ -3,13 +3,35 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
-#include <unordered_map>
+#include <optional>
 #include <vector>
 
 #include "tenon/domain/body_pose_cache.h"
 #include "tenon/domain/domain.h"
 
 namespace tenon::domain {
+
+// Collision answers by cell (u * columns + v), open addressing with linear probing: each slot holds
+// (cell + 1) * 2 + answer, 0 when empty, so a lookup reads one array and an insert allocates only
+// when the table doubles (at half full). A node-based hash map spent a tenth of a grid run in
+// malloc and rehashing.
+class SparseAnswers {
+ public:
+  [[nodiscard]] std::optional<bool> find(std::uint64_t cell) const;
+  // False when the cell was known already (its answer is not changed).
+  bool insert(std::uint64_t cell, bool collide);
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::size_t bytes() const { return slots_.size() * sizeof(std::uint64_t); }
+  void clear();  // and free the slots
+
+ private:
+  [[nodiscard]] std::size_t home(std::uint64_t cell) const;
+  void grow();
+
+  std::vector<std::uint64_t> slots_;  // 2^slot_bits_ of them, or none
+  std::size_t size_ = 0;
+  unsigned slot_bits_ = 0;
+};
 
 // "Do value u of variable x and value v of variable y put their robots in collision?" — the
 // constraint every solver asks millions of times. Answered by a whole-robot AABB reject (the
@@ -71,7 +93,7 @@ class RobotCollisionQuery {
     };
     std::unique_ptr<std::uint8_t[], FreeBytes> packed;
     std::size_t packed_bytes = 0;
-    std::unordered_map<std::uint64_t, bool> sparse;  // otherwise
+    SparseAnswers sparse;  // otherwise
     std::size_t columns = 0;
     bool dense = false;
   };

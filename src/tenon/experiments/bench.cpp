@@ -118,8 +118,20 @@ void record_result(RunRecord& record, const planners::PlannerResult& result) {
   }
   record.stopped_by = std::string(to_string(result.stopped_by));
   record.optimal = result.optimal;
+  record.lower_bound = result.lower_bound.value_or(0.0);
   record.planner_seconds = result.seconds;
   record.solver_calls = result.solver_calls;
+}
+
+// The hard constraints' pairs of values: every collision question the model could be asked.
+std::uint64_t all_pairs(const csp::Model& model) {
+  std::uint64_t pairs = 0;
+  for (std::size_t c = 0; c < model.num_hard_constraints(); ++c) {
+    const csp::HardConstraint& constraint = model.hard_constraint(csp::HardConstraintId(c));
+    pairs += static_cast<std::uint64_t>(model.domain_size(constraint.first)) *
+             model.domain_size(constraint.second);
+  }
+  return pairs;
 }
 
 RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains,
@@ -146,6 +158,7 @@ RunRecord run_once(const scene::Problem& problem, const domain::Domains& domains
   record_result(record, result);
   record.collision_queries = csp.collision_query().statistics().queries;
   record.narrow_phase_queries = csp.collision_query().statistics().narrow_phase_queries;
+  record.all_pairs = all_pairs(csp.model());
   if (result.best) validate_into(record, problem, csp, result);
   record.peak_rss_mib = peak_rss_mib();
   return record;
@@ -261,10 +274,12 @@ std::vector<std::string> csv_columns() {
                                    "mean_s_per_transfer",
                                    "stopped_by",
                                    "optimal",
+                                   "lower_bound",
                                    "planner_s",
                                    "solver_calls",
                                    "collision_queries",
                                    "narrow_phase_queries",
+                                   "all_pairs",
                                    "peak_rss_mib_so_far",
                                    "plan_found",
                                    "plan_valid",
@@ -286,10 +301,11 @@ void write_csv(std::ostream& out, const std::vector<RunRecord>& runs) {
         << r.domain_seconds << ',' << r.domain_values << ',' << r.all_regrasps_seconds << ','
         << csv_field(improvements_text(r.improvements)) << ',' << r.final_regrasps << ','
         << r.transfers_solved << ',' << r.potential_transfers << ',' << r.seconds_per_transfer
-        << ',' << r.stopped_by << ',' << (r.optimal ? "true" : "false") << ',' << r.planner_seconds
-        << ',' << r.solver_calls << ',' << r.collision_queries << ',' << r.narrow_phase_queries
-        << ',' << r.peak_rss_mib << ',' << (r.plan_found ? "true" : "false") << ','
-        << (r.plan_valid ? "true" : "false") << ',' << csv_field(r.violations);
+        << ',' << r.stopped_by << ',' << (r.optimal ? "true" : "false") << ',' << r.lower_bound
+        << ',' << r.planner_seconds << ',' << r.solver_calls << ',' << r.collision_queries << ','
+        << r.narrow_phase_queries << ',' << r.all_pairs << ',' << r.peak_rss_mib << ','
+        << (r.plan_found ? "true" : "false") << ',' << (r.plan_valid ? "true" : "false") << ','
+        << csv_field(r.violations);
     for (const planners::Parameter* parameter : planners::planner_parameters()) {
       row << ',' << csv_field(option_text(*parameter, r));
     }
@@ -321,10 +337,12 @@ nlohmann::json run_json(const RunRecord& r) {
                      {"mean_s_per_transfer", r.seconds_per_transfer},
                      {"stopped_by", r.stopped_by},
                      {"optimal", r.optimal},
+                     {"lower_bound", r.lower_bound},
                      {"planner_s", r.planner_seconds},
                      {"solver_calls", r.solver_calls},
                      {"collision_queries", r.collision_queries},
                      {"narrow_phase_queries", r.narrow_phase_queries},
+                     {"all_pairs", r.all_pairs},
                      {"peak_rss_mib_so_far", r.peak_rss_mib},
                      {"plan_found", r.plan_found},
                      {"plan_valid", r.plan_valid},

@@ -52,10 +52,13 @@ struct RunRecord {
   double seconds_per_transfer = -1.0;
   std::string stopped_by;
   bool optimal = false;
+  double lower_bound = 0.0;  // proven: no plan costs less (0 unless the planner proves more)
   double planner_seconds = 0.0;
   std::uint64_t solver_calls = 0;
   std::uint64_t collision_queries = 0;
   std::uint64_t narrow_phase_queries = 0;
+  // Every pair of configurations of two robots of one operation: what checking all of them costs.
+  std::uint64_t all_pairs = 0;
   // Peak resident memory of this process after the run (getrusage ru_maxrss). Runs share the
   // process, so this is the high-water mark of every run so far, not of this run alone.
   double peak_rss_mib = 0.0;
