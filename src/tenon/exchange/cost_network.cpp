@@ -80,10 +80,25 @@ void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network) {
         const VariableId y = std::max(variables[i], variables[j]);
         const std::size_t rows = csp.domains().variable(x).values.size();
         const std::size_t columns = csp.domains().variable(y).values.size();
-        std::vector<bool> allowed(rows * columns);
+        std::vector<bool> allowed(rows * columns, true);
+        // Each value posed once per pair of variables, and only when some box overlaps: asking
+        // collide_uncached pair by pair posed both robots for every pair past the broad phase.
+        std::vector<robot::WorldBodies> posed_y(columns);
+        std::vector<char> is_posed_y(columns, 0);
+        robot::WorldBodies posed_u;
         for (std::size_t u = 0; u < rows; ++u) {
+          bool is_posed_u = false;
           for (std::size_t v = 0; v < columns; ++v) {
-            allowed[u * columns + v] = !query.collide_uncached(x, ValueId(u), y, ValueId(v));
+            if (!query.robots_overlap(x, ValueId(u), y, ValueId(v))) continue;
+            if (!is_posed_u) {
+              query.pose_uncached(x, ValueId(u), posed_u);
+              is_posed_u = true;
+            }
+            if (is_posed_y[v] == 0) {
+              query.pose_uncached(y, ValueId(v), posed_y[v]);
+              is_posed_y[v] = 1;
+            }
+            allowed[u * columns + v] = !query.bodies_collide(posed_u, posed_y[v]);
           }
         }
         network.functions.push_back(
