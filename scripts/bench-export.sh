@@ -6,6 +6,8 @@
 # Usage: scripts/bench-export.sh TENON [OUTPUT FOLDER]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/toulbar2-verdict.sh
+source scripts/toulbar2-verdict.sh
 if [ $# -lt 1 ]; then
   echo "usage: scripts/bench-export.sh TENON [OUTPUT FOLDER]" >&2
   exit 2
@@ -49,13 +51,6 @@ for entry in "${runs[@]}"; do
   size=$(awk -v b="$(stat -c %s "$network")" 'BEGIN {printf "%.1f", b / 1e6}')
   rm -f "$out/$name.sol"
   solve_s=$(seconds solve "$network" "$out/$name.sol" "$out/$name.toulbar2.log")
-  optimum=$(sed -n 's/^Optimum: \([0-9]*\).*/\1/p' "$out/$name.toulbar2.log")
-  valid=no
-  if [ -s "$out/$name.sol" ] &&
-     "$tenon" import-solution "$problem" "$out/$name.sol" --map "$network.map.json" \
-       --out "$out/$name.plan.json" 2> /dev/null &&
-     "$tenon" validate "$problem" "$out/$name.plan.json" "${flags[@]}" > /dev/null 2>&1; then
-    valid=yes
-  fi
+  toulbar2_verdict "$tenon" "$problem" "$network" "$name" "$out" "${flags[@]}"
   echo "| $name | ${flags[*]:-none} | $variables | $tuples | $size | $export_s | $solve_s | ${optimum:-none} | $valid |"
 done

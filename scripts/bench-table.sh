@@ -11,6 +11,8 @@
 # The instances are those below, all of them unless some are named.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/toulbar2-verdict.sh
+source scripts/toulbar2-verdict.sh
 if [ $# -lt 1 ]; then
   echo "usage: scripts/bench-table.sh TENON [OUTPUT_FOLDER [EXACT_LIMIT_S [OTHER_LIMIT_S [INSTANCE...]]]]" >&2
   exit 2
@@ -91,14 +93,7 @@ for entry in "${instances[@]}"; do
     "$network" -w="$out/$name.sol" > "$out/$name.toulbar2.log" 2>&1 || true
   read -r export_s export_kib < <(tail -n 1 "$out/$name.export.time")
   read -r solve_s solve_kib < <(tail -n 1 "$out/$name.toulbar2.time")
-  optimum=$(sed -n 's/^Optimum: \([0-9]*\).*/\1/p' "$out/$name.toulbar2.log")
-  valid=no
-  if [ -s "$out/$name.sol" ] &&
-     "$tenon" import-solution "$problem" "$out/$name.sol" --map "$network.map.json" \
-       --out "$out/$name.plan.json" 2> /dev/null &&
-     "$tenon" validate "$problem" "$out/$name.plan.json" "${flags[@]}" > /dev/null 2>&1; then
-    valid=yes
-  fi
+  toulbar2_verdict "$tenon" "$problem" "$network" "$name" "$out" "${flags[@]}"
   wall=$(awk -v a="$export_s" -v b="$solve_s" 'BEGIN {printf "%.2f", a + b}')
   peak=$(( (export_kib > solve_kib ? export_kib : solve_kib) / 1024 ))
   echo "| $name | export + toulbar2 | ${optimum:-none} | $([ -n "$optimum" ] && echo yes || echo no) | ${optimum:--} | - | - | $solve_s | $wall | - | - | $peak | $valid |"
