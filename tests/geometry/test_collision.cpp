@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <utility>
+#include <vector>
 
 #include "tenon/core/error.h"
 #include "tenon/core/random.h"
@@ -51,6 +53,51 @@ TEST(Collision, FloorHalfSpaceCatchesShapesBelowItsHeight) {
   const CollisionBody body("block", {{Box{Vec3(0.1, 0.1, 0.1)}, make_pose(Vec3(0, 0, 0.2)), ""}});
   EXPECT_FALSE(intersects(body, make_pose(Vec3(0, 0, 0)), floor, Pose::Identity()));
   EXPECT_TRUE(intersects(body, make_pose(Vec3(0, 0, -0.16)), floor, Pose::Identity()));
+}
+
+// Bodies of boxes skip FCL for box pairs that a separating axis proves apart. Against FCL on
+// every primitive pair (the shape-level query has no such shortcut), on random poses, many of
+// them near contact and some with aligned edges, where a rounding slip would show.
+TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
+  Rng rng(21);
+  const auto random_box = [&] {
+    return Box{Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6))};
+  };
+  const auto random_rotation = [&](bool aligned) {
+    if (aligned) return rot_z(kPi / 2 * static_cast<double>(rng.below(4)));
+    return rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+  };
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const bool aligned = rng.below(4) == 0;
+    std::vector<Primitive> parts_a, parts_b;
+    for (int i = 0; i < 3; ++i) {
+      parts_a.push_back({random_box(),
+                         make_pose(Vec3(rng.uniform(-0.3, 0.3), 0, 0), random_rotation(aligned)),
+                         "box"});
+      parts_b.push_back({random_box(),
+                         make_pose(Vec3(0, rng.uniform(-0.3, 0.3), 0), random_rotation(aligned)),
+                         "box"});
+    }
+    const CollisionBody a("a", parts_a), b("b", parts_b);
+    const double reach = rng.uniform(0.0, 1.6);
+    const double heading = rng.uniform(-kPi, kPi);
+    const Pose X_WA = make_pose(Vec3::Zero(), random_rotation(aligned));
+    const Pose X_WB = make_pose(
+        Vec3(reach * std::cos(heading), reach * std::sin(heading), rng.uniform(-0.3, 0.3)),
+        random_rotation(aligned));
+    bool any_pair = false;
+    for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+      for (std::size_t j = 0; j < b.shapes().size(); ++j) {
+        any_pair = any_pair || intersects(a.shapes()[i], X_WA * a.primitives()[i].X_FS,
+                                          b.shapes()[j], X_WB * b.primitives()[j].X_FS);
+      }
+    }
+    ASSERT_EQ(intersects(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
+    (any_pair ? hits : misses) += 1;
+  }
+  EXPECT_GT(hits, 200);
+  EXPECT_GT(misses, 200);
 }
 
 TEST(Collision, MeshAgreesWithTheEquivalentBoxOnRandomPoses) {
