@@ -68,7 +68,7 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
     return rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
   };
   int hits = 0, misses = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < 20000; ++trial) {
     const bool aligned = rng.below(4) == 0;
     std::vector<Primitive> parts_a, parts_b;
     for (int i = 0; i < 3; ++i) {
@@ -96,8 +96,76 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
     ASSERT_EQ(intersects(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
     (any_pair ? hits : misses) += 1;
   }
-  EXPECT_GT(hits, 200);
-  EXPECT_GT(misses, 200);
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(misses, 2000);
+}
+
+// The same on two boxes set face to face, a random gap or overlap of at most 20 micrometres
+// apart, with edges parallel or nearly so: where the shortcuts must leave the answer to FCL.
+TEST(Collision, BoxBodiesAgreeWithFclAtContact) {
+  Rng rng(22);
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Vec3 size_a(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
+    const Vec3 size_b(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
+    const CollisionBody a("a", {{Box{size_a}, Pose::Identity(), "box"}});
+    const CollisionBody b("b", {{Box{size_b}, Pose::Identity(), "box"}});
+    const double gap = rng.uniform(-2e-5, 2e-5);
+    const double tilt = rng.below(2) == 0 ? 0.0 : rng.uniform(-1e-6, 1e-6);
+    const Pose X_WA = make_pose(Vec3::Zero(), rot_z(rng.uniform(-kPi, kPi)));
+    const Pose X_AB = make_pose(Vec3(size_a.x() / 2 + size_b.x() / 2 + gap,
+                                     rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
+                                rot_rpy(tilt, tilt, kPi / 2 * static_cast<double>(rng.below(2))));
+    // A quarter turn swaps the x and y extents of b.
+    const bool turned = std::abs(X_AB.linear()(0, 0)) < 0.5;
+    const Pose X_WB =
+        X_WA * (turned ? make_pose(X_AB.translation() +
+                                       Vec3((size_b.y() - size_b.x()) / 2, 0, 0),
+                                   X_AB.linear())
+                       : X_AB);
+    const bool fcl = intersects(a.shapes()[0], X_WA, b.shapes()[0], X_WB);
+    ASSERT_EQ(intersects(a, X_WA, b, X_WB), fcl) << "trial " << trial << ", gap " << gap;
+    (fcl ? hits : misses) += 1;
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 1000);
+}
+
+// And at the contact distance of random orientations, found by bisection on FCL's answer along
+// a random direction, then moved a little nearer or farther: many of these contacts are edge on
+// edge, where only a cross-product axis separates the boxes.
+TEST(Collision, BoxBodiesAgreeWithFclAroundTheContactDistance) {
+  Rng rng(23);
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const auto random_size = [&] {
+      return Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
+    };
+    const CollisionBody a("a", {{Box{random_size()}, Pose::Identity(), "box"}});
+    const CollisionBody b("b", {{Box{random_size()}, Pose::Identity(), "box"}});
+    const Pose X_WA =
+        make_pose(Vec3::Zero(), rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    const Mat3 R_WB = rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+    const Vec3 direction =
+        Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+    const auto fcl_at = [&](double distance) {
+      return intersects(a.shapes()[0], X_WA, b.shapes()[0], make_pose(distance * direction, R_WB));
+    };
+    double inside = 0.0, outside = 3.0;  // the boxes are smaller than 1.1 m across
+    for (int step = 0; step < 40; ++step) {
+      const double middle = (inside + outside) / 2;
+      (fcl_at(middle) ? inside : outside) = middle;
+    }
+    for (const double offset : {-1e-3, -1e-4, -2e-5, 2e-5, 1e-4, 1e-3}) {
+      const double distance = outside + offset;
+      const bool fcl = fcl_at(distance);
+      ASSERT_EQ(intersects(a, X_WA, b, make_pose(distance * direction, R_WB)), fcl)
+          << "trial " << trial << ", offset " << offset;
+      (fcl ? hits : misses) += 1;
+    }
+  }
+  EXPECT_GT(hits, 3000);
+  EXPECT_GT(misses, 3000);
 }
 
 TEST(Collision, MeshAgreesWithTheEquivalentBoxOnRandomPoses) {

@@ -70,6 +70,47 @@ bool boxes_apart(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const
   return false;
 }
 
+// Overlap by this much (m) along every axis is certain; FCL decides the pairs nearer to touching.
+constexpr double kOverlapMargin = 1e-5;
+// Edge pairs closer to parallel than this (the sine of their angle) give no axis of their own:
+// with parallel edges the face normals decide, and this near parallel the face normals miss a
+// separation by less than the angle times the boxes' size, far below kOverlapMargin.
+constexpr double kParallelSine = 1e-6;
+
+// Whether two boxes (half extents, world poses) are proven to overlap: none of the 15 axes of the
+// two boxes separates them, each with kOverlapMargin to spare (no separating axis among them
+// means that two boxes intersect). False proves nothing, for FCL to decide. Most box pairs that
+// a separating axis does not prove apart overlap by far, and FCL's box-box test, which also
+// builds contact points in a vector it allocates, took a tenth of a grid run.
+bool boxes_overlap(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const Pose& X_WB) {
+  const Mat3 R = X_WA.linear().transpose() * X_WB.linear();
+  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
+  const Mat3 absR = R.cwiseAbs();
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) + kOverlapMargin >= half_a[i] + half_b.dot(absR.row(i))) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) + kOverlapMargin >= half_a.dot(absR.col(j)) + half_b[j]) {
+      return false;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      // The axis a_i x b_j, not normalized: its length is the sine of the edges' angle.
+      const double length = std::sqrt(std::max(0.0, 1.0 - R(i, j) * R(i, j)));
+      if (length < kParallelSine) continue;
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = half_a[i1] * absR(i2, j) + half_a[i2] * absR(i1, j);
+      const double rb = half_b[j1] * absR(i, j2) + half_b[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) + kOverlapMargin * length >= ra + rb) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const Shape& shape) {
   if (const auto* b = std::get_if<Box>(&shape)) {
     return std::make_shared<fcl::Boxd>(b->size.x(), b->size.y(), b->size.z());
@@ -318,6 +359,10 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
       if (cuboid_a != nullptr && cuboid_b != nullptr &&
           boxes_apart(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
         continue;
+      }
+      if (cuboid_a != nullptr && cuboid_b != nullptr &&
+          boxes_overlap(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
+        return true;
       }
       if (intersects(a.shapes()[i], X_WSa, b.shapes()[j], X_WSb)) return true;
     }
