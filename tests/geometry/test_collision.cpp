@@ -113,14 +113,13 @@ TEST(Collision, BoxBodiesAgreeWithFclAtContact) {
     const double gap = rng.uniform(-2e-5, 2e-5);
     const double tilt = rng.below(2) == 0 ? 0.0 : rng.uniform(-1e-6, 1e-6);
     const Pose X_WA = make_pose(Vec3::Zero(), rot_z(rng.uniform(-kPi, kPi)));
-    const Pose X_AB = make_pose(Vec3(size_a.x() / 2 + size_b.x() / 2 + gap,
-                                     rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
-                                rot_rpy(tilt, tilt, kPi / 2 * static_cast<double>(rng.below(2))));
+    const Pose X_AB = make_pose(
+        Vec3(size_a.x() / 2 + size_b.x() / 2 + gap, rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
+        rot_rpy(tilt, tilt, kPi / 2 * static_cast<double>(rng.below(2))));
     // A quarter turn swaps the x and y extents of b.
     const bool turned = std::abs(X_AB.linear()(0, 0)) < 0.5;
     const Pose X_WB =
-        X_WA * (turned ? make_pose(X_AB.translation() +
-                                       Vec3((size_b.y() - size_b.x()) / 2, 0, 0),
+        X_WA * (turned ? make_pose(X_AB.translation() + Vec3((size_b.y() - size_b.x()) / 2, 0, 0),
                                    X_AB.linear())
                        : X_AB);
     const bool fcl = intersects(a.shapes()[0], X_WA, b.shapes()[0], X_WB);
@@ -143,8 +142,8 @@ TEST(Collision, BoxBodiesAgreeWithFclAroundTheContactDistance) {
     };
     const CollisionBody a("a", {{Box{random_size()}, Pose::Identity(), "box"}});
     const CollisionBody b("b", {{Box{random_size()}, Pose::Identity(), "box"}});
-    const Pose X_WA =
-        make_pose(Vec3::Zero(), rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
+    const Pose X_WA = make_pose(
+        Vec3::Zero(), rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
     const Mat3 R_WB = rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
     const Vec3 direction =
         Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
