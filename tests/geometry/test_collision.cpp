@@ -55,14 +55,17 @@ TEST(Collision, FloorHalfSpaceCatchesShapesBelowItsHeight) {
   EXPECT_TRUE(intersects(body, make_pose(Vec3(0, 0, -0.16)), floor, Pose::Identity()));
 }
 
+// A box of 5 to 60 cm a side, the sizes of a robot's links.
+Vec3 random_box_size(Rng& rng) {
+  return Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
+}
+
 // Bodies of boxes skip FCL for box pairs that a separating axis proves apart. Against FCL on
 // every primitive pair (the shape-level query has no such shortcut), on random poses, many of
 // them near contact and some with aligned edges, where a rounding slip would show.
 TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
   Rng rng(21);
-  const auto random_box = [&] {
-    return Box{Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6))};
-  };
+  const auto random_box = [&] { return Box{random_box_size(rng)}; };
   const auto random_rotation = [&](bool aligned) {
     if (aligned) return rot_z(kPi / 2 * static_cast<double>(rng.below(4)));
     return rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
@@ -106,8 +109,8 @@ TEST(Collision, BoxBodiesAgreeWithFclAtContact) {
   Rng rng(22);
   int hits = 0, misses = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    const Vec3 size_a(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
-    const Vec3 size_b(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
+    const Vec3 size_a = random_box_size(rng);
+    const Vec3 size_b = random_box_size(rng);
     const CollisionBody a("a", {{Box{size_a}, Pose::Identity(), "box"}});
     const CollisionBody b("b", {{Box{size_b}, Pose::Identity(), "box"}});
     const double gap = rng.uniform(-2e-5, 2e-5);
@@ -137,11 +140,8 @@ TEST(Collision, BoxBodiesAgreeWithFclAroundTheContactDistance) {
   Rng rng(23);
   int hits = 0, misses = 0;
   for (int trial = 0; trial < 1500; ++trial) {
-    const auto random_size = [&] {
-      return Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
-    };
-    const CollisionBody a("a", {{Box{random_size()}, Pose::Identity(), "box"}});
-    const CollisionBody b("b", {{Box{random_size()}, Pose::Identity(), "box"}});
+    const CollisionBody a("a", {{Box{random_box_size(rng)}, Pose::Identity(), "box"}});
+    const CollisionBody b("b", {{Box{random_box_size(rng)}, Pose::Identity(), "box"}});
     const Pose X_WA = make_pose(
         Vec3::Zero(), rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)));
     const Mat3 R_WB = rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
