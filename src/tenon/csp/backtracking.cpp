@@ -473,41 +473,9 @@ bool refuted_by_labels(const Model& model, const SearchSpec& spec) {
       return true;
     }
   }
-  const std::size_t n_free = problem.free.size();
-  std::vector<std::int32_t> dense(model.num_variables(), kNotFree);
-  for (std::size_t k = 0; k < n_free; ++k)
-    dense[problem.free[k].index()] = static_cast<std::int32_t>(k);
-  detail::UnionFind classes(n_free);
-  for (std::size_t k = 0; k < n_free; ++k) {
-    for (const detail::Arc& arc : problem.arcs[problem.free[k].index()]) {
-      const std::int32_t j = dense[arc.other.index()];
-      if (arc.soft.valid() && j != kNotFree) classes.join(k, static_cast<std::size_t>(j));
-    }
-  }
-  std::vector<std::vector<std::int64_t>> common(n_free);
-  std::vector<char> seen(n_free, 0);
-  for (std::size_t k = 0; k < n_free; ++k) {
-    const VariableId x = problem.free[k];
-    std::vector<std::int64_t> labels;
-    if (problem.restricted[x.index()] != 0) {
-      for (ValueId v : problem.allowed[x.index()]) labels.push_back(model.label(x, v));
-      std::sort(labels.begin(), labels.end());
-      labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-    } else {
-      const auto all = model.distinct_labels(x);
-      labels.assign(all.begin(), all.end());
-    }
-    for (const detail::Arc& arc : problem.arcs[x.index()]) {
-      if (!arc.soft.valid() || dense[arc.other.index()] != kNotFree) continue;
-      const std::int64_t fixed = model.label(arc.other, problem.given.value(arc.other));
-      labels = detail::common_labels(labels, std::span<const std::int64_t>(&fixed, 1));
-    }
-    const std::size_t c = classes.root(k);
-    common[c] = seen[c] != 0 ? detail::common_labels(common[c], labels) : std::move(labels);
-    seen[c] = 1;
-    if (common[c].empty()) return true;
-  }
-  return false;
+  const detail::LabelClasses classes = detail::label_classes(problem);
+  return std::any_of(classes.labels.begin(), classes.labels.end(),
+                     [](const auto& labels) { return labels.empty(); });
 }
 
 bool refuted_by_propagation(const Model& model, const SearchSpec& spec, bool labels_only) {

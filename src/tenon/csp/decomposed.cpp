@@ -87,39 +87,11 @@ class Decomposer {
     std::vector<Elimination> eliminated;
   };
 
-  // The free variables grouped by the arcs between free variables that `joins` accepts: groups in
-  // increasing order of their smallest id, each in increasing id order, and each variable's group.
-  template <typename Joins>
-  std::pair<std::vector<std::vector<VariableId>>, std::vector<std::size_t>> group_free(
-      Joins joins) const {
-    const std::size_t n = model_.num_variables();
-    detail::UnionFind groups_of(n);
-    for (VariableId x : problem_.free) {
-      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
-        if (joins(arc) && problem_.is_free[arc.other.index()] != 0)
-          groups_of.join(x.index(), arc.other.index());
-      }
-    }
-    std::vector<std::vector<VariableId>> groups;
-    std::vector<std::size_t> group_of(n, kNone);
-    std::vector<std::size_t> group_of_root(n, kNone);
-    std::vector<VariableId> sorted = problem_.free;
-    std::sort(sorted.begin(), sorted.end());
-    for (VariableId x : sorted) {
-      std::size_t& g = group_of_root[groups_of.root(x.index())];
-      if (g == kNone) {
-        g = groups.size();
-        groups.emplace_back();
-      }
-      groups[g].push_back(x);
-      group_of[x.index()] = g;
-    }
-    return {std::move(groups), std::move(group_of)};
-  }
-
   void find_blocks() {
-    std::tie(blocks_, block_of_) =
-        group_free([](const detail::Arc& arc) { return arc.hard.valid(); });
+    auto blocks =
+        detail::group_free(problem_, [](const detail::Arc& arc) { return arc.hard.valid(); });
+    blocks_ = std::move(blocks.members);
+    block_of_ = std::move(blocks.group_of);
     isolated_.assign(blocks_.size(), 1);
     for (VariableId x : problem_.free) {
       for (const detail::Arc& arc : problem_.arcs[x.index()]) {
@@ -131,27 +103,11 @@ class Decomposer {
   // Classes of free variables that the imposed constraints make share one label, each with the
   // labels all its members have and a fixed neighbour's label, if any, demands.
   void find_classes() {
-    std::tie(members_, class_of_) =
-        group_free([](const detail::Arc& arc) { return arc.soft.valid(); });
-    initial_domains_.resize(members_.size());
-    pinned_.assign(members_.size(), 0);
-    for (std::size_t c = 0; c < members_.size(); ++c) {
-      for (VariableId x : members_[c]) {
-        const auto labels = model_.distinct_labels(x);
-        initial_domains_[c] = x == members_[c].front()
-                                  ? Labels(labels.begin(), labels.end())
-                                  : detail::common_labels(initial_domains_[c], labels);
-      }
-    }
-    for (VariableId x : problem_.free) {
-      const std::size_t c = class_of_[x.index()];
-      for (const detail::Arc& arc : problem_.arcs[x.index()]) {
-        if (!arc.soft.valid() || problem_.is_free[arc.other.index()] != 0) continue;
-        const Labels fixed{model_.label(arc.other, problem_.given.value(arc.other))};
-        initial_domains_[c] = detail::common_labels(initial_domains_[c], fixed);
-        pinned_[c] = 1;
-      }
-    }
+    detail::LabelClasses classes = detail::label_classes(problem_);
+    members_ = std::move(classes.classes.members);
+    class_of_ = std::move(classes.classes.group_of);
+    initial_domains_ = std::move(classes.labels);
+    pinned_ = std::move(classes.pinned);
   }
 
   [[nodiscard]] std::size_t active_members(const State& state, std::size_t c) const {

@@ -30,6 +30,63 @@ std::vector<std::int64_t> common_labels(std::span<const std::int64_t> a,
   return both;
 }
 
+FreeGroups group_free(const SearchProblem& problem, const std::function<bool(const Arc&)>& joins) {
+  const std::size_t n = problem.is_free.size();
+  UnionFind roots(n);
+  for (VariableId x : problem.free) {
+    for (const Arc& arc : problem.arcs[x.index()]) {
+      if (joins(arc) && problem.is_free[arc.other.index()] != 0)
+        roots.join(x.index(), arc.other.index());
+    }
+  }
+  FreeGroups groups;
+  groups.group_of.assign(n, FreeGroups::kNone);
+  std::vector<std::size_t> group_of_root(n, FreeGroups::kNone);
+  std::vector<VariableId> sorted = problem.free;
+  std::sort(sorted.begin(), sorted.end());
+  for (VariableId x : sorted) {
+    std::size_t& g = group_of_root[roots.root(x.index())];
+    if (g == FreeGroups::kNone) {
+      g = groups.members.size();
+      groups.members.emplace_back();
+    }
+    groups.members[g].push_back(x);
+    groups.group_of[x.index()] = g;
+  }
+  return groups;
+}
+
+LabelClasses label_classes(const SearchProblem& problem) {
+  const Model& model = *problem.model;
+  LabelClasses result;
+  result.classes = group_free(problem, [](const Arc& arc) { return arc.soft.valid(); });
+  const auto& members = result.classes.members;
+  result.labels.resize(members.size());
+  result.pinned.assign(members.size(), 0);
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    auto& labels = result.labels[c];
+    for (VariableId x : members[c]) {
+      std::vector<std::int64_t> own;
+      if (problem.restricted[x.index()] != 0) {
+        for (ValueId v : problem.allowed[x.index()]) own.push_back(model.label(x, v));
+        std::sort(own.begin(), own.end());
+        own.erase(std::unique(own.begin(), own.end()), own.end());
+      } else {
+        const auto all = model.distinct_labels(x);
+        own.assign(all.begin(), all.end());
+      }
+      labels = x == members[c].front() ? std::move(own) : common_labels(labels, own);
+      for (const Arc& arc : problem.arcs[x.index()]) {
+        if (!arc.soft.valid() || problem.is_free[arc.other.index()] != 0) continue;
+        const std::int64_t fixed = model.label(arc.other, problem.given.value(arc.other));
+        labels = common_labels(labels, std::span<const std::int64_t>(&fixed, 1));
+        result.pinned[c] = 1;
+      }
+    }
+  }
+  return result;
+}
+
 namespace {
 
 template <typename... Parts>

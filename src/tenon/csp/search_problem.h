@@ -3,6 +3,8 @@
 // Shared by the solvers; not part of the public interface.
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <numeric>
 #include <span>
 #include <vector>
@@ -81,6 +83,26 @@ class UnionFind {
  private:
   std::vector<std::size_t> parent_;
 };
+
+// The free variables grouped by the arcs between free variables that `joins` accepts: groups in
+// increasing order of their smallest id, each in increasing id order.
+struct FreeGroups {
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::vector<VariableId>> members;
+  std::vector<std::size_t> group_of;  // per model variable; kNone when not free
+};
+FreeGroups group_free(const SearchProblem& problem, const std::function<bool(const Arc&)>& joins);
+
+// The classes of free variables that imposed constraints make share one label, with the labels a
+// class can still take: those every member has (among the values a restriction allows, if one
+// applies) and that every fixed neighbour tied to a member by an imposed constraint holds. An
+// empty class proves the spec unsolvable; this is arc consistency on the imposed equalities.
+struct LabelClasses {
+  FreeGroups classes;
+  std::vector<std::vector<std::int64_t>> labels;  // per class, sorted
+  std::vector<char> pinned;                       // per class: a fixed neighbour holds its label
+};
+LabelClasses label_classes(const SearchProblem& problem);
 
 // The labels in both sorted lists, sorted.
 std::vector<std::int64_t> common_labels(std::span<const std::int64_t> a,
