@@ -53,16 +53,25 @@ struct RandomTree : ConcurrentCompatibility {
     }
     return true;
   }
+  [[nodiscard]] bool link_kept(std::size_t c, const std::vector<std::size_t>& value) const {
+    const std::int64_t wanted = labels[link_variable[c]][value[link_variable[c]]];
+    bool kept = false;
+    for (const std::size_t x : clusters[c]) kept = kept || labels[x][value[x]] == wanted;
+    return kept;
+  }
   [[nodiscard]] double cost(const std::vector<std::size_t>& value) const {
     double sum = 0.0;
     for (std::size_t c = 0; c < clusters.size(); ++c) {
-      if (parent[c] < 0) continue;
-      const std::int64_t wanted = labels[link_variable[c]][value[link_variable[c]]];
-      bool kept = false;
-      for (const std::size_t x : clusters[c]) kept = kept || labels[x][value[x]] == wanted;
-      if (!kept) sum += link_cost[c];
+      if (parent[c] >= 0 && !link_kept(c, value)) sum += link_cost[c];
     }
     return sum;
+  }
+  [[nodiscard]] std::size_t broken_links(const std::vector<std::size_t>& value) const {
+    std::size_t broken = 0;
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      if (parent[c] >= 0 && !link_kept(c, value)) ++broken;
+    }
+    return broken;
   }
   // The least cost over every assignment, or none when no assignment satisfies the tables.
   [[nodiscard]] std::optional<double> brute_force_optimum() const {
@@ -333,6 +342,48 @@ TEST(TreeElimination, KnownPlansGiveTheSameOptimum) {
   }
   EXPECT_GT(seeded, 150);
   EXPECT_GT(ended_at_once, 20);
+}
+
+// Where some plan keeps every link, the search for one finds it before any cluster is
+// eliminated (on these small clusters every question is answered in full, so it misses none);
+// where none does, the elimination proves the optimum. With no checks allowed, the elimination
+// has to do the work itself.
+TEST(TreeElimination, APlanKeepingEveryLinkEndsTheRunBeforeAnyElimination) {
+  Rng rng(31);
+  int kept_all = 0;
+  int eliminated_without_the_search = 0;
+  int needs_proof = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 1);
+    build(*t, /*concurrent=*/trial % 3 == 0);
+    const auto optimum = t->brute_force_optimum();
+    if (!optimum || t->clusters.size() < 2) continue;
+    TreeSolveOptions options;
+    options.threads = trial % 3 == 0 ? 2 : 1;
+    const TreeOutcome outcome = solve_tree(t->tree, options);
+    ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, outcome, optimum));
+    // Some plan keeps every link exactly when one costs nothing with every cost positive.
+    bool every_link_kept = false;
+    for (const Assignment& plan : t->all_solutions()) {
+      every_link_kept = every_link_kept || t->broken_links(t->values_of(plan)) == 0;
+    }
+    if (every_link_kept) {
+      ++kept_all;
+      EXPECT_EQ(outcome.clusters_eliminated, 0U);
+      TreeSolveOptions without = options;
+      without.keep_every_link_checks = 0;
+      const TreeOutcome alone = solve_tree(t->tree, without);
+      ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, alone, optimum));
+      eliminated_without_the_search += alone.clusters_eliminated > 0 ? 1 : 0;
+    } else if (*optimum > 0.0) {
+      ++needs_proof;
+      EXPECT_GT(outcome.clusters_eliminated, 0U);
+    }
+  }
+  EXPECT_GT(kept_all, 40);
+  EXPECT_GT(eliminated_without_the_search, 30);
+  EXPECT_GT(needs_proof, 40);
 }
 
 TEST(TreeElimination, RefusesAKnownPlanThatBreaksAHardConstraintOrIsIncomplete) {

@@ -31,6 +31,9 @@ constexpr std::size_t kLabelBatch = 8;
 constexpr std::size_t kAloneBatch = 2;
 // Nodes of forward checking before a label's proof goes on with maintained arc consistency.
 constexpr std::uint64_t kForwardCheckingNodes = 20000;
+// The search for a plan that keeps every link: values a dive may try, then nodes of maintained arc
+// consistency, per question.
+constexpr std::uint64_t kKeepAllQuestionNodes = 2000;
 
 // The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
 // depends on nothing else (not on threads).
@@ -106,6 +109,18 @@ class TreeSolver {
   };
   bool solve_alone();
   void start_from_known_plans();
+  bool keep_every_link();
+  std::optional<std::vector<std::size_t>> keep_links_below(std::size_t c,
+                                                           std::optional<std::int64_t> label);
+  std::optional<ClusterSolution> keep_all_question(RowCache& rows, const ClusterCosts& preference,
+                                                   const std::vector<Bitset>& domains, Rng& rng);
+  [[nodiscard]] bool keep_all_spent() const {
+    return keep_all_checks_ >= options_.keep_every_link_checks || keep_all_stopped_;
+  }
+  static constexpr std::size_t kFar = 1000;
+  std::size_t pass_depth(std::size_t c, std::int64_t label);
+  std::map<std::pair<std::size_t, std::int64_t>, std::size_t> pass_depths_;
+  void read_off_kept(std::size_t c, const std::vector<std::size_t>& values, Assignment& plan) const;
   [[nodiscard]] bool bound_meets_best() const {
     return outcome_.best && just_above(outcome_.lower_bound) >= outcome_.cost;
   }
@@ -152,6 +167,11 @@ class TreeSolver {
   std::map<std::pair<std::size_t, std::int64_t>, std::vector<std::size_t>> read_off_values_;
   TreeOutcome outcome_;
   std::mutex search_lock_;
+  // The search for a plan keeping every link: per (cluster, label) an assignment of the cluster
+  // with the label and every link below it kept, or none when none was found.
+  std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>> kept_;
+  std::uint64_t keep_all_checks_ = 0;
+  bool keep_all_stopped_ = false;
 };
 
 void TreeSolver::check_tree() {
@@ -253,6 +273,8 @@ TreeOutcome TreeSolver::solve() {
   } else {
     start_from_known_plans();
   }
+  // Stopped during the search for a plan keeping every link: nothing more is proven.
+  if (started && !bound_meets_best() && !keep_every_link()) return outcome_;
   if (started) {
     bool complete = true;
     for (const std::size_t c : order_) {
@@ -263,6 +285,7 @@ TreeOutcome TreeSolver::solve() {
         complete = false;
         break;
       }
+      ++outcome_.clusters_eliminated;
       raise_lower_bound();
       offer_read_off();
     }
@@ -273,6 +296,162 @@ TreeOutcome TreeSolver::solve() {
     }
   }
   return outcome_;
+}
+
+// Before the proofs, a depth-first search for a plan that keeps every link, from the roots down:
+// a cluster's assignment is searched with the label its parent asks for, and each child is asked
+// for the label the assignment gives its link variable; a label a child cannot keep is struck from
+// the variable and the cluster searched again. Each question is a dive, then a short search with
+// arc consistency maintained, within a node budget for the whole search: it proves nothing, but
+// where every link can be kept (the grids), it finds such a plan long before the elimination's
+// proofs would, and a plan that costs nothing ends the run. One thread, so the plan does not
+// depend on the thread count.
+bool TreeSolver::keep_every_link() {
+  Assignment plan = alone_;
+  bool kept = true;
+  for (std::size_t c = 0; c < tree_.clusters.size() && kept; ++c) {
+    if (tree_.links[c]) continue;
+    const auto values = keep_links_below(c, std::nullopt);
+    if (values) read_off_kept(c, *values, plan);
+    kept = values.has_value();
+  }
+  if (kept) {
+    const double cost = tree_cost(tree_, plan);
+    if (!outcome_.best || cost < outcome_.cost) {
+      outcome_.best = plan;
+      outcome_.cost = cost;
+      if (options_.on_improvement) options_.on_improvement(plan, cost);
+    }
+  }
+  kept_.clear();
+  pass_depths_.clear();
+  return !keep_all_stopped_;
+}
+
+// How many clusters below c a label must pass through before a variable takes it that passes it
+// to no cluster with children of its own; kFar when no variable of c can take it.
+std::size_t TreeSolver::pass_depth(std::size_t c, std::int64_t label) {
+  const auto [it, fresh] = pass_depths_.try_emplace({c, label}, kFar);
+  if (!fresh) return it->second;
+  std::size_t depth = kFar;
+  for (const VariableId y : tree_.clusters[c]) {
+    if (model_.values_with_label(y, label).empty()) continue;
+    std::size_t below = 0;
+    for (const std::size_t child : children_[c]) {
+      if (tree_.links[child]->variable != y || children_[child].empty()) continue;
+      const std::size_t d = pass_depth(child, label);
+      below = d == kFar ? kFar : d + 1;
+    }
+    depth = std::min(depth, below);
+  }
+  pass_depths_[{c, label}] = depth;
+  return depth;
+}
+
+void TreeSolver::read_off_kept(std::size_t c, const std::vector<std::size_t>& values,
+                               Assignment& plan) const {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    plan.assign(tree_.clusters[c][i], ValueId(values[i]));
+  }
+  for (const std::size_t child : children_[c]) {
+    const VariableId x = tree_.links[child]->variable;
+    const auto& kept = kept_.at({child, model_.label(x, plan.value(x))});
+    read_off_kept(child, *kept, plan);
+  }
+}
+
+// One question of the search for a plan keeping every link: an assignment within `domains`, the
+// cheapest (most preferred) first, from a dive or else a short search with arc consistency
+// maintained; none when neither found one (not a proof when the nodes ran out).
+std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
+                                                             const ClusterCosts& preference,
+                                                             const std::vector<Bitset>& domains,
+                                                             Rng& rng) {
+  ClusterSearch dive(rows, preference, options_.stop);
+  std::optional<ClusterSolution> solution =
+      dive.probe(domains, kInfinity, kKeepAllQuestionNodes, &rng);
+  count_search(dive.nodes());
+  StopReason stopped = dive.stop_reason();
+  if (!solution && stopped == StopReason::kNone) {
+    ClusterSearch thorough(rows, preference, options_.stop, Bitset::npos);
+    thorough.run(
+        domains, kInfinity, true, [](const auto&) {}, kKeepAllQuestionNodes);
+    count_search(thorough.nodes());
+    solution = thorough.best();
+    stopped = thorough.stop_reason();
+  }
+  if (stopped != StopReason::kNone) {
+    keep_all_stopped_ = true;
+    note_stop(stopped);
+    return std::nullopt;
+  }
+  return solution;
+}
+
+std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
+    std::size_t c, std::optional<std::int64_t> label) {
+  if (label) {
+    if (const auto it = kept_.find({c, *label}); it != kept_.end()) return it->second;
+  }
+  RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
+  // Not costs but a value order: the best plan's value first, then its label's other values, then
+  // by how far down the tree a child would have to pass the label up (each cluster on the way
+  // costs a question).
+  std::vector<std::vector<double>> preference;
+  for (const VariableId x : tree_.clusters[c]) {
+    const ValueId known = alone_.value(x);
+    const std::int64_t known_label = model_.label(x, known);
+    std::vector<double> order(model_.domain_size(x), 0.0);
+    for (std::size_t v = 0; v < order.size(); ++v) {
+      const std::int64_t l = model_.label(x, ValueId(v));
+      std::size_t depth = kFar;
+      for (const std::size_t child : children_[c]) {
+        if (tree_.links[child]->variable == x) depth = std::min(depth, pass_depth(child, l));
+      }
+      order[v] = 2.0 + static_cast<double>(depth);
+    }
+    for (const ValueId v : model_.values_with_label(x, known_label)) order[v.index()] = 1.0;
+    order[known.index()] = 0.0;
+    preference.push_back(std::move(order));
+  }
+  const ClusterCosts costs = ClusterCosts::from_values(std::move(preference));
+  // Per cluster variable, the children linked to it.
+  std::vector<std::vector<std::size_t>> linked(rows.size());
+  for (const std::size_t child : children_[c]) {
+    const auto& variables = tree_.clusters[c];
+    const auto at = std::find(variables.begin(), variables.end(), tree_.links[child]->variable);
+    linked[static_cast<std::size_t>(at - variables.begin())].push_back(child);
+  }
+  std::optional<std::vector<std::size_t>> found;
+  Rng rng = probe_rng(c, label.value_or(-3));
+  std::uint64_t counted = 0;  // of rows.checks(), in keep_all_checks_
+  for (std::size_t holder = 0; holder < rows.size() && !found && !keep_all_spent(); ++holder) {
+    std::vector<Bitset> domains = full_domains(rows);
+    if (label && !domains[holder].intersect(label_values(rows, holder, *label))) continue;
+    if (!label && holder > 0) break;
+    while (!found && !keep_all_spent()) {
+      const std::optional<ClusterSolution> solution = keep_all_question(rows, costs, domains, rng);
+      keep_all_checks_ += rows.checks() - counted;
+      counted = rows.checks();
+      if (!solution) break;
+      bool all_kept = true;
+      for (std::size_t i = 0; i < rows.size() && all_kept; ++i) {
+        const std::int64_t asked = model_.label(rows.variable(i), ValueId(solution->values[i]));
+        for (const std::size_t child : linked[i]) {
+          if (keep_links_below(child, asked)) continue;
+          // The child cannot keep this label: no value of i with it is worth trying again.
+          domains[i].remove(label_values(rows, i, asked));
+          all_kept = false;
+          break;
+        }
+      }
+      if (all_kept) found = solution->values;
+    }
+  }
+  if (label && !keep_all_spent()) kept_[{c, *label}] = found;
+  count_checks(rows);
+  release(c);
+  return found;
 }
 
 // Phase 1: every cluster alone, in parallel, the outcomes read in cluster order; the plan that

@@ -71,6 +71,9 @@ struct TreeSolveOptions {
   // searches (a first bound for f*, and f(C, l) for every label they take). A plan that breaks a
   // hard constraint or leaves a variable unassigned is an Error.
   std::vector<Assignment> known_plans;
+  // Compatibility checks the search for a plan that keeps every link may ask before it gives up
+  // (see solve_tree); 0: no such search.
+  std::uint64_t keep_every_link_checks = 50'000'000;
 };
 
 enum class TreeStatus {
@@ -95,20 +98,28 @@ struct TreeOutcome {
   std::optional<TreeInfeasibility> infeasible;
   std::uint64_t nodes = 0;
   std::uint64_t compatibility_checks = 0;
+  // Clusters whose tables the elimination finished (0 when a plan was optimal before any).
+  std::size_t clusters_eliminated = 0;
 };
 
 // Cluster-tree elimination from the leaves to the root (Dechter's bucket-tree scheme on the
-// cluster tree). Each cluster is first solved alone (the all-links-broken plan, offered first);
-// then, children before parents, f*(C) = the least cost of C's subtree and, for each label l of
-// the parent's link variable, f(C, l) = the least cost when some variable of C takes label l; a
-// parent's variable then costs min(f(C, l), f*(C) + cost) per label. Each cluster's weighted CSP
-// is solved exactly by branch and bound over bitset domains, with compatibility rows computed on
-// demand, cached and mirrored (the constraints are symmetric), forward checking, cost pruning, and
-// arc consistency with residual supports: on small domains while a first assignment is sought,
-// maintained on all domains while a label's f(C, l) is proven. The
-// best plan is read off from the root down after each cluster. The run ends as optimal as soon as
-// the proven lower bound reaches the best plan's cost (at once when a known plan costs nothing).
-// The result does not depend on the thread count. Throws Error when the tree is malformed.
+// cluster tree). Each cluster is first solved alone (the all-links-broken plan, offered first).
+// Unless that plan (or a known one) costs nothing, a depth-first search from the roots down then
+// looks for a plan that keeps every link: each cluster searched for the label its parent asks of
+// it, values of the best plan first, and a label a child cannot keep struck from its parent's
+// variable; each question is a short dive and a short search with arc consistency maintained, and
+// the whole search asks at most keep_every_link_checks compatibility checks. It proves nothing,
+// but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
+// least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
+// least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),
+// f*(C) + cost) per label. Each cluster's weighted CSP is solved exactly by branch and bound over
+// bitset domains, with compatibility rows computed on demand, cached and mirrored (the constraints
+// are symmetric), forward checking, cost pruning, and arc consistency with residual supports: on
+// small domains while a first assignment is sought, maintained on all domains while a label's f(C,
+// l) is proven. The best plan is read off from the root down after each cluster. The run ends as
+// optimal as soon as the proven lower bound reaches the best plan's cost (at once when a known plan
+// costs nothing). The result does not depend on the thread count. Throws Error when the tree is
+// malformed.
 TreeOutcome solve_tree(const TreeCsp& tree, const TreeSolveOptions& options);
 
 }  // namespace tenon::csp

@@ -153,6 +153,9 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
   return tree;
 }
 
+// Checks the search for a plan keeping every link may ask at least, however short the warm start.
+constexpr std::uint64_t kLeastKeepEveryLinkChecks = 1'000'000;
+
 // All cores unless told: the label queries run in parallel in fixed batches, so the plan and the
 // search nodes do not depend on the thread count.
 int thread_count(const PlannerOptions& options) {
@@ -167,13 +170,20 @@ class ExactPlanner final : public Planner {
  protected:
   void run(Run& run) override {
     std::vector<csp::Assignment> known_plans;
-    if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans)) return;
+    std::uint64_t warm_start_checks = 0;
+    if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans, warm_start_checks)) {
+      return;
+    }
     const csp::TreeCsp base = grasp_tree(run.csp);
     const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
     csp::TreeCsp tree = base;
     tree.compatibility = &compatibility;
     csp::TreeSolveOptions options;
     options.known_plans = std::move(known_plans);
+    // The search for a plan keeping every link gets as much work as the warm start had: where no
+    // such plan exists (the chair) it costs the proof no more than the warm start did, and where
+    // the warm start stalled one short of every transfer on the grids it has the room it needs.
+    options.keep_every_link_checks = std::max(kLeastKeepEveryLinkChecks, warm_start_checks);
     options.threads = thread_count(run.options);
     options.stop = run.stop();
     options.on_improvement = [&run](const csp::Assignment& plan, double) {
@@ -234,15 +244,21 @@ class ExactPlanner final : public Planner {
     std::vector<csp::Assignment>& plans_;
   };
 
-  // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, until it
-  // gives up on fewer regrasps: on the grids it finds plans far cheaper than the elimination's
-  // first ones within seconds, and a plan that costs nothing needs no proof. False when the run
+  // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, trying the
+  // holding transfers plus one more until it gives up on fewer regrasps: on the grids it finds
+  // plans far cheaper than the elimination's first ones within seconds, and a plan that costs
+  // nothing needs no proof. The re-routed and other combinations are left out: they take the
+  // grids minutes where the elimination's search for a plan keeping every link takes less, and
+  // the elimination is complete. `checks`: the collision questions it answered. False when the run
   // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
   // to the elimination, which explains an infeasible operation.
-  static bool warm_start(Run& run, std::vector<csp::Assignment>& plans) {
+  static bool warm_start(Run& run, std::vector<csp::Assignment>& plans, std::uint64_t& checks) {
     PlannerOptions inner_options = run.options;
     inner_options.local_search = LocalSearch::kMinConflicts;
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
+    inner_options.extensions_only = true;
+    const auto& asked = run.csp.collision_query().statistics();
+    const std::uint64_t asked_before = asked.queries - asked.memo_hits;
     auto inner_progress = std::make_shared<PlannerProgress>();
     auto stop = std::make_shared<WarmStartStop>(run, inner_progress);
     WarmStartObserver observer(run, plans);
@@ -250,6 +266,7 @@ class ExactPlanner final : public Planner {
     const PlannerResult inner =
         anytime->solve(run.csp, inner_options, stop, &observer, inner_progress);
     static_cast<void>(stop->check());  // passes on the last calls' work
+    checks = asked.queries - asked.memo_hits - asked_before;
     // The elimination asks its own questions, without the memo.
     run.csp.collision_query().release_memo();
     if (const StopReason reason = run.stop_reason(); reason != StopReason::kNone) {
@@ -317,7 +334,7 @@ const PlannerInfo& exact_planner_info() {
       .proves_optimality = [](const PlannerOptions&) { return true; },
       // The warm start's, which is the anytime planner with min-conflicts.
       .parameters = {"warm_start_passes", "min_conflicts_steps", "min_conflicts_walk",
-                     "value_order", "min_conflicts_start", "restart_nodes", "max_reroutes"},
+                     "value_order", "min_conflicts_start", "restart_nodes"},
       .make = [] { return std::make_unique<ExactPlanner>(); },
   };
   return info;

@@ -50,8 +50,12 @@ struct PlannerOptions {
   // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
   // paper's start, the best plan as it is.
   bool align_labels = true;
-  // Exact: the anytime planner (with min-conflicts, whatever local_search says) runs first, with
-  // this many passes over the n-combinations of one n before it gives up (min_conflicts_passes);
+  // Anytime: a pass for one n tries only the holding transfers plus one more: no re-routed ones,
+  // no other n-combinations. The exact planner's warm start runs so, as its elimination is
+  // complete; not an option of its own.
+  bool extensions_only = false;
+  // Exact: the anytime planner (with min-conflicts, whatever local_search says, and extensions
+  // only) runs first, with this many passes for one n before it gives up (min_conflicts_passes);
   // its plans are the ones to beat and seed the elimination. 0: off, the elimination starts from
   // every operation solved alone.
   std::uint64_t warm_start_passes = 2;
