@@ -373,7 +373,7 @@ TEST(Plan, RecordsEveryOptionAndTheDiscretization) {
                       "local_search", "max_reroutes", "min_conflicts_passes", "min_conflicts_start",
                       "min_conflicts_steps", "min_conflicts_walk", "planner", "regrasp_cost",
                       "restart_nodes", "seed", "target_regrasps", "time_limit", "value_order",
-                      "warm_start_passes"}));
+                      "warm_start_passes", "warm_start_patience"}));
 }
 
 // The flags come from the parameter descriptions, checks included; a bad value is invalid input.

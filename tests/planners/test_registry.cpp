@@ -114,7 +114,8 @@ TEST(Parameters, DefaultsAreThoseOfTheOptionStructs) {
                                                     {"restart_nodes", "32"},
                                                     {"max_reroutes", "2"},
                                                     {"min_conflicts_passes", "16"},
-                                                    {"warm_start_passes", "2"}};
+                                                    {"warm_start_passes", "2"},
+                                                    {"warm_start_patience", "0"}};
   EXPECT_EQ(texts, expected);
   for (const Parameter& parameter : parameters()) {
     EXPECT_EQ(parameter.check(parameter.default_text()), "") << parameter.name;

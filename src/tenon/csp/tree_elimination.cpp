@@ -393,7 +393,7 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   if (label) {
     if (const auto it = kept_.find({c, *label}); it != kept_.end()) return it->second;
   }
-  RowCache rows(model_, tree_.clusters[c], tree_.compatibility);
+  const auto& variables = tree_.clusters[c];
   // Not costs but a value order: the best plan's value first, then its label's other values, then
   // by how far down the tree a child would have to pass the label up (each cluster on the way
   // costs a question).
@@ -416,31 +416,40 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   }
   const ClusterCosts costs = ClusterCosts::from_values(std::move(preference));
   // Per cluster variable, the children linked to it.
-  std::vector<std::vector<std::size_t>> linked(rows.size());
+  std::vector<std::vector<std::size_t>> linked(variables.size());
   for (const std::size_t child : children_[c]) {
-    const auto& variables = tree_.clusters[c];
     const auto at = std::find(variables.begin(), variables.end(), tree_.links[child]->variable);
     linked[static_cast<std::size_t>(at - variables.begin())].push_back(child);
   }
   std::optional<std::vector<std::size_t>> found;
   Rng rng = probe_rng(c, label.value_or(-3));
-  std::uint64_t counted = 0;  // of rows.checks(), in keep_all_checks_
-  for (std::size_t holder = 0; holder < rows.size() && !found && !keep_all_spent(); ++holder) {
-    std::vector<Bitset> domains = full_domains(rows);
-    if (label && !domains[holder].intersect(label_values(rows, holder, *label))) continue;
+  const auto with_label = [&](std::size_t i, std::int64_t l) {
+    Bitset values(model_.domain_size(variables[i]));
+    for (const ValueId v : model_.values_with_label(variables[i], l)) values.set(v.index());
+    return values;
+  };
+  // The rows are let go before the children are asked, so that only one cluster's rows are held
+  // at a time however deep the tree; a question after a struck label fills them in again.
+  std::unique_ptr<RowCache> rows;
+  for (std::size_t holder = 0; holder < variables.size() && !found && !keep_all_spent(); ++holder) {
+    std::vector<Bitset> domains;
+    for (const VariableId x : variables) domains.emplace_back(model_.domain_size(x), true);
+    if (label && !domains[holder].intersect(with_label(holder, *label))) continue;
     if (!label && holder > 0) break;
     while (!found && !keep_all_spent()) {
-      const std::optional<ClusterSolution> solution = keep_all_question(rows, costs, domains, rng);
-      keep_all_checks_ += rows.checks() - counted;
-      counted = rows.checks();
+      if (!rows) rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
+      const std::optional<ClusterSolution> solution = keep_all_question(*rows, costs, domains, rng);
+      keep_all_checks_ += rows->checks();
+      count_checks(*rows);
+      rows.reset();
       if (!solution) break;
       bool all_kept = true;
-      for (std::size_t i = 0; i < rows.size() && all_kept; ++i) {
-        const std::int64_t asked = model_.label(rows.variable(i), ValueId(solution->values[i]));
+      for (std::size_t i = 0; i < variables.size() && all_kept; ++i) {
+        const std::int64_t asked = model_.label(variables[i], ValueId(solution->values[i]));
         for (const std::size_t child : linked[i]) {
           if (keep_links_below(child, asked)) continue;
           // The child cannot keep this label: no value of i with it is worth trying again.
-          domains[i].remove(label_values(rows, i, asked));
+          domains[i].remove(with_label(i, asked));
           all_kept = false;
           break;
         }
@@ -449,7 +458,6 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
     }
   }
   if (label && !keep_all_spent()) kept_[{c, *label}] = found;
-  count_checks(rows);
   release(c);
   return found;
 }

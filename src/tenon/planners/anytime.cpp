@@ -275,7 +275,7 @@ class AnytimePlanner final : public Planner {
     }
     bool stopped = false;
     SearchResult found = try_extensions(run, holding, extensions, n, stopped);
-    if (found != SearchResult::kExhausted || run.options.extensions_only) return found;
+    if (found != SearchResult::kExhausted) return found;
     std::set<std::vector<Choice>> rerouted;
     found = try_rerouted(run, holding, extensions, n, rerouted, stopped);
     if (found != SearchResult::kExhausted) return found;

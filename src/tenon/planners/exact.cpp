@@ -204,10 +204,15 @@ class ExactPlanner final : public Planner {
   // The outer run's stop for the warm start, which also passes the inner run's new work on to the
   // outer run's counters at every check, so that a work budget of the outer run counts the warm
   // start too. The inner run checks it from its own thread only.
+  //
+  // With a patience, it also ends the warm start, as out of budget, once it has answered that
+  // many times as many collision questions since its last better plan as it had up to that plan
+  // (PlannerOptions::warm_start_patience). Counted in questions, not seconds, so that the plan
+  // does not depend on the machine.
   class WarmStartStop final : public StopCondition {
    public:
     WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner)
-        : outer_(outer), inner_(std::move(inner)) {}
+        : outer_(outer), inner_(std::move(inner)), start_(answered()) {}
 
     [[nodiscard]] StopReason check() const override {
       const std::uint64_t calls = inner_->solver_calls(), nodes = inner_->search_nodes();
@@ -216,12 +221,32 @@ class ExactPlanner final : public Planner {
         calls_seen_ = calls;
         nodes_seen_ = nodes;
       }
-      return outer_.stop_reason();
+      if (const StopReason outer = outer_.stop_reason(); outer != StopReason::kNone) return outer;
+      const std::uint64_t patience = outer_.options.warm_start_patience;
+      if (patience == 0 || !improved_) return StopReason::kNone;  // all-regrasps plan first
+      const std::uint64_t since = answered() - start_;
+      if (since - at_last_better_ > patience * at_last_better_) return StopReason::kBudget;
+      return StopReason::kNone;
     }
+    // Called on every better plan.
+    void improved() {
+      improved_ = true;
+      at_last_better_ = answered() - start_;
+    }
+    // The collision questions answered since the warm start began.
+    [[nodiscard]] std::uint64_t answered_since_start() const { return answered() - start_; }
 
    private:
+    [[nodiscard]] std::uint64_t answered() const {
+      const auto& asked = outer_.csp.collision_query().statistics();
+      return asked.queries - asked.memo_hits;
+    }
+
     Run& outer_;
     std::shared_ptr<const PlannerProgress> inner_;
+    std::uint64_t start_;
+    std::uint64_t at_last_better_ = 0;
+    bool improved_ = false;
     mutable std::uint64_t calls_seen_ = 0, nodes_seen_ = 0;
   };
 
@@ -229,9 +254,10 @@ class ExactPlanner final : public Planner {
   // interrupt see it) and keeps it for the elimination.
   class WarmStartObserver final : public PlannerObserver {
    public:
-    WarmStartObserver(Run& outer, std::vector<csp::Assignment>& plans)
-        : outer_(outer), plans_(plans) {}
+    WarmStartObserver(Run& outer, WarmStartStop& stop, std::vector<csp::Assignment>& plans)
+        : outer_(outer), stop_(stop), plans_(plans) {}
     void on_new_best(const plan::TracePoint& /*point*/, const csp::Assignment& best) override {
+      stop_.improved();
       plans_.push_back(best);
       outer_.offer(best, outer_.csp.transfer_count(best));
     }
@@ -241,32 +267,28 @@ class ExactPlanner final : public Planner {
 
    private:
     Run& outer_;
+    WarmStartStop& stop_;
     std::vector<csp::Assignment>& plans_;
   };
 
-  // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, trying the
-  // holding transfers plus one more until it gives up on fewer regrasps: on the grids it finds
-  // plans far cheaper than the elimination's first ones within seconds, and a plan that costs
-  // nothing needs no proof. The re-routed and other combinations are left out: they take the
-  // grids minutes where the elimination's search for a plan keeping every link takes less, and
-  // the elimination is complete. `checks`: the collision questions it answered. False when the run
+  // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, until it
+  // gives up on fewer regrasps or, if asked, runs out of patience (WarmStartStop): on the grids it
+  // finds plans far cheaper than the elimination's first ones within seconds, and a plan that costs
+  // nothing needs no proof. `checks`: the collision questions it answered. False when the run
   // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
   // to the elimination, which explains an infeasible operation.
   static bool warm_start(Run& run, std::vector<csp::Assignment>& plans, std::uint64_t& checks) {
     PlannerOptions inner_options = run.options;
     inner_options.local_search = LocalSearch::kMinConflicts;
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
-    inner_options.extensions_only = true;
-    const auto& asked = run.csp.collision_query().statistics();
-    const std::uint64_t asked_before = asked.queries - asked.memo_hits;
     auto inner_progress = std::make_shared<PlannerProgress>();
     auto stop = std::make_shared<WarmStartStop>(run, inner_progress);
-    WarmStartObserver observer(run, plans);
+    WarmStartObserver observer(run, *stop, plans);
     const auto anytime = make_planner(kAnytimePlanner);
     const PlannerResult inner =
         anytime->solve(run.csp, inner_options, stop, &observer, inner_progress);
     static_cast<void>(stop->check());  // passes on the last calls' work
-    checks = asked.queries - asked.memo_hits - asked_before;
+    checks = stop->answered_since_start();
     // The elimination asks its own questions, without the memo.
     run.csp.collision_query().release_memo();
     if (const StopReason reason = run.stop_reason(); reason != StopReason::kNone) {
@@ -333,8 +355,9 @@ const PlannerInfo& exact_planner_info() {
       .anytime = true,
       .proves_optimality = [](const PlannerOptions&) { return true; },
       // The warm start's, which is the anytime planner with min-conflicts.
-      .parameters = {"warm_start_passes", "min_conflicts_steps", "min_conflicts_walk",
-                     "value_order", "min_conflicts_start", "restart_nodes"},
+      .parameters = {"warm_start_passes", "warm_start_patience", "min_conflicts_steps",
+                     "min_conflicts_walk", "value_order", "min_conflicts_start", "restart_nodes",
+                     "max_reroutes"},
       .make = [] { return std::make_unique<ExactPlanner>(); },
   };
   return info;

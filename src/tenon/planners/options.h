@@ -50,15 +50,18 @@ struct PlannerOptions {
   // transfers moved onto one grasp at once (csp::MinConflictsOptions::align_labels). Off: the
   // paper's start, the best plan as it is.
   bool align_labels = true;
-  // Anytime: a pass for one n tries only the holding transfers plus one more: no re-routed ones,
-  // no other n-combinations. The exact planner's warm start runs so, as its elimination is
-  // complete; not an option of its own.
-  bool extensions_only = false;
-  // Exact: the anytime planner (with min-conflicts, whatever local_search says, and extensions
-  // only) runs first, with this many passes for one n before it gives up (min_conflicts_passes);
+  // Exact: the anytime planner (with min-conflicts, whatever local_search says) runs first, with
+  // this many passes over the n-combinations of one n before it gives up (min_conflicts_passes);
   // its plans are the ones to beat and seed the elimination. 0: off, the elimination starts from
   // every operation solved alone.
   std::uint64_t warm_start_passes = 2;
+  // Exact: the warm start also gives up once it has answered this many times as many collision
+  // questions since its last better plan as it had up to that plan. 0: no such limit. On Grid-4x4
+  // min-conflicts finds one plan short of each row change within a minute and nothing better for
+  // ten, where the search for a plan keeping every transfer finds one in a few minutes; on
+  // Grid-3x3 and the staircases the warm start's own last plans come later than such a limit
+  // would let them, so it is off unless asked for.
+  std::uint64_t warm_start_patience = 0;
   // Threads of the planners that use several (exact); 0: one per hardware core. The result does
   // not depend on it, so it is not recorded with the other options.
   int threads = 0;

@@ -204,10 +204,14 @@ std::vector<Parameter> make_planner_parameters() {
                        "paper's single pass)"),
                  0.0, true),
       field("warm_start_passes", &PlannerOptions::warm_start_passes,
-            "exact: the anytime planner (min-conflicts, the holding transfers plus one more) "
-            "runs first, giving up on fewer regrasps after this many passes for one n; its plans "
-            "bound and seed the elimination, and a plan as cheap as the proven bound ends the run "
-            "(0: no warm start)"),
+            "exact: the anytime planner (min-conflicts) runs first, giving up on fewer regrasps "
+            "after this many passes over all n-combinations for one n; its plans bound and seed "
+            "the elimination, and a plan as cheap as the proven bound ends the run (0: no warm "
+            "start)"),
+      field("warm_start_patience", &PlannerOptions::warm_start_patience,
+            "exact: the warm start also gives up once it has answered this many times as many "
+            "collision questions since its last better plan as up to it, so that the search for "
+            "a plan keeping every transfer and the elimination start sooner (0: no limit)"),
   };
 }
 
