@@ -98,7 +98,7 @@ class TreeSolver {
     if (outcome_.stop_reason == StopReason::kNone) outcome_.stop_reason = reason;
     return false;
   }
-  std::vector<Bitset> full_domains(const RowCache& rows) const;
+  std::vector<Bitset> full_domains(const std::vector<VariableId>& variables) const;
   void release(std::size_t c) const {
     if (tree_.compatibility != nullptr) tree_.compatibility->release(tree_.clusters[c]);
   }
@@ -140,7 +140,7 @@ class TreeSolver {
   ClusterCosts costs_of(std::size_t c) const;
   double link_cost(std::size_t child, std::int64_t label) const;
   std::vector<std::int64_t> wanted_labels(std::size_t c) const;
-  Bitset label_values(const RowCache& rows, std::size_t i, std::int64_t label) const;
+  Bitset label_values(VariableId x, std::int64_t label) const;
   void record(std::size_t c, const ClusterSolution& solution, double cap, std::mutex* lock);
   bool query_labels(std::size_t c, RowCache& rows, const ClusterCosts& costs);
   bool query_label(std::size_t c, std::int64_t label, RowCache& rows, const ClusterCosts& costs,
@@ -258,9 +258,9 @@ void TreeSolver::run_batch(std::size_t count, const std::function<void(std::size
   }
 }
 
-std::vector<Bitset> TreeSolver::full_domains(const RowCache& rows) const {
+std::vector<Bitset> TreeSolver::full_domains(const std::vector<VariableId>& variables) const {
   std::vector<Bitset> domains;
-  for (std::size_t i = 0; i < rows.size(); ++i) domains.emplace_back(rows.domain_size(i), true);
+  for (const VariableId x : variables) domains.emplace_back(model_.domain_size(x), true);
   return domains;
 }
 
@@ -423,18 +423,12 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   }
   std::optional<std::vector<std::size_t>> found;
   Rng rng = probe_rng(c, label.value_or(-3));
-  const auto with_label = [&](std::size_t i, std::int64_t l) {
-    Bitset values(model_.domain_size(variables[i]));
-    for (const ValueId v : model_.values_with_label(variables[i], l)) values.set(v.index());
-    return values;
-  };
   // The rows are let go before the children are asked, so that only one cluster's rows are held
   // at a time however deep the tree; a question after a struck label fills them in again.
   std::unique_ptr<RowCache> rows;
   for (std::size_t holder = 0; holder < variables.size() && !found && !keep_all_spent(); ++holder) {
-    std::vector<Bitset> domains;
-    for (const VariableId x : variables) domains.emplace_back(model_.domain_size(x), true);
-    if (label && !domains[holder].intersect(with_label(holder, *label))) continue;
+    std::vector<Bitset> domains = full_domains(variables);
+    if (label && !domains[holder].intersect(label_values(variables[holder], *label))) continue;
     if (!label && holder > 0) break;
     while (!found && !keep_all_spent()) {
       if (!rows) rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
@@ -449,7 +443,7 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
         for (const std::size_t child : linked[i]) {
           if (keep_links_below(child, asked)) continue;
           // The child cannot keep this label: no value of i with it is worth trying again.
-          domains[i].remove(with_label(i, asked));
+          domains[i].remove(label_values(variables[i], asked));
           all_kept = false;
           break;
         }
@@ -541,9 +535,10 @@ TreeSolver::AloneOutcome TreeSolver::search_alone(std::size_t c) {
   const ClusterCosts costs = zero_costs(rows);
   ClusterSearch search(rows, costs, options_.stop);
   AloneOutcome result;
-  result.found = probe_with_restarts(c, search, full_domains(rows));
+  result.found = probe_with_restarts(c, search, full_domains(tree_.clusters[c]));
   if (!result.found && search.stop_reason() == StopReason::kNone) {
-    const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
+    const bool finished =
+        search.run(full_domains(tree_.clusters[c]), kInfinity, true, [](const auto&) {});
     count_search(search.nodes());
     if (finished) result.found = search.best();
   }
@@ -588,7 +583,7 @@ bool TreeSolver::has_assignment(const std::vector<VariableId>& variables) {
   RowCache rows(model_, variables, tree_.compatibility);
   const ClusterCosts costs = zero_costs(rows);
   ClusterSearch search(rows, costs, options_.stop);
-  const bool finished = search.run(full_domains(rows), kInfinity, true, [](const auto&) {});
+  const bool finished = search.run(full_domains(variables), kInfinity, true, [](const auto&) {});
   count_search(search.nodes());
   return !finished || search.best().has_value();
 }
@@ -626,12 +621,12 @@ bool TreeSolver::find_least(std::size_t c, RowCache& rows, const ClusterCosts& c
   }
   if (!least) {
     Rng rng = probe_rng(c, -2);
-    least = search.probe(full_domains(rows), kInfinity, kProbeNodes, &rng);
+    least = search.probe(full_domains(tree_.clusters[c]), kInfinity, kProbeNodes, &rng);
     count_search(search.nodes());
     if (least) keep(*least);
   }
   const bool finished =
-      search.run(full_domains(rows), least ? least->cost : kInfinity, false, keep);
+      search.run(full_domains(tree_.clusters[c]), least ? least->cost : kInfinity, false, keep);
   count_search(search.nodes());
   if (!finished) return note_stop(search.stop_reason());
   if (search.best()) least = search.best();
@@ -681,9 +676,9 @@ std::vector<std::int64_t> TreeSolver::wanted_labels(std::size_t c) const {
   return wanted;
 }
 
-Bitset TreeSolver::label_values(const RowCache& rows, std::size_t i, std::int64_t label) const {
-  Bitset values(rows.domain_size(i));
-  for (const ValueId v : model_.values_with_label(rows.variable(i), label)) values.set(v.index());
+Bitset TreeSolver::label_values(VariableId x, std::int64_t label) const {
+  Bitset values(model_.domain_size(x));
+  for (const ValueId v : model_.values_with_label(x, label)) values.set(v.index());
   return values;
 }
 
@@ -749,8 +744,8 @@ bool TreeSolver::query_label(std::size_t c, std::int64_t label, RowCache& rows,
   ClusterSearch search(rows, costs, options_.stop);
   Rng rng = probe_rng(c, label);
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    std::vector<Bitset> domains = full_domains(rows);
-    if (!domains[i].intersect(label_values(rows, i, label))) continue;
+    std::vector<Bitset> domains = full_domains(tree_.clusters[c]);
+    if (!domains[i].intersect(label_values(rows.variable(i), label))) continue;
     if (bound <= table.least) return true;
     if (const auto dived = search.probe(domains, bound, kProbeNodes, &rng)) keep(*dived);
     count_search(search.nodes());
@@ -831,8 +826,8 @@ std::optional<std::vector<std::size_t>> TreeSolver::resolve_label(std::size_t c,
   Rng rng = probe_rng(c, label);
   std::optional<std::vector<std::size_t>> found;
   for (std::size_t i = 0; i < rows.size() && !found; ++i) {
-    std::vector<Bitset> domains = full_domains(rows);
-    if (!domains[i].intersect(label_values(rows, i, label))) continue;
+    std::vector<Bitset> domains = full_domains(tree_.clusters[c]);
+    if (!domains[i].intersect(label_values(rows.variable(i), label))) continue;
     if (auto dived = search.probe(domains, just_above(cost), kProbeNodes, &rng)) {
       found = dived->values;
     } else if (search.stop_reason() == StopReason::kNone) {
