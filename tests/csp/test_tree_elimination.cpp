@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -384,6 +385,113 @@ TEST(TreeElimination, APlanKeepingEveryLinkEndsTheRunBeforeAnyElimination) {
   EXPECT_GT(kept_all, 40);
   EXPECT_GT(eliminated_without_the_search, 30);
   EXPECT_GT(needs_proof, 40);
+}
+
+// Run alone, from the costliest plan, the search proves nothing: it finds a plan that costs
+// nothing or reports its checks spent, and never runs the elimination.
+TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWithoutProof) {
+  Rng rng(37);
+  int found = 0;
+  int none_to_find = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 1);
+    build(*t, /*concurrent=*/trial % 3 == 0);
+    const std::vector<Assignment> solutions = t->all_solutions();
+    if (solutions.empty() || t->clusters.size() < 2) continue;
+    const Assignment costliest = *std::max_element(
+        solutions.begin(), solutions.end(), [&](const Assignment& a, const Assignment& b) {
+          return t->cost(t->values_of(a)) < t->cost(t->values_of(b));
+        });
+    bool every_link_kept = false;
+    for (const Assignment& plan : solutions) {
+      every_link_kept = every_link_kept || t->broken_links(t->values_of(plan)) == 0;
+    }
+    TreeSolveOptions options;
+    options.known_plans = {costliest};
+    options.keep_every_link_only = true;
+    const TreeOutcome outcome = solve_tree(t->tree, options);
+    EXPECT_EQ(outcome.clusters_eliminated, 0U);
+    ASSERT_TRUE(outcome.best.has_value());
+    EXPECT_TRUE(t->holds(t->values_of(*outcome.best)));
+    EXPECT_EQ(outcome.cost, t->cost(t->values_of(*outcome.best)));
+    if (outcome.status == TreeStatus::kOptimal) {
+      EXPECT_EQ(outcome.cost, 0.0);
+      EXPECT_EQ(outcome.lower_bound, 0.0);
+      found += t->cost(t->values_of(costliest)) > 0.0 ? 1 : 0;
+    } else {
+      EXPECT_EQ(outcome.status, TreeStatus::kStopped);
+      EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+      EXPECT_EQ(outcome.lower_bound, 0.0);  // nothing proven
+      EXPECT_EQ(outcome.cost, t->cost(t->values_of(costliest)));
+      // These domains are small enough for its questions to be complete.
+      EXPECT_FALSE(every_link_kept);
+      none_to_find += 1;
+    }
+  }
+  EXPECT_GT(found, 40);
+  EXPECT_GT(none_to_find, 40);
+  TreeSolveOptions without_plan;
+  without_plan.keep_every_link_only = true;
+  auto t = make_random_tree(rng, false);
+  build(*t, false);
+  EXPECT_THROW(solve_tree(t->tree, without_plan), Error);
+}
+
+// One question of the search for a plan keeping every link can fill rows by the hundred thousand
+// (here, its second pass's proof that no assignment with a struck label exists): the
+// search's check budget bounds each question too, within a row, and a spent budget leaves the
+// proofs to the elimination rather than stopping the run.
+TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEachQuestion) {
+  constexpr std::size_t kValues = 300;
+  Model model;
+  std::vector<std::int64_t> own_labels(kValues);
+  for (std::size_t v = 0; v < kValues; ++v) own_labels[v] = static_cast<std::int64_t>(v);
+  for (int i = 0; i < 3; ++i) model.add_variable(own_labels);
+  model.add_variable(std::vector<std::int64_t>{7});  // the child asks for a label no plan has
+  // Each value has one support in each other variable: u + v = 0 (mod kValues); the three
+  // together leave only (0, 0, 0) and (150, 150, 150).
+  const auto sums_to_zero =
+      std::make_shared<FunctionOracle>([](VariableId, ValueId u, VariableId, ValueId v) {
+        return (u.index() + v.index()) % kValues == 0;
+      });
+  model.add_hard_constraint(VariableId(0), VariableId(1), sums_to_zero);
+  model.add_hard_constraint(VariableId(1), VariableId(2), sums_to_zero);
+  model.add_hard_constraint(VariableId(0), VariableId(2), sums_to_zero);
+  TreeCsp tree{&model,
+               {{VariableId(0), VariableId(1), VariableId(2)}, {VariableId(3)}},
+               {std::nullopt, TreeLink{0, VariableId(0), 1.0}},
+               nullptr};
+  Assignment known(4);
+  for (int x = 0; x < 3; ++x) known.assign(VariableId(x), ValueId(0));
+  known.assign(VariableId(3), ValueId(0));
+  constexpr std::uint64_t kBudget = 1000;
+  TreeSolveOptions options;
+  options.known_plans = {known};
+  options.keep_every_link_checks = kBudget;
+  options.keep_every_link_only = true;
+  const TreeOutcome alone = solve_tree(tree, options);
+  EXPECT_EQ(alone.status, TreeStatus::kStopped);
+  EXPECT_EQ(alone.stop_reason, StopReason::kBudget);
+  EXPECT_LE(alone.compatibility_checks, kBudget + 2 * kValues);
+  // Given room, the same search answers every question and finds no plan keeping the link.
+  options.keep_every_link_checks = 10'000'000;
+  const TreeOutcome roomy = solve_tree(tree, options);
+  EXPECT_EQ(roomy.status, TreeStatus::kStopped);
+  EXPECT_GT(roomy.compatibility_checks, 100 * kBudget);
+  // Most of those checks are the second pass's: the first pass's dives ask far fewer.
+  options.keep_every_link_thorough = false;
+  const TreeOutcome first_pass = solve_tree(tree, options);
+  EXPECT_EQ(first_pass.status, TreeStatus::kStopped);
+  EXPECT_LT(first_pass.compatibility_checks * 2, roomy.compatibility_checks);
+  options.keep_every_link_thorough = true;
+  // With the elimination after it, a spent budget ends nothing: the optimum is proven.
+  options.keep_every_link_checks = kBudget;
+  options.keep_every_link_only = false;
+  const TreeOutcome proven = solve_tree(tree, options);
+  EXPECT_EQ(proven.status, TreeStatus::kOptimal);
+  EXPECT_EQ(proven.cost, 1.0);
+  EXPECT_EQ(proven.lower_bound, 1.0);
 }
 
 TEST(TreeElimination, RefusesAKnownPlanThatBreaksAHardConstraintOrIsIncomplete) {

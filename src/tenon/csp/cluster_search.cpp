@@ -26,7 +26,11 @@ RowCache::RowCache(const Model& model, std::vector<VariableId> variables,
 
 RowCache::Row& RowCache::row(std::size_t i, std::size_t u, std::size_t j) {
   auto& slot = rows_[i * size() + j][u];
-  if (!slot) slot = std::make_unique<Row>(Row{Bitset(sizes_[j]), Bitset(sizes_[j])});
+  if (!slot) {
+    slot = std::make_unique<Row>(Row{Bitset(sizes_[j]), Bitset(sizes_[j])});
+    bytes_.fetch_add(sizeof(Row) + 2 * ((sizes_[j] + 63) / 64) * sizeof(std::uint64_t),
+                     std::memory_order_relaxed);
+  }
   return *slot;
 }
 
@@ -210,7 +214,7 @@ std::optional<ClusterSolution> ClusterSearch::probe(const std::vector<Bitset>& d
 
 bool ClusterSearch::tick() {
   ++nodes_;
-  if (++ticks_ >= 64) {
+  if (++ticks_ >= poll_interval_) {
     ticks_ = 0;
     if (poll_stop()) return false;
   }
@@ -298,6 +302,11 @@ bool ClusterSearch::revise_small(std::vector<Bitset>& domains, bool& changed) {
       if (b == a || assigned_[b] || !rows_.joined(a, b)) continue;
       if (poll_stop()) return false;  // revising large domains can take long
       for (std::size_t u = domains[a].first(); u != Bitset::npos; u = domains[a].next(u + 1)) {
+        // A value's support can take a whole row to find.
+        if (++revisions_ >= poll_interval_) {
+          revisions_ = 0;
+          if (poll_stop()) return false;
+        }
         if (rows_.supported(a, u, b, domains[b])) continue;
         domains[a].reset(u);
         changed = true;
@@ -365,7 +374,7 @@ bool ClusterSearch::try_value(const std::vector<Bitset>& domains, std::size_t x,
     return false;
   }
   ++nodes_;
-  if (++ticks_ >= 64) {
+  if (++ticks_ >= poll_interval_) {
     ticks_ = 0;
     if (poll_stop()) return false;
   }

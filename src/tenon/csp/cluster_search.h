@@ -2,6 +2,7 @@
 
 // The tree solver's search inside one cluster; not part of the public interface.
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -45,6 +46,8 @@ class RowCache {
   // Whether value u of i and value v of j are consistent.
   bool consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v);
   [[nodiscard]] std::uint64_t checks() const { return checks_.load(); }
+  // About how many bytes the rows made so far hold.
+  [[nodiscard]] std::size_t bytes() const { return bytes_.load(); }
 
  private:
   struct Row {
@@ -73,6 +76,7 @@ class RowCache {
   std::vector<std::vector<std::unique_ptr<Row>>> rows_;
   std::array<std::mutex, kStripes> stripes_;
   std::atomic<std::uint64_t> checks_{0};
+  std::atomic<std::size_t> bytes_{0};
 };
 
 // The cost of each value of each cluster variable, and the values grouped by cost, cheapest
@@ -117,6 +121,9 @@ class ClusterSearch {
            const std::function<void(const ClusterSolution&)>& on_solution,
            std::uint64_t node_budget = Bitset::npos);
   [[nodiscard]] bool exhausted() const { return exhausted_; }
+  // Polls the stop condition every `nodes` nodes (default 64): 1 for a stop that counts the
+  // compatibility checks of the rows, which one node can fill by the thousand.
+  void poll_every(std::uint32_t nodes) { poll_interval_ = std::max<std::uint32_t>(1, nodes); }
   [[nodiscard]] RowCache& rows() const { return rows_; }
   [[nodiscard]] const ClusterCosts& costs() const { return costs_; }
   // Takes another search's stop, so that the caller reads one reason.
@@ -165,6 +172,8 @@ class ClusterSearch {
   std::uint64_t run_budget_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   std::uint32_t ticks_ = 0;
+  std::uint32_t poll_interval_ = 64;
+  std::uint32_t revisions_ = 0;
   std::uint64_t nodes_ = 0;
   std::uint64_t probe_budget_ = 0;
   std::optional<ClusterSolution> best_;

@@ -34,6 +34,12 @@ constexpr std::uint64_t kForwardCheckingNodes = 20000;
 // The search for a plan that keeps every link: values a dive may try, then nodes of maintained arc
 // consistency, per question.
 constexpr std::uint64_t kKeepAllQuestionNodes = 2000;
+// The first pass's second dive: a dive's node asks a check or two, so it costs little, and it
+// finds most of what the search with arc consistency would at a small part of its checks.
+constexpr std::uint64_t kKeepAllLongerDiveNodes = 50000;
+// Rows the search for a plan keeping every link may hold for the clusters on its path, for the
+// question after a struck label: about 512 MiB.
+constexpr std::size_t kKeepAllRowBytes = std::size_t{512} << 20;
 
 // The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
 // depends on nothing else (not on threads).
@@ -126,9 +132,10 @@ class TreeSolver {
   }
   std::vector<ClusterSolution> known_solutions(std::size_t c, const ClusterCosts& costs) const;
   AloneOutcome search_alone(std::size_t c);
-  void count_checks(const RowCache& rows) {
+  void count_checks(const RowCache& rows) { count_checks(rows.checks()); }
+  void count_checks(std::uint64_t checks) {
     std::lock_guard guard(search_lock_);
-    outcome_.compatibility_checks += rows.checks();
+    outcome_.compatibility_checks += checks;
   }
   std::optional<ClusterSolution> probe_with_restarts(std::size_t c, ClusterSearch& search,
                                                      const std::vector<Bitset>& domains);
@@ -172,6 +179,10 @@ class TreeSolver {
   std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>> kept_;
   std::uint64_t keep_all_checks_ = 0;
   bool keep_all_stopped_ = false;
+  // Bytes of the rows held by the clusters above the one being searched.
+  std::size_t keep_all_row_bytes_ = 0;
+  // The second pass: a question's dive is followed by a search with arc consistency maintained.
+  bool keep_all_thorough_ = false;
 };
 
 void TreeSolver::check_tree() {
@@ -269,12 +280,25 @@ TreeOutcome TreeSolver::solve() {
   tables_.assign(tree_.clusters.size(), {});
   bool started = true;
   if (options_.known_plans.empty()) {
+    if (options_.keep_every_link_only) {
+      throw Error("solve_tree: the search for a plan keeping every link alone needs a known plan");
+    }
     started = solve_alone();
   } else {
     start_from_known_plans();
   }
   // Stopped during the search for a plan keeping every link: nothing more is proven.
   if (started && !bound_meets_best() && !keep_every_link()) return outcome_;
+  if (options_.keep_every_link_only) {
+    if (bound_meets_best()) {
+      outcome_.status = TreeStatus::kOptimal;
+      outcome_.lower_bound = outcome_.cost;
+      outcome_.stop_reason = StopReason::kCompleted;
+    } else {
+      note_stop(StopReason::kBudget);
+    }
+    return outcome_;
+  }
   if (started) {
     bool complete = true;
     for (const std::size_t c : order_) {
@@ -308,12 +332,18 @@ TreeOutcome TreeSolver::solve() {
 // depend on the thread count.
 bool TreeSolver::keep_every_link() {
   Assignment plan = alone_;
-  bool kept = true;
-  for (std::size_t c = 0; c < tree_.clusters.size() && kept; ++c) {
-    if (tree_.links[c]) continue;
-    const auto values = keep_links_below(c, std::nullopt);
-    if (values) read_off_kept(c, *values, plan);
-    kept = values.has_value();
+  bool kept = false;
+  for (const bool thorough : {false, true}) {
+    keep_all_thorough_ = thorough;
+    kept = true;
+    for (std::size_t c = 0; c < tree_.clusters.size() && kept; ++c) {
+      if (tree_.links[c]) continue;
+      const auto values = keep_links_below(c, std::nullopt);
+      if (values) read_off_kept(c, *values, plan);
+      kept = values.has_value();
+    }
+    if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
+    kept_.clear();
   }
   if (kept) {
     const double cost = tree_cost(tree_, plan);
@@ -367,19 +397,39 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
                                                              const ClusterCosts& preference,
                                                              const std::vector<Bitset>& domains,
                                                              Rng& rng) {
-  ClusterSearch dive(rows, preference, options_.stop);
+  // The search's checks left bound this question too: one question can fill rows by the million.
+  const std::uint64_t left = options_.keep_every_link_checks - keep_all_checks_;
+  const std::uint64_t before = rows.checks();
+  bool spent = false;
+  const StopConditionPtr stop = stop_when([&] {
+    if (options_.stop) {
+      if (const StopReason outer = options_.stop->check(); outer != StopReason::kNone) return outer;
+    }
+    spent = rows.checks() - before >= left;
+    return spent ? StopReason::kBudget : StopReason::kNone;
+  });
+  ClusterSearch dive(rows, preference, stop);
+  dive.poll_every(1);
   std::optional<ClusterSolution> solution =
       dive.probe(domains, kInfinity, kKeepAllQuestionNodes, &rng);
   count_search(dive.nodes());
   StopReason stopped = dive.stop_reason();
-  if (!solution && stopped == StopReason::kNone) {
-    ClusterSearch thorough(rows, preference, options_.stop, Bitset::npos);
+  if (!solution && stopped == StopReason::kNone && !keep_all_thorough_) {
+    ClusterSearch longer(rows, preference, stop);
+    longer.poll_every(1);
+    solution = longer.probe(domains, kInfinity, kKeepAllLongerDiveNodes, &rng);
+    count_search(longer.nodes());
+    stopped = longer.stop_reason();
+  } else if (!solution && stopped == StopReason::kNone) {
+    ClusterSearch thorough(rows, preference, stop, Bitset::npos);
+    thorough.poll_every(1);
     thorough.run(
         domains, kInfinity, true, [](const auto&) {}, kKeepAllQuestionNodes);
     count_search(thorough.nodes());
     solution = thorough.best();
     stopped = thorough.stop_reason();
   }
+  if (spent) return std::nullopt;  // the caller sees the checks spent
   if (stopped != StopReason::kNone) {
     keep_all_stopped_ = true;
     note_stop(stopped);
@@ -423,20 +473,32 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   }
   std::optional<std::vector<std::size_t>> found;
   Rng rng = probe_rng(c, label.value_or(-3));
-  // The rows are let go before the children are asked, so that only one cluster's rows are held
-  // at a time however deep the tree; a question after a struck label fills them in again.
+  // The rows stay for the question after a struck label while the clusters above hold less than
+  // kKeepAllRowBytes; past that they are let go before the children are asked, so that the rows
+  // held stay bounded however deep the tree, and that question fills them in again.
   std::unique_ptr<RowCache> rows;
+  std::uint64_t counted = 0;  // of rows' checks
   for (std::size_t holder = 0; holder < variables.size() && !found && !keep_all_spent(); ++holder) {
     std::vector<Bitset> domains = full_domains(variables);
     if (label && !domains[holder].intersect(label_values(variables[holder], *label))) continue;
     if (!label && holder > 0) break;
     while (!found && !keep_all_spent()) {
-      if (!rows) rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
+      if (!rows) {
+        rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
+        counted = 0;
+      }
       const std::optional<ClusterSolution> solution = keep_all_question(*rows, costs, domains, rng);
-      keep_all_checks_ += rows->checks();
-      count_checks(*rows);
-      rows.reset();
+      const std::uint64_t fresh = rows->checks() - counted;
+      counted = rows->checks();
+      keep_all_checks_ += fresh;
+      count_checks(fresh);
       if (!solution) break;
+      std::size_t held = rows->bytes();
+      if (keep_all_row_bytes_ + held > kKeepAllRowBytes) {
+        rows.reset();
+        held = 0;
+      }
+      keep_all_row_bytes_ += held;
       bool all_kept = true;
       for (std::size_t i = 0; i < variables.size() && all_kept; ++i) {
         const std::int64_t asked = model_.label(variables[i], ValueId(solution->values[i]));
@@ -448,9 +510,11 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
           break;
         }
       }
+      keep_all_row_bytes_ -= held;
       if (all_kept) found = solution->values;
     }
   }
+  rows.reset();
   if (label && !keep_all_spent()) kept_[{c, *label}] = found;
   release(c);
   return found;

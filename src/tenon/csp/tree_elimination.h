@@ -74,6 +74,13 @@ struct TreeSolveOptions {
   // Compatibility checks the search for a plan that keeps every link may ask before it gives up
   // (see solve_tree); 0: no such search.
   std::uint64_t keep_every_link_checks = 50'000'000;
+  // Its second pass (see solve_tree), which can cost hundreds of times the first's checks; false:
+  // the first pass only.
+  bool keep_every_link_thorough = true;
+  // Only that search, from the known plans (one at least), and no proofs: the outcome is optimal
+  // with the plan it found, or else stopped (kBudget when its checks ran out or it found none).
+  // For a caller that runs it between rounds of another search.
+  bool keep_every_link_only = false;
 };
 
 enum class TreeStatus {
@@ -107,8 +114,10 @@ struct TreeOutcome {
 // Unless that plan (or a known one) costs nothing, a depth-first search from the roots down then
 // looks for a plan that keeps every link: each cluster searched for the label its parent asks of
 // it, values of the best plan first, and a label a child cannot keep struck from its parent's
-// variable; each question is a short dive and a short search with arc consistency maintained, and
-// the whole search asks at most keep_every_link_checks compatibility checks. It proves nothing,
+// variable. It runs in two passes: in the first each question is a short dive and then a longer
+// one, in the second a short dive and then a short search with arc consistency maintained, which
+// finds assignments the dives miss at many more checks. Both passes together ask at most
+// keep_every_link_checks compatibility checks. It proves nothing,
 // but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
 // least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
 // least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),

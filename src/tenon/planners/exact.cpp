@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <thread>
 
 #include "tenon/csp/tree_elimination.h"
@@ -153,6 +154,11 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
   return tree;
 }
 
+// A plan that breaks at most one transfer in this many is close enough for the second pass of the
+// search for a plan keeping every link to be worth its checks (Grid-3x3's and Grid-4x4's warm
+// starts stall at one in 22 and one in 27).
+constexpr int kCloseShare = 10;
+
 // Checks the search for a plan keeping every link may ask at least, however short the warm start.
 constexpr std::uint64_t kLeastKeepEveryLinkChecks = 1'000'000;
 
@@ -174,45 +180,80 @@ class ExactPlanner final : public Planner {
     if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans, warm_start_checks)) {
       return;
     }
-    const csp::TreeCsp base = grasp_tree(run.csp);
     const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
-    csp::TreeCsp tree = base;
+    csp::TreeCsp tree = grasp_tree(run.csp);
     tree.compatibility = &compatibility;
-    csp::TreeSolveOptions options;
+    csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = std::move(known_plans);
     // The search for a plan keeping every link gets as much work as the warm start had: where no
     // such plan exists (the chair) it costs the proof no more than the warm start did, and where
     // the warm start stalled one short of every transfer on the grids it has the room it needs.
     options.keep_every_link_checks = std::max(kLeastKeepEveryLinkChecks, warm_start_checks);
     options.threads = thread_count(run.options);
-    options.stop = run.stop();
-    options.on_improvement = [&run](const csp::Assignment& plan, double) {
-      run.offer(plan, run.csp.transfer_count(plan));
-    };
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
-    // One search at a time (the tree solver serializes these calls), from any of its threads.
-    options.on_search = [&run](std::uint64_t nodes) {
-      run.count_solver_call(nodes);
-      run.progress(run.best() ? run.csp.transfer_count(*run.best()) : 0);
-    };
     const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
     run.csp.collision_query().count_external(compatibility.statistics());
     finish(run, outcome);
   }
 
  private:
+  // What every call of the tree solver shares: the run's stop, better plans offered to the run,
+  // searches counted for the progress line and work budgets.
+  static csp::TreeSolveOptions tree_options(Run& run) {
+    csp::TreeSolveOptions options;
+    options.stop = run.stop();
+    options.on_improvement = [&run](const csp::Assignment& plan, double) {
+      run.offer(plan, run.csp.transfer_count(plan));
+    };
+    // One search at a time (the tree solver serializes these calls), from any of its threads.
+    options.on_search = [&run](std::uint64_t nodes) {
+      run.count_solver_call(nodes);
+      run.progress(run.best() ? run.csp.transfer_count(*run.best()) : 0);
+    };
+    return options;
+  }
+
+  // The search for a plan keeping every link, from the warm start's best plan, within `checks`
+  // compatibility checks; true when it found one (offered to the run). One thread.
+  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t checks) {
+    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
+    csp::TreeCsp tree = grasp_tree(run.csp);
+    tree.compatibility = &compatibility;
+    csp::TreeSolveOptions options = tree_options(run);
+    options.known_plans = {best};
+    options.keep_every_link_checks = checks;
+    options.keep_every_link_only = true;
+    // The second pass only from a plan that is close: from a far one it spends the probe's checks
+    // and finds nothing.
+    const int broken = run.csp.potential_transfers() - run.csp.transfer_count(best);
+    options.keep_every_link_thorough = broken * kCloseShare <= run.csp.potential_transfers();
+    const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
+    run.csp.collision_query().count_external(compatibility.statistics());
+    return outcome.status == csp::TreeStatus::kOptimal && outcome.cost == 0.0;
+  }
+
   // The outer run's stop for the warm start, which also passes the inner run's new work on to the
   // outer run's counters at every check, so that a work budget of the outer run counts the warm
   // start too. The inner run checks it from its own thread only.
   //
+  // Once the warm start has answered as many collision questions since its last better plan as
+  // up to it, it pauses for the search for a plan keeping every link (`probe`, from that plan,
+  // within half as many compatibility checks as the questions so far) and ends if that search
+  // found one; the next pause comes after twice as many again, or after as many as up to the next
+  // better plan. The probes' checks then stay within about as many as the warm start's questions.
+  // Min-conflicts finds the staircases' plans fast but stalls a few regrasps short on the larger
+  // grids, where the row changes need a grasp passed along through several operations; there the
+  // search for a plan keeping every link, from the stalled plan, finds one.
+  //
   // With a patience, it also ends the warm start, as out of budget, once it has answered that
   // many times as many collision questions since its last better plan as it had up to that plan
-  // (PlannerOptions::warm_start_patience). Counted in questions, not seconds, so that the plan
-  // does not depend on the machine.
+  // (PlannerOptions::warm_start_patience). Everything is counted in questions, not seconds, so
+  // that the plan does not depend on the machine.
   class WarmStartStop final : public StopCondition {
    public:
-    WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner)
-        : outer_(outer), inner_(std::move(inner)), start_(answered()) {}
+    using Probe = std::function<bool(std::uint64_t checks)>;
+    WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner, Probe probe)
+        : outer_(outer), inner_(std::move(inner)), probe_(std::move(probe)), start_(answered()) {}
 
     [[nodiscard]] StopReason check() const override {
       const std::uint64_t calls = inner_->solver_calls(), nodes = inner_->search_nodes();
@@ -222,21 +263,38 @@ class ExactPlanner final : public Planner {
         nodes_seen_ = nodes;
       }
       if (const StopReason outer = outer_.stop_reason(); outer != StopReason::kNone) return outer;
+      if (kept_every_link_) return StopReason::kBudget;
+      if (!improved_) return StopReason::kNone;  // all-regrasps plan first
+      const std::uint64_t since = answered_since_start();
+      const std::uint64_t stalled = since - at_last_better_;
       const std::uint64_t patience = outer_.options.warm_start_patience;
-      if (patience == 0 || !improved_) return StopReason::kNone;  // all-regrasps plan first
-      const std::uint64_t since = answered() - start_;
-      if (since - at_last_better_ > patience * at_last_better_) return StopReason::kBudget;
+      if (patience != 0 && stalled > patience * at_last_better_) return StopReason::kBudget;
+      if (probe_ && stalled > probe_after_ * at_last_better_) {
+        probe_after_ *= 2;
+        const std::uint64_t before = answered();
+        kept_every_link_ = probe_(since / kProbeShare);
+        probed_ += answered() - before;
+        if (kept_every_link_) return StopReason::kBudget;
+        return outer_.stop_reason();
+      }
       return StopReason::kNone;
     }
     // Called on every better plan.
     void improved() {
       improved_ = true;
-      at_last_better_ = answered() - start_;
+      at_last_better_ = answered_since_start();
+      probe_after_ = 1;
     }
-    // The collision questions answered since the warm start began.
-    [[nodiscard]] std::uint64_t answered_since_start() const { return answered() - start_; }
+    // The collision questions the warm start answered since it began, the probes' not counted.
+    [[nodiscard]] std::uint64_t answered_since_start() const {
+      return answered() - start_ - probed_;
+    }
+    // A probe found a plan keeping every link (offered to the outer run).
+    [[nodiscard]] bool kept_every_link() const { return kept_every_link_; }
 
    private:
+    static constexpr std::uint64_t kProbeShare = 2;  // the questions so far per check
+
     [[nodiscard]] std::uint64_t answered() const {
       const auto& asked = outer_.csp.collision_query().statistics();
       return asked.queries - asked.memo_hits;
@@ -244,9 +302,13 @@ class ExactPlanner final : public Planner {
 
     Run& outer_;
     std::shared_ptr<const PlannerProgress> inner_;
+    Probe probe_;
     std::uint64_t start_;
     std::uint64_t at_last_better_ = 0;
     bool improved_ = false;
+    mutable std::uint64_t probe_after_ = 1;
+    mutable std::uint64_t probed_ = 0;
+    mutable bool kept_every_link_ = false;
     mutable std::uint64_t calls_seen_ = 0, nodes_seen_ = 0;
   };
 
@@ -272,7 +334,8 @@ class ExactPlanner final : public Planner {
   };
 
   // Algorithm 1 with min-conflicts, the anytime planner itself with this run's seed, until it
-  // gives up on fewer regrasps or, if asked, runs out of patience (WarmStartStop): on the grids it
+  // gives up on fewer regrasps, a probe found a plan keeping every link, or, if asked, it runs out
+  // of patience (WarmStartStop): on the grids it
   // finds plans far cheaper than the elimination's first ones within seconds, and a plan that costs
   // nothing needs no proof. `checks`: the collision questions it answered. False when the run
   // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
@@ -282,7 +345,10 @@ class ExactPlanner final : public Planner {
     inner_options.local_search = LocalSearch::kMinConflicts;
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
     auto inner_progress = std::make_shared<PlannerProgress>();
-    auto stop = std::make_shared<WarmStartStop>(run, inner_progress);
+    auto stop =
+        std::make_shared<WarmStartStop>(run, inner_progress, [&run, &plans](std::uint64_t checks) {
+          return keep_every_link_from(run, plans.back(), checks);
+        });
     WarmStartObserver observer(run, *stop, plans);
     const auto anytime = make_planner(kAnytimePlanner);
     const PlannerResult inner =
@@ -295,7 +361,8 @@ class ExactPlanner final : public Planner {
       run.result.stopped_by = reason;
       return false;
     }
-    if (inner.status == PlannerResult::Status::kPlanFound && inner.regrasp_cost == 0.0) {
+    if (stop->kept_every_link() ||
+        (inner.status == PlannerResult::Status::kPlanFound && inner.regrasp_cost == 0.0)) {
       run.result.optimal = true;  // nothing costs less than nothing
       return false;
     }
