@@ -121,7 +121,7 @@ class TreeSolver {
   std::optional<ClusterSolution> keep_all_question(RowCache& rows, const ClusterCosts& preference,
                                                    const std::vector<Bitset>& domains, Rng& rng);
   [[nodiscard]] bool keep_all_spent() const {
-    return keep_all_checks_ >= options_.keep_every_link_checks || keep_all_stopped_;
+    return keep_all_work_ >= options_.keep_every_link_checks || keep_all_stopped_;
   }
   static constexpr std::size_t kFar = 1000;
   std::size_t pass_depth(std::size_t c, std::int64_t label);
@@ -177,7 +177,7 @@ class TreeSolver {
   // The search for a plan keeping every link: per (cluster, label) an assignment of the cluster
   // with the label and every link below it kept, or none when none was found.
   std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>> kept_;
-  std::uint64_t keep_all_checks_ = 0;
+  std::uint64_t keep_all_work_ = 0;  // compatibility checks and search nodes
   bool keep_all_stopped_ = false;
   // Bytes of the rows held by the clusters above the one being searched.
   std::size_t keep_all_row_bytes_ = 0;
@@ -397,38 +397,47 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
                                                              const ClusterCosts& preference,
                                                              const std::vector<Bitset>& domains,
                                                              Rng& rng) {
-  // The search's checks left bound this question too: one question can fill rows by the million.
-  const std::uint64_t left = options_.keep_every_link_checks - keep_all_checks_;
+  // The search's work left bounds this question too: one question can fill rows by the million.
+  const std::uint64_t left = options_.keep_every_link_checks - keep_all_work_;
   const std::uint64_t before = rows.checks();
+  const ClusterSearch* current = nullptr;
+  std::uint64_t nodes = 0;  // of the searches before `current`
   bool spent = false;
   const StopConditionPtr stop = stop_when([&] {
     if (options_.stop) {
       if (const StopReason outer = options_.stop->check(); outer != StopReason::kNone) return outer;
     }
-    spent = rows.checks() - before >= left;
+    spent = rows.checks() - before + nodes + current->nodes() >= left;
     return spent ? StopReason::kBudget : StopReason::kNone;
   });
   ClusterSearch dive(rows, preference, stop);
   dive.poll_every(1);
+  current = &dive;
   std::optional<ClusterSolution> solution =
       dive.probe(domains, kInfinity, kKeepAllQuestionNodes, &rng);
   count_search(dive.nodes());
+  nodes += dive.nodes();
   StopReason stopped = dive.stop_reason();
   if (!solution && stopped == StopReason::kNone && !keep_all_thorough_) {
     ClusterSearch longer(rows, preference, stop);
     longer.poll_every(1);
+    current = &longer;
     solution = longer.probe(domains, kInfinity, kKeepAllLongerDiveNodes, &rng);
     count_search(longer.nodes());
+    nodes += longer.nodes();
     stopped = longer.stop_reason();
   } else if (!solution && stopped == StopReason::kNone) {
     ClusterSearch thorough(rows, preference, stop, Bitset::npos);
     thorough.poll_every(1);
+    current = &thorough;
     thorough.run(
         domains, kInfinity, true, [](const auto&) {}, kKeepAllQuestionNodes);
     count_search(thorough.nodes());
+    nodes += thorough.nodes();
     solution = thorough.best();
     stopped = thorough.stop_reason();
   }
+  keep_all_work_ += nodes;
   if (spent) return std::nullopt;  // the caller sees the checks spent
   if (stopped != StopReason::kNone) {
     keep_all_stopped_ = true;
@@ -490,7 +499,7 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
       const std::optional<ClusterSolution> solution = keep_all_question(*rows, costs, domains, rng);
       const std::uint64_t fresh = rows->checks() - counted;
       counted = rows->checks();
-      keep_all_checks_ += fresh;
+      keep_all_work_ += fresh;
       count_checks(fresh);
       if (!solution) break;
       std::size_t held = rows->bytes();

@@ -71,8 +71,9 @@ struct TreeSolveOptions {
   // searches (a first bound for f*, and f(C, l) for every label they take). A plan that breaks a
   // hard constraint or leaves a variable unassigned is an Error.
   std::vector<Assignment> known_plans;
-  // Compatibility checks the search for a plan that keeps every link may ask before it gives up
-  // (see solve_tree); 0: no such search.
+  // Compatibility checks plus search nodes the search for a plan that keeps every link may spend
+  // before it gives up (see solve_tree): a dive's node asks a check or two where a row asks
+  // thousands, and both take time. 0: no such search.
   std::uint64_t keep_every_link_checks = 50'000'000;
   // Its second pass (see solve_tree), which can cost hundreds of times the first's checks; false:
   // the first pass only.
@@ -116,8 +117,8 @@ struct TreeOutcome {
 // it, values of the best plan first, and a label a child cannot keep struck from its parent's
 // variable. It runs in two passes: in the first each question is a short dive and then a longer
 // one, in the second a short dive and then a short search with arc consistency maintained, which
-// finds assignments the dives miss at many more checks. Both passes together ask at most
-// keep_every_link_checks compatibility checks. It proves nothing,
+// finds assignments the dives miss at many more checks. Both passes together spend at most
+// keep_every_link_checks compatibility checks and search nodes. It proves nothing,
 // but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
 // least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
 // least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),

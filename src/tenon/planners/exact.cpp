@@ -155,9 +155,10 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
 }
 
 // A plan that breaks at most one transfer in this many is close enough for the second pass of the
-// search for a plan keeping every link to be worth its checks (Grid-3x3's and Grid-4x4's warm
-// starts stall at one in 22 and one in 27).
-constexpr int kCloseShare = 10;
+// search for a plan keeping every link to be worth its checks during the warm start: Grid-3x3's
+// and Grid-4x4's warm starts stall at one in 22 and one in 27, the chair's (whose optimum is a
+// regrasp) at one in 10.
+constexpr int kCloseShare = 16;
 
 // Checks the search for a plan keeping every link may ask at least, however short the warm start.
 constexpr std::uint64_t kLeastKeepEveryLinkChecks = 1'000'000;
