@@ -160,8 +160,8 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
 // regrasp) at one in 10.
 constexpr int kCloseShare = 16;
 
-// Checks the search for a plan keeping every link may ask at least, however short the warm start.
-constexpr std::uint64_t kLeastKeepEveryLinkChecks = 1'000'000;
+// Checks and nodes the search for a plan keeping every link may spend without a warm start.
+constexpr std::uint64_t kChecksWithoutWarmStart = 1'000'000;
 
 // All cores unless told: the label queries run in parallel in fixed batches, so the plan and the
 // search nodes do not depend on the thread count.
@@ -187,9 +187,11 @@ class ExactPlanner final : public Planner {
     csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = std::move(known_plans);
     // The search for a plan keeping every link gets as much work as the warm start had: where no
-    // such plan exists (the chair) it costs the proof no more than the warm start did, and where
-    // the warm start stalled one short of every transfer on the grids it has the room it needs.
-    options.keep_every_link_checks = std::max(kLeastKeepEveryLinkChecks, warm_start_checks);
+    // such plan exists (the chair) it costs the proof no more than the warm start did, and after a
+    // warm start ended by its patience it has the room it needs. Without a warm start, a fixed
+    // amount.
+    options.keep_every_link_checks =
+        run.options.warm_start_passes > 0 ? warm_start_checks : kChecksWithoutWarmStart;
     options.threads = thread_count(run.options);
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
     const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
