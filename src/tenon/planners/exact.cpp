@@ -217,7 +217,8 @@ class ExactPlanner final : public Planner {
   }
 
   // The search for a plan keeping every link, from the warm start's best plan, within `checks`
-  // compatibility checks; true when it found one (offered to the run). One thread.
+  // compatibility checks and search nodes; true when it found one (offered to the run). One
+  // thread.
   static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t checks) {
     const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
     csp::TreeCsp tree = grasp_tree(run.csp);
@@ -241,9 +242,10 @@ class ExactPlanner final : public Planner {
   //
   // Once the warm start has answered as many collision questions since its last better plan as
   // up to it, it pauses for the search for a plan keeping every link (`probe`, from that plan,
-  // within half as many compatibility checks as the questions so far) and ends if that search
-  // found one; the next pause comes after twice as many again, or after as many as up to the next
-  // better plan. The probes' checks then stay within about as many as the warm start's questions.
+  // within half as many compatibility checks and search nodes as the questions so far) and ends
+  // if that search found one; the next pause comes after twice as many again, or after as many as
+  // up to the next better plan. The probes' work then stays within about as many as the warm
+  // start's questions.
   // Min-conflicts finds the staircases' plans fast but stalls a few regrasps short on the larger
   // grids, where the row changes need a grasp passed along through several operations; there the
   // search for a plan keeping every link, from the stalled plan, finds one.
