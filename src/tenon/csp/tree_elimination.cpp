@@ -410,32 +410,33 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
     spent = rows.checks() - before + nodes + current->nodes() >= left;
     return spent ? StopReason::kBudget : StopReason::kNone;
   });
-  ClusterSearch dive(rows, preference, stop);
-  dive.poll_every(1);
-  current = &dive;
-  std::optional<ClusterSolution> solution =
-      dive.probe(domains, kInfinity, kKeepAllQuestionNodes, &rng);
-  count_search(dive.nodes());
-  nodes += dive.nodes();
-  StopReason stopped = dive.stop_reason();
-  if (!solution && stopped == StopReason::kNone && !keep_all_thorough_) {
-    ClusterSearch longer(rows, preference, stop);
-    longer.poll_every(1);
-    current = &longer;
-    solution = longer.probe(domains, kInfinity, kKeepAllLongerDiveNodes, &rng);
-    count_search(longer.nodes());
-    nodes += longer.nodes();
-    stopped = longer.stop_reason();
-  } else if (!solution && stopped == StopReason::kNone) {
-    ClusterSearch thorough(rows, preference, stop, Bitset::npos);
-    thorough.poll_every(1);
-    current = &thorough;
-    thorough.run(
-        domains, kInfinity, true, [](const auto&) {}, kKeepAllQuestionNodes);
-    count_search(thorough.nodes());
-    nodes += thorough.nodes();
-    solution = thorough.best();
-    stopped = thorough.stop_reason();
+  StopReason stopped = StopReason::kNone;
+  // One search of the question, polled at every node, its nodes counted.
+  const auto ask = [&](std::size_t revise_limit, const auto& search_with) {
+    ClusterSearch search(rows, preference, stop, revise_limit);
+    search.poll_every(1);
+    current = &search;
+    std::optional<ClusterSolution> found = search_with(search);
+    count_search(search.nodes());
+    nodes += search.nodes();
+    stopped = search.stop_reason();
+    return found;
+  };
+  std::optional<ClusterSolution> solution = ask(ClusterSearch::kSmallDomain, [&](auto& search) {
+    return search.probe(domains, kInfinity, kKeepAllQuestionNodes, &rng);
+  });
+  if (!solution && stopped == StopReason::kNone) {
+    if (!keep_all_thorough_) {
+      solution = ask(ClusterSearch::kSmallDomain, [&](auto& search) {
+        return search.probe(domains, kInfinity, kKeepAllLongerDiveNodes, &rng);
+      });
+    } else {
+      solution = ask(Bitset::npos, [&](auto& search) {
+        search.run(
+            domains, kInfinity, true, [](const auto&) {}, kKeepAllQuestionNodes);
+        return search.best();
+      });
+    }
   }
   keep_all_work_ += nodes;
   if (spent) return std::nullopt;  // the caller sees the checks spent
