@@ -111,6 +111,11 @@ struct RandomTree : ConcurrentCompatibility {
     for (std::size_t x = 0; x < domain.size(); ++x) value.push_back(a.value(VariableId(x)).index());
     return value;
   }
+  [[nodiscard]] bool some_solution_keeps_every_link(
+      const std::vector<Assignment>& solutions) const {
+    return std::any_of(solutions.begin(), solutions.end(),
+                       [&](const Assignment& plan) { return broken_links(values_of(plan)) == 0; });
+  }
 };
 
 // Clusters of 1-3 variables, domains of 0-4 values (rarely empty), 1-6 labels, tight random
@@ -365,10 +370,7 @@ TEST(TreeElimination, APlanKeepingEveryLinkEndsTheRunBeforeAnyElimination) {
     const TreeOutcome outcome = solve_tree(t->tree, options);
     ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, outcome, optimum));
     // Some plan keeps every link exactly when one costs nothing with every cost positive.
-    bool every_link_kept = false;
-    for (const Assignment& plan : t->all_solutions()) {
-      every_link_kept = every_link_kept || t->broken_links(t->values_of(plan)) == 0;
-    }
+    const bool every_link_kept = t->some_solution_keeps_every_link(t->all_solutions());
     if (every_link_kept) {
       ++kept_all;
       EXPECT_EQ(outcome.clusters_eliminated, 0U);
@@ -403,10 +405,7 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
         solutions.begin(), solutions.end(), [&](const Assignment& a, const Assignment& b) {
           return t->cost(t->values_of(a)) < t->cost(t->values_of(b));
         });
-    bool every_link_kept = false;
-    for (const Assignment& plan : solutions) {
-      every_link_kept = every_link_kept || t->broken_links(t->values_of(plan)) == 0;
-    }
+    const bool every_link_kept = t->some_solution_keeps_every_link(solutions);
     TreeSolveOptions options;
     options.known_plans = {costliest};
     options.keep_every_link_only = true;

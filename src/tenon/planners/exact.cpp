@@ -181,9 +181,6 @@ class ExactPlanner final : public Planner {
     if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans, warm_start_checks)) {
       return;
     }
-    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
-    csp::TreeCsp tree = grasp_tree(run.csp);
-    tree.compatibility = &compatibility;
     csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = std::move(known_plans);
     // The search for a plan keeping every link gets as much work as the warm start had: where no
@@ -194,9 +191,7 @@ class ExactPlanner final : public Planner {
         run.options.warm_start_passes > 0 ? warm_start_checks : kChecksWithoutWarmStart;
     options.threads = thread_count(run.options);
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
-    const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
-    run.csp.collision_query().count_external(compatibility.statistics());
-    finish(run, outcome);
+    finish(run, solve_grasp_tree(run, options));
   }
 
  private:
@@ -216,13 +211,21 @@ class ExactPlanner final : public Planner {
     return options;
   }
 
+  // The grasp CSP as a tree over the operations, solved with the collision query's pieces from
+  // the solver's threads; their questions join the query's statistics.
+  static csp::TreeOutcome solve_grasp_tree(Run& run, const csp::TreeSolveOptions& options) {
+    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
+    csp::TreeCsp tree = grasp_tree(run.csp);
+    tree.compatibility = &compatibility;
+    const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
+    run.csp.collision_query().count_external(compatibility.statistics());
+    return outcome;
+  }
+
   // The search for a plan keeping every link, from the warm start's best plan, within `checks`
   // compatibility checks and search nodes; true when it found one (offered to the run). One
   // thread.
   static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t checks) {
-    const CollisionCompatibility compatibility(run.csp.collision_query(), run.csp.domains());
-    csp::TreeCsp tree = grasp_tree(run.csp);
-    tree.compatibility = &compatibility;
     csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = {best};
     options.keep_every_link_checks = checks;
@@ -231,8 +234,7 @@ class ExactPlanner final : public Planner {
     // and finds nothing.
     const int broken = run.csp.potential_transfers() - run.csp.transfer_count(best);
     options.keep_every_link_thorough = broken * kCloseShare <= run.csp.potential_transfers();
-    const csp::TreeOutcome outcome = csp::solve_tree(tree, options);
-    run.csp.collision_query().count_external(compatibility.statistics());
+    const csp::TreeOutcome outcome = solve_grasp_tree(run, options);
     return outcome.status == csp::TreeStatus::kOptimal && outcome.cost == 0.0;
   }
 
