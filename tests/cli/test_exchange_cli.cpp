@@ -101,6 +101,18 @@ TEST(ImportSolution, RefusesABadSolutionAMapOfAnotherProblemAndAFileThatIsNoMap)
   std::ofstream(bad) << "0 0 0 0 0 0 0 0 0\n";
   result = run_tenon({"import-solution", kSmallPair, bad, "--map", map, "--out", plan});
   EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("exported from problem 'small_tight', not from 'small_pair'"),
+            std::string::npos)
+      << result.err;
+  // The same problem edited after the export: the map no longer fits its file.
+  const std::string edited = folder.file("small_tight_edited.yaml");
+  {
+    std::ifstream original(kSmallTight);
+    std::ofstream copy(edited);
+    copy << original.rdbuf() << "\n# edited after the export\n";
+  }
+  result = run_tenon({"import-solution", edited, bad, "--map", map, "--out", plan});
+  EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("another version"), std::string::npos) << result.err;
   result = run_tenon({"import-solution", kSmallTight, bad, "--map", network, "--out", plan});
   EXPECT_EQ(result.exit_code, 2);

@@ -80,17 +80,25 @@ int run_export(const ExportOptions& options) {
 
 // The problem as exported: the map's discretization in place of the file's.
 scene::Problem problem_of_map(const ImportOptions& options, const exchange::ValueMap& map) {
-  if (!map.problem_sha256.empty() &&
-      plan::sha256_of_file(options.problem_file) != map.problem_sha256) {
-    throw InputError({options.map, 0, 0}, "the value map was exported from another version of " +
-                                              options.problem_file +
-                                              " (its sha256 differs); export again from this file");
-  }
   const scene::ResolutionOverride resolution{
       .base_distance_step = map.discretization.base_distance_step,
       .base_yaw_step = map.discretization.base_yaw_step,
       .grasp_step = map.discretization.grasp_step};
-  return io::load_problem(options.problem_file, resolution);
+  scene::Problem problem = io::load_problem(options.problem_file, resolution);
+  if (!map.problem_sha256.empty() &&
+      plan::sha256_of_file(options.problem_file) != map.problem_sha256) {
+    // A map beside the wrong network is the likelier slip than an edited file: say which.
+    if (!map.problem_name.empty() && map.problem_name != problem.name) {
+      throw InputError({options.map, 0, 0},
+                       "the value map was exported from problem '" + map.problem_name +
+                           "', not from '" + problem.name + "' of " + options.problem_file +
+                           "; give the map written beside the network of this problem");
+    }
+    throw InputError({options.map, 0, 0}, "the value map was exported from another version of " +
+                                              options.problem_file +
+                                              " (its sha256 differs); export again from this file");
+  }
+  return problem;
 }
 
 int run_import(const ImportOptions& options) {
