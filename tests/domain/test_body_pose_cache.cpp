@@ -124,7 +124,9 @@ TEST(SparseAnswers, AnswersAsAMapDoesThroughGrowthAndClear) {
       const auto known = oracle.find(probe);
       const std::optional<bool> found = table.find(probe);
       ASSERT_EQ(found.has_value(), known != oracle.end()) << probe;
-      if (found) EXPECT_EQ(*found, known->second);
+      if (found) {
+        EXPECT_EQ(*found, known->second);
+      }
     }
     EXPECT_EQ(table.size(), oracle.size());
     for (const auto& [cell, collide] : oracle) ASSERT_EQ(table.find(cell), collide);
