@@ -9,7 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 sanitizers="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all"
-flags="$sanitizers -fno-omit-frame-pointer"
+# GCC 12 under AddressSanitizer reports std::function's own storage as maybe uninitialized in
+# every file that copies one, a false alarm that buried the build log's real warnings.
+flags="$sanitizers -fno-omit-frame-pointer -Wno-maybe-uninitialized"
 if [ ! -f build-asan/CMakeCache.txt ]; then
   generator=()
   command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)

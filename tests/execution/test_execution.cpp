@@ -219,7 +219,9 @@ TEST(FixedArms, SmallArmsEveryMotionPlannedOnItsOwnMount) {
       for (int j = 0; j < a.q.arm.size; ++j) {
         needed = std::max(needed, std::abs(b.q.arm[j] - a.q.arm[j]) / limits.joint_speed[j]);
       }
-      if (needed > 0.0) EXPECT_NEAR(b.t - a.t, needed, 1e-9);
+      if (needed > 0.0) {
+        EXPECT_NEAR(b.t - a.t, needed, 1e-9);
+      }
     }
   }
   EXPECT_EQ(to_json_text(execution), to_json_text(plan_execution(problem, plan, options)));

@@ -90,7 +90,9 @@ TEST_P(Exact, CountsItsCollisionQueries) {
   for (std::size_t o = 0; o < p().problem.operations.size(); ++o) {
     joined = joined || csp.operation_variables(OperationId(o)).size() > 1;
   }
-  if (joined) EXPECT_GT(statistics.queries, 0U);
+  if (joined) {
+    EXPECT_GT(statistics.queries, 0U);
+  }
   EXPECT_EQ(statistics.queries, statistics.broad_phase_rejects + statistics.narrow_phase_queries +
                                     statistics.memo_hits);
 }
@@ -103,7 +105,9 @@ TEST_P(Exact, EqualsTheNaivePlannersCost) {
   ASSERT_EQ(naive.stopped_by, StopReason::kCompleted);
   EXPECT_EQ(exact.regrasp_cost, naive.regrasp_cost);
   // With unequal costs (a free regrasp) plans of the least cost may differ in their count.
-  if (csp.uniform_costs()) EXPECT_EQ(exact.regrasps, naive.regrasps);
+  if (csp.uniform_costs()) {
+    EXPECT_EQ(exact.regrasps, naive.regrasps);
+  }
 }
 
 // Stopped after each number of searches in turn: the plan (once there is one) costs at least the
@@ -118,9 +122,15 @@ TEST_P(Exact, StoppedEarlyTheBoundIsProven) {
     const PlannerResult run = solve(1, {.solver_calls = calls});
     if (run.stopped_by != StopReason::kBudget) continue;
     ++stopped;
-    if (run.regrasp_cost != 0.0) EXPECT_FALSE(run.optimal);
-    if (run.lower_bound) EXPECT_LE(*run.lower_bound, optimum);
-    if (run.best) EXPECT_GE(run.regrasp_cost, optimum);
+    if (run.regrasp_cost != 0.0) {
+      EXPECT_FALSE(run.optimal);
+    }
+    if (run.lower_bound) {
+      EXPECT_LE(*run.lower_bound, optimum);
+    }
+    if (run.best) {
+      EXPECT_GE(run.regrasp_cost, optimum);
+    }
   }
   EXPECT_GT(stopped, 0);
 }

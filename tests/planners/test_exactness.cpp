@@ -311,7 +311,9 @@ TEST_P(WeightedExactness, PlannersMinimizeTheRegraspCost) {
         EXPECT_TRUE(result.optimal);
         EXPECT_EQ(result.regrasp_cost, minimum);
       }
-      if (result.optimal) EXPECT_EQ(result.regrasp_cost, minimum);
+      if (result.optimal) {
+        EXPECT_EQ(result.regrasp_cost, minimum);
+      }
     }
   }
 }

@@ -18,7 +18,8 @@ CostFunction hard_binary(std::size_t first, std::size_t second, std::size_t colu
   const auto allowed_count =
       static_cast<std::size_t>(std::count(allowed.begin(), allowed.end(), true));
   const bool list_allowed = allowed_count < allowed.size() - allowed_count;
-  CostFunction function{.scope = {first, second}, .default_cost = list_allowed ? top : 0};
+  CostFunction function{
+      .scope = {first, second}, .default_cost = list_allowed ? top : 0, .tuples = {}, .costs = {}};
   for (std::size_t cell = 0; cell < allowed.size(); ++cell) {
     if (allowed[cell] != list_allowed) continue;
     function.tuples.push_back({cell / columns, cell % columns});
@@ -34,13 +35,21 @@ std::vector<scene::GraspIdentity> identities(const domain::Variable& variable) {
   return result;
 }
 
+// A network variable's name, a letter and an index. Built in place: GCC 12 warns falsely
+// (-Wrestrict) on "x" + std::to_string(i).
+std::string variable_name(char letter, std::size_t index) {
+  std::string name = std::to_string(index);
+  name.insert(name.begin(), letter);
+  return name;
+}
+
 // The transfer variable of a slot: regrasp first, then each candidate with each grasp identity
 // that both its variable's and the consumer's domains contain, in order.
 NetworkVariable transfer_variable(const planners::GraspCsp& csp, SlotIndex s) {
   const auto& slot = csp.slot(s);
   const auto consumer = identities(csp.domains().variable(slot.consumer_variable));
   const std::set<scene::GraspIdentity> consumed(consumer.begin(), consumer.end());
-  NetworkVariable variable{.name = "t" + std::to_string(s.index()), .is_transfer = true, .slot = s};
+  NetworkVariable variable{.name = variable_name('t', s.index()), .is_transfer = true, .slot = s};
   variable.transfer_values.push_back({});
   for (std::size_t c = 0; c < slot.candidates.size(); ++c) {
     const auto produced = identities(csp.domains().variable(slot.candidates[c].producer_variable));
@@ -169,7 +178,7 @@ CostNetwork build_cost_network(planners::GraspCsp& csp) {
   CostNetwork network;
   network.name = csp.problem().name;
   for (const auto& variable : domains.variables) {
-    network.variables.push_back({.name = "x" + std::to_string(variable.id.index()),
+    network.variables.push_back({.name = variable_name('x', variable.id.index()),
                                  .domain_size = variable.values.size(),
                                  .variable = variable.id});
   }

@@ -495,7 +495,7 @@ std::vector<Pose> Executor::hand_off_candidates(const WorldItem& item, const Pos
   for (int k = 0; k < 4; ++k) rotations.push_back(rot_z(k * kPi / 2) * X_WA_consumer.linear());
   // Then tipped over, so that two grasps from the same side of the item can come from opposite
   // sides of it (from above, say), where two robots have room.
-  for (const Mat3& upright : {X_WA.linear(), X_WA_consumer.linear()}) {
+  for (const Mat3& upright : {Mat3(X_WA.linear()), Mat3(X_WA_consumer.linear())}) {
     for (const double angle : {kPi / 2, -kPi / 2, kPi}) {
       rotations.push_back(rot_x(angle) * upright);
       rotations.push_back(rot_y(angle) * upright);
