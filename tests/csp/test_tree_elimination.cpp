@@ -375,7 +375,7 @@ TEST(TreeElimination, APlanKeepingEveryLinkEndsTheRunBeforeAnyElimination) {
       ++kept_all;
       EXPECT_EQ(outcome.clusters_eliminated, 0U);
       TreeSolveOptions without = options;
-      without.keep_every_link_checks = 0;
+      without.keep_every_link_work = 0;
       const TreeOutcome alone = solve_tree(t->tree, without);
       ASSERT_NO_FATAL_FAILURE(expect_optimal(*t, alone, optimum));
       eliminated_without_the_search += alone.clusters_eliminated > 0 ? 1 : 0;
@@ -467,14 +467,14 @@ TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEac
   constexpr std::uint64_t kBudget = 1000;
   TreeSolveOptions options;
   options.known_plans = {known};
-  options.keep_every_link_checks = kBudget;
+  options.keep_every_link_work = kBudget;
   options.keep_every_link_only = true;
   const TreeOutcome alone = solve_tree(tree, options);
   EXPECT_EQ(alone.status, TreeStatus::kStopped);
   EXPECT_EQ(alone.stop_reason, StopReason::kBudget);
   EXPECT_LE(alone.compatibility_checks, kBudget + 2 * kValues);
   // Given room, the same search answers every question and finds no plan keeping the link.
-  options.keep_every_link_checks = 10'000'000;
+  options.keep_every_link_work = 10'000'000;
   const TreeOutcome roomy = solve_tree(tree, options);
   EXPECT_EQ(roomy.status, TreeStatus::kStopped);
   EXPECT_GT(roomy.compatibility_checks, 100 * kBudget);
@@ -485,7 +485,7 @@ TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEac
   EXPECT_LT(first_pass.compatibility_checks * 2, roomy.compatibility_checks);
   options.keep_every_link_thorough = true;
   // With the elimination after it, a spent budget ends nothing: the optimum is proven.
-  options.keep_every_link_checks = kBudget;
+  options.keep_every_link_work = kBudget;
   options.keep_every_link_only = false;
   const TreeOutcome proven = solve_tree(tree, options);
   EXPECT_EQ(proven.status, TreeStatus::kOptimal);

@@ -121,7 +121,7 @@ class TreeSolver {
   std::optional<ClusterSolution> keep_all_question(RowCache& rows, const ClusterCosts& preference,
                                                    const std::vector<Bitset>& domains, Rng& rng);
   [[nodiscard]] bool keep_all_spent() const {
-    return keep_all_work_ >= options_.keep_every_link_checks || keep_all_stopped_;
+    return keep_all_work_ >= options_.keep_every_link_work || keep_all_stopped_;
   }
   static constexpr std::size_t kFar = 1000;
   std::size_t pass_depth(std::size_t c, std::int64_t label);
@@ -398,7 +398,7 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
                                                              const std::vector<Bitset>& domains,
                                                              Rng& rng) {
   // The search's work left bounds this question too: one question can fill rows by the million.
-  const std::uint64_t left = options_.keep_every_link_checks - keep_all_work_;
+  const std::uint64_t left = options_.keep_every_link_work - keep_all_work_;
   const std::uint64_t before = rows.checks();
   const ClusterSearch* current = nullptr;
   std::uint64_t nodes = 0;  // of the searches before `current`
@@ -438,8 +438,10 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
       });
     }
   }
-  keep_all_work_ += nodes;
-  if (spent) return std::nullopt;  // the caller sees the checks spent
+  const std::uint64_t asked = rows.checks() - before;
+  keep_all_work_ += asked + nodes;
+  count_checks(asked);
+  if (spent) return std::nullopt;  // the caller sees the work spent
   if (stopped != StopReason::kNone) {
     keep_all_stopped_ = true;
     note_stop(stopped);
@@ -487,21 +489,13 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   // kKeepAllRowBytes; past that they are let go before the children are asked, so that the rows
   // held stay bounded however deep the tree, and that question fills them in again.
   std::unique_ptr<RowCache> rows;
-  std::uint64_t counted = 0;  // of rows' checks
   for (std::size_t holder = 0; holder < variables.size() && !found && !keep_all_spent(); ++holder) {
     std::vector<Bitset> domains = full_domains(variables);
     if (label && !domains[holder].intersect(label_values(variables[holder], *label))) continue;
     if (!label && holder > 0) break;
     while (!found && !keep_all_spent()) {
-      if (!rows) {
-        rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
-        counted = 0;
-      }
+      if (!rows) rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
       const std::optional<ClusterSolution> solution = keep_all_question(*rows, costs, domains, rng);
-      const std::uint64_t fresh = rows->checks() - counted;
-      counted = rows->checks();
-      keep_all_work_ += fresh;
-      count_checks(fresh);
       if (!solution) break;
       std::size_t held = rows->bytes();
       if (keep_all_row_bytes_ + held > kKeepAllRowBytes) {

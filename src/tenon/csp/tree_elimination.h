@@ -74,7 +74,7 @@ struct TreeSolveOptions {
   // Compatibility checks plus search nodes the search for a plan that keeps every link may spend
   // before it gives up (see solve_tree): a dive's node asks a check or two where a row asks
   // thousands, and both take time. 0: no such search.
-  std::uint64_t keep_every_link_checks = 50'000'000;
+  std::uint64_t keep_every_link_work = 50'000'000;
   // Its second pass (see solve_tree), which can cost hundreds of times the first's checks; false:
   // the first pass only.
   bool keep_every_link_thorough = true;
@@ -118,7 +118,7 @@ struct TreeOutcome {
 // variable. It runs in two passes: in the first each question is a short dive and then a longer
 // one, in the second a short dive and then a short search with arc consistency maintained, which
 // finds assignments the dives miss at many more checks. Both passes together spend at most
-// keep_every_link_checks compatibility checks and search nodes. It proves nothing,
+// keep_every_link_work compatibility checks and search nodes. It proves nothing,
 // but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
 // least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
 // least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),

@@ -161,7 +161,7 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
 constexpr int kCloseShare = 16;
 
 // Checks and nodes the search for a plan keeping every link may spend without a warm start.
-constexpr std::uint64_t kChecksWithoutWarmStart = 1'000'000;
+constexpr std::uint64_t kWorkWithoutWarmStart = 1'000'000;
 
 // All cores unless told: the label queries run in parallel in fixed batches, so the plan and the
 // search nodes do not depend on the thread count.
@@ -187,8 +187,8 @@ class ExactPlanner final : public Planner {
     // such plan exists (the chair) it costs the proof no more than the warm start did, and after a
     // warm start ended by its patience it has the room it needs. Without a warm start, a fixed
     // amount.
-    options.keep_every_link_checks =
-        run.options.warm_start_passes > 0 ? warm_start_checks : kChecksWithoutWarmStart;
+    options.keep_every_link_work =
+        run.options.warm_start_passes > 0 ? warm_start_checks : kWorkWithoutWarmStart;
     options.threads = thread_count(run.options);
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
     finish(run, solve_grasp_tree(run, options));
@@ -222,13 +222,13 @@ class ExactPlanner final : public Planner {
     return outcome;
   }
 
-  // The search for a plan keeping every link, from the warm start's best plan, within `checks`
+  // The search for a plan keeping every link, from the warm start's best plan, within `work`
   // compatibility checks and search nodes; true when it found one (offered to the run). One
   // thread.
-  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t checks) {
+  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t work) {
     csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = {best};
-    options.keep_every_link_checks = checks;
+    options.keep_every_link_work = work;
     options.keep_every_link_only = true;
     // The second pass only from a plan that is close: from a far one it spends the probe's checks
     // and finds nothing.
@@ -258,7 +258,7 @@ class ExactPlanner final : public Planner {
   // that the plan does not depend on the machine.
   class WarmStartStop final : public StopCondition {
    public:
-    using Probe = std::function<bool(std::uint64_t checks)>;
+    using Probe = std::function<bool(std::uint64_t work)>;
     WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner, Probe probe)
         : outer_(outer), inner_(std::move(inner)), probe_(std::move(probe)), start_(answered()) {}
 
@@ -353,8 +353,8 @@ class ExactPlanner final : public Planner {
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
     auto inner_progress = std::make_shared<PlannerProgress>();
     auto stop =
-        std::make_shared<WarmStartStop>(run, inner_progress, [&run, &plans](std::uint64_t checks) {
-          return keep_every_link_from(run, plans.back(), checks);
+        std::make_shared<WarmStartStop>(run, inner_progress, [&run, &plans](std::uint64_t work) {
+          return keep_every_link_from(run, plans.back(), work);
         });
     WarmStartObserver observer(run, *stop, plans);
     const auto anytime = make_planner(kAnytimePlanner);
