@@ -1,13 +1,12 @@
 #include "tenon/csp/tree_elimination.h"
 
 #include <algorithm>
-#include <atomic>
 #include <limits>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include "tenon/core/error.h"
+#include "tenon/core/parallel.h"
 #include "tenon/csp/cluster_search.h"
 
 namespace tenon::csp {
@@ -57,23 +56,6 @@ ClusterCosts zero_costs(const RowCache& rows) {
   std::vector<std::vector<double>> zero;
   for (std::size_t i = 0; i < rows.size(); ++i) zero.emplace_back(rows.domain_size(i), 0.0);
   return ClusterCosts::from_values(std::move(zero));
-}
-
-// Runs task(0), ..., task(count - 1) on up to `threads` threads.
-void run_parallel(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
-  const auto workers = static_cast<std::size_t>(std::max(1, threads));
-  if (workers == 1 || count <= 1) {
-    for (std::size_t t = 0; t < count; ++t) task(t);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < std::min(workers, count); ++w) {
-    pool.emplace_back([&] {
-      for (std::size_t t = next++; t < count; t = next++) task(t);
-    });
-  }
-  for (auto& thread : pool) thread.join();
 }
 
 // What elimination knows of one cluster once it is solved: f*, an assignment reaching it, and

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
+#include "tenon/core/parallel.h"
 #include "tenon/geometry/collision.h"
 #include "tenon/robot/robot_in_world.h"
 
@@ -256,40 +255,19 @@ Domains build_domains(const scene::Problem& problem, const DomainOptions& option
   }
 
   // Each variable is built on its own, so the result does not depend on the schedule.
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> stopped{false};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
   std::mutex progress_mutex;
   std::size_t built = 0;
-  auto worker = [&] {
-    for (std::size_t k = next.fetch_add(1); k < domains.variables.size(); k = next.fetch_add(1)) {
-      try {
-        auto& variable = domains.variables[k];
-        VariableBuilder builder(problem, surroundings[variable.operation.index()], options);
-        builder.build(variable);
-        if (builder.stopped()) stopped = true;
-        if (options.progress) {
-          const std::lock_guard lock(progress_mutex);
-          options.progress(++built, domains.variables.size());
-        }
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = domains.variables.size();
-      }
+  run_parallel(domains.variables.size(), thread_count(options.threads), [&](std::size_t k) {
+    auto& variable = domains.variables[k];
+    VariableBuilder builder(problem, surroundings[variable.operation.index()], options);
+    builder.build(variable);
+    if (builder.stopped()) stopped = true;
+    if (options.progress) {
+      const std::lock_guard lock(progress_mutex);
+      options.progress(++built, domains.variables.size());
     }
-  };
-  int threads = options.threads > 0
-                    ? options.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads =
-      std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, domains.variables.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   domains.complete = !stopped;
   return domains;
 }

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
-#include <thread>
 
+#include "tenon/core/parallel.h"
 #include "tenon/csp/tree_elimination.h"
 #include "tenon/planners/planner.h"
 
@@ -163,13 +163,6 @@ constexpr int kCloseShare = 16;
 // Checks and nodes the search for a plan keeping every link may spend without a warm start.
 constexpr std::uint64_t kWorkWithoutWarmStart = 1'000'000;
 
-// All cores unless told: the label queries run in parallel in fixed batches, so the plan and the
-// search nodes do not depend on the thread count.
-int thread_count(const PlannerOptions& options) {
-  if (options.threads > 0) return options.threads;
-  return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-}
-
 class ExactPlanner final : public Planner {
  public:
   ExactPlanner() : Planner(exact_planner_info()) {}
@@ -189,7 +182,9 @@ class ExactPlanner final : public Planner {
     // amount.
     options.keep_every_link_work =
         run.options.warm_start_passes > 0 ? warm_start_checks : kWorkWithoutWarmStart;
-    options.threads = thread_count(run.options);
+    // The label queries run in parallel in fixed batches, so the plan and the search nodes do not
+    // depend on the thread count.
+    options.threads = thread_count(run.options.threads);
     options.on_lower_bound = [&run](double bound) { run.raise_lower_bound(bound); };
     finish(run, solve_grasp_tree(run, options));
   }
