@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,7 @@ class MinConflicts {
       for (std::size_t k : members) {
         const VariableId x = problem_.free[k];
         if (current_.assigned(x) && model_.label(x, current_.value(x)) == *label) continue;
+        prepare_scan(k);
         std::size_t best = std::numeric_limits<std::size_t>::max();
         std::uint64_t ties = 0;
         for (ValueId v : model_.values_with_label(x, *label)) {
@@ -243,20 +245,50 @@ class MinConflicts {
 
   enum class Scan { kCounted, kOverLimit, kStopped };
 
-  // Counts the conflicts of value v of free variable k with the present, assigned variables into
-  // `count` and their states into scratch_status_, giving up once the count exceeds `limit`.
-  Scan count_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
-    const VariableId x = problem_.free[k];
+  // What the scans of free variable k's values compare with while the other variables keep their
+  // values: the label each transfer's other end has and the other end of each collision
+  // constraint, for the ends that have a value, in incidence order (transfers first). Statuses of
+  // the other incidences hold.
+  void prepare_scan(std::size_t k) {
     const auto& incidences = incidences_[k];
     scratch_status_.assign(incidences.size(), 1);
-    count = 0;
+    soft_targets_.clear();
+    hard_targets_.clear();
     for (std::size_t i = 0; i < incidences.size(); ++i) {
       const Incidence& incidence = incidences[i];
       if (!current_.assigned(incidence.other)) continue;
-      bool ok = true;
-      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok))
-        return Scan::kStopped;
-      scratch_status_[i] = ok ? 1 : 0;
+      const ValueId w = current_.value(incidence.other);
+      if (incidence.soft.valid()) {
+        soft_targets_.push_back({i, model_.label(incidence.other, w)});
+      } else {
+        const HardConstraint& constraint = model_.hard_constraint(incidence.hard);
+        hard_targets_.push_back(
+            {i, constraint.oracle.get(), constraint.first == incidence.other, incidence.other, w});
+      }
+    }
+    scan_labels_ = model_.labels(problem_.free[k]);
+  }
+
+  // Counts the conflicts of value v of free variable k with the present, assigned variables into
+  // `count` and their states into scratch_status_, giving up once the count exceeds `limit`.
+  // After prepare_scan(k), with no variable's value changed since but k's.
+  Scan count_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
+    count = 0;
+    const std::int64_t label = scan_labels_[v.index()];
+    for (const SoftTarget& target : soft_targets_) {
+      const bool ok = target.label == label;
+      scratch_status_[target.incidence] = ok ? 1 : 0;
+      if (!ok && ++count > limit) return Scan::kOverLimit;
+    }
+    const VariableId x = problem_.free[k];
+    for (const HardTarget& target : hard_targets_) {
+      ++stats_.oracle_checks;
+      // Asked in the constraint's own order, as Model::consistent asks.
+      const bool ok = target.other_first
+                          ? target.oracle->consistent(target.other, target.value, x, v)
+                          : target.oracle->consistent(x, v, target.other, target.value);
+      if (poller_.tick()) return Scan::kStopped;
+      scratch_status_[target.incidence] = ok ? 1 : 0;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
     return Scan::kCounted;
@@ -283,6 +315,7 @@ class MinConflicts {
   bool choose_value(std::size_t k) {
     const std::size_t size = model_.domain_size(problem_.free[k]);
     std::size_t count = 0;
+    prepare_scan(k);
     if (options_.random_walk > 0.0 && rng_.uniform() < options_.random_walk) {
       chosen_ = ValueId(rng_.index(size));
       if (count_conflicts(k, chosen_, std::numeric_limits<std::size_t>::max(), count) ==
@@ -394,6 +427,20 @@ class MinConflicts {
   ValueId chosen_;
   std::vector<char> scratch_status_;
   std::vector<char> chosen_status_;
+  struct SoftTarget {
+    std::size_t incidence;
+    std::int64_t label;
+  };
+  std::vector<SoftTarget> soft_targets_;  // see prepare_scan
+  struct HardTarget {
+    std::size_t incidence;
+    ConflictOracle* oracle;
+    bool other_first;  // the other end is the constraint's first variable
+    VariableId other;
+    ValueId value;  // the other end's
+  };
+  std::vector<HardTarget> hard_targets_;
+  std::span<const std::int64_t> scan_labels_;
 };
 
 }  // namespace

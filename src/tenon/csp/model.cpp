@@ -83,6 +83,10 @@ std::int64_t Model::label(VariableId x, ValueId v) const {
   return labels_.at(x.index()).at(v.index());
 }
 
+std::span<const std::int64_t> Model::labels(VariableId x) const {
+  return labels_.at(x.index());
+}
+
 std::span<const ValueId> Model::values_with_label(VariableId x, std::int64_t label) const {
   const LabelIndex& index = label_index_.at(x.index());
   const auto [low, high] =

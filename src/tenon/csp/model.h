@@ -77,6 +77,8 @@ class Model {
   [[nodiscard]] std::size_t num_variables() const { return domain_sizes_.size(); }
   [[nodiscard]] std::size_t domain_size(VariableId x) const;
   [[nodiscard]] std::int64_t label(VariableId x, ValueId v) const;
+  // The labels of all of x's values, by value: for scans over a whole domain.
+  [[nodiscard]] std::span<const std::int64_t> labels(VariableId x) const;
   // The values of x with the given label, in increasing order.
   [[nodiscard]] std::span<const ValueId> values_with_label(VariableId x, std::int64_t label) const;
   // The labels of x's values, each once, in increasing order.

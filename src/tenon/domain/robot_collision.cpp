@@ -75,23 +75,29 @@ RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::Ro
       bodies_(domains.bodies_per_robot),
       world_(robot::RobotInWorld::on_floor(model, domains.floor_height)),
       poses_(domains, model, posed_values),
-      tables_(domains.variables.size() * domains.variables.size()) {}
+      variable_count_(domains.variables.size()),
+      tables_(variable_count_ * variable_count_) {}
 
 RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, VariableId y) {
-  auto& slot = tables_[x.index() * domains_.variables.size() + y.index()];
-  if (!slot) {
-    slot = std::make_unique<PairTable>();
-    const std::size_t rows = domains_.variable(x).values.size();
-    const std::size_t columns = domains_.variable(y).values.size();
-    slot->columns = columns;
-    const std::size_t bytes = (rows * columns + 3) / 4;
-    if (bytes <= kMaxDenseTableBytes && dense_bytes_ + bytes <= kDenseBudgetBytes) {
-      slot->dense = true;
-      slot->packed.reset(static_cast<std::uint8_t*>(std::calloc(bytes, 1)));
-      if (!slot->packed) throw std::bad_alloc();
-      slot->packed_bytes = bytes;
-      dense_bytes_ += bytes;
-    }
+  auto& slot = tables_[x.index() * variable_count_ + y.index()];
+  if (slot) [[likely]]
+    return *slot;
+  return new_table(slot, x, y);
+}
+
+RobotCollisionQuery::PairTable& RobotCollisionQuery::new_table(std::unique_ptr<PairTable>& slot,
+                                                               VariableId x, VariableId y) {
+  slot = std::make_unique<PairTable>();
+  const std::size_t rows = domains_.variable(x).values.size();
+  const std::size_t columns = domains_.variable(y).values.size();
+  slot->columns = columns;
+  const std::size_t bytes = (rows * columns + 3) / 4;
+  if (bytes <= kMaxDenseTableBytes && dense_bytes_ + bytes <= kDenseBudgetBytes) {
+    slot->dense = true;
+    slot->packed.reset(static_cast<std::uint8_t*>(std::calloc(bytes, 1)));
+    if (!slot->packed) throw std::bad_alloc();
+    slot->packed_bytes = bytes;
+    dense_bytes_ += bytes;
   }
   return *slot;
 }

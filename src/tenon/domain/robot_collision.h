@@ -98,6 +98,7 @@ class RobotCollisionQuery {
     bool dense = false;
   };
   PairTable& table(VariableId x, VariableId y);
+  PairTable& new_table(std::unique_ptr<PairTable>& slot, VariableId x, VariableId y);
   void remember(PairTable& memo, std::size_t cell, bool collide);
   // Per-body boxes, then FCL; for two values whose robots' boxes overlap.
   [[nodiscard]] bool narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const;
@@ -105,8 +106,9 @@ class RobotCollisionQuery {
   const Domains& domains_;
   const robot::RobotModel& model_;
   std::size_t bodies_;
-  robot::RobotInWorld world_;                       // for poses outside the cache
-  mutable BodyPoseCache poses_;                     // posing a value changes no answer
+  robot::RobotInWorld world_;    // for poses outside the cache
+  mutable BodyPoseCache poses_;  // posing a value changes no answer
+  std::size_t variable_count_;
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
   std::size_t dense_bytes_ = 0;                     // of the dense tables
   std::size_t sparse_entries_ = 0;                  // in all hash maps
