@@ -1,13 +1,18 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tenon/core/error.h"
 #include "tenon/core/ids.h"
 #include "tenon/core/math.h"
+#include "tenon/core/parallel.h"
 #include "tenon/core/random.h"
 #include "tenon/core/stop.h"
 #include "tenon/core/text.h"
@@ -138,6 +143,40 @@ TEST(Ids, PositionsOfDifferentThingsDoNotMix) {
   static_assert(!std::is_convertible_v<std::size_t, InputIndex>);
   EXPECT_EQ(InputIndex(std::size_t{2}).index(), 2u);
   EXPECT_FALSE(SlotIndex().valid());
+}
+
+TEST(Parallel, EveryIndexRunsOnceWhateverTheThreadCount) {
+  for (const int threads : {1, 2, 3, 8}) {
+    std::vector<std::atomic<int>> runs(1000);
+    run_parallel(runs.size(), threads, [&](std::size_t i) { ++runs[i]; });
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      ASSERT_EQ(runs[i].load(), 1) << "index " << i << " with " << threads << " threads";
+    }
+  }
+  run_parallel(0, 4, [](std::size_t) { FAIL() << "no task to run"; });
+}
+
+TEST(Parallel, ATasksExceptionReachesTheCallerAfterEveryThreadStopped) {
+  for (const int threads : {1, 2, 4}) {
+    std::atomic<int> started{0};
+    EXPECT_THROW(run_parallel(10000, threads,
+                              [&](std::size_t i) {
+                                ++started;
+                                if (i == 3) throw std::runtime_error("task 3 failed");
+                                // Long enough that the other threads cannot run them all while
+                                // the exception is thrown.
+                                std::this_thread::sleep_for(std::chrono::microseconds(50));
+                              }),
+                 std::runtime_error);
+    // The tasks after the failure are skipped (those already under way finish).
+    if (threads == 1) {
+      EXPECT_EQ(started.load(), 4);
+    } else {
+      EXPECT_LT(started.load(), 10000) << threads << " threads";
+    }
+  }
+  EXPECT_GE(thread_count(0), 1);
+  EXPECT_EQ(thread_count(3), 3);
 }
 
 }  // namespace
