@@ -203,10 +203,11 @@ class MinConflicts {
       std::size_t total = 0;
       for (std::size_t k : members) {
         std::size_t fewest = std::numeric_limits<std::size_t>::max();
+        prepare_scan(k);
         for (ValueId v : model_.values_with_label(problem_.free[k], label)) {
           std::size_t count = 0;
           const std::size_t limit = std::min(fewest, best - std::min(best, total));
-          const Scan scan = count_hard_conflicts(k, v, limit, count);
+          const Scan scan = add_collision_conflicts(k, v, limit, count);
           if (scan == Scan::kStopped) return std::nullopt;
           if (scan == Scan::kCounted) fewest = std::min(fewest, count);
           if (fewest == 0) break;
@@ -280,6 +281,13 @@ class MinConflicts {
       scratch_status_[target.incidence] = ok ? 1 : 0;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
+    return add_collision_conflicts(k, v, limit, count);
+  }
+
+  // The collision constraints' part of count_conflicts, added to `count`. Alone for a class being
+  // aligned: it will share one label, so its members' current labels say nothing about the label
+  // to take.
+  Scan add_collision_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
     const VariableId x = problem_.free[k];
     for (const HardTarget& target : hard_targets_) {
       ++stats_.oracle_checks;
@@ -289,21 +297,6 @@ class MinConflicts {
                           : target.oracle->consistent(x, v, target.other, target.value);
       if (poller_.tick()) return Scan::kStopped;
       scratch_status_[target.incidence] = ok ? 1 : 0;
-      if (!ok && ++count > limit) return Scan::kOverLimit;
-    }
-    return Scan::kCounted;
-  }
-
-  // As count_conflicts, over the hard constraints only: a class being aligned will share one
-  // label, so its members' current labels say nothing about the label to take.
-  Scan count_hard_conflicts(std::size_t k, ValueId v, std::size_t limit, std::size_t& count) {
-    const VariableId x = problem_.free[k];
-    count = 0;
-    for (const Incidence& incidence : incidences_[k]) {
-      if (incidence.soft.valid() || !current_.assigned(incidence.other)) continue;
-      bool ok = true;
-      if (!evaluate(x, v, incidence.other, incidence.hard, incidence.soft, ok))
-        return Scan::kStopped;
       if (!ok && ++count > limit) return Scan::kOverLimit;
     }
     return Scan::kCounted;

@@ -75,11 +75,10 @@ RobotCollisionQuery::RobotCollisionQuery(const Domains& domains, const robot::Ro
       bodies_(domains.bodies_per_robot),
       world_(robot::RobotInWorld::on_floor(model, domains.floor_height)),
       poses_(domains, model, posed_values),
-      variable_count_(domains.variables.size()),
-      tables_(variable_count_ * variable_count_) {}
+      tables_(domains.variables.size() * domains.variables.size()) {}
 
 RobotCollisionQuery::PairTable& RobotCollisionQuery::table(VariableId x, VariableId y) {
-  auto& slot = tables_[x.index() * variable_count_ + y.index()];
+  auto& slot = tables_[x.index() * domains_.variables.size() + y.index()];
   if (slot) [[likely]]
     return *slot;
   return new_table(slot, x, y);

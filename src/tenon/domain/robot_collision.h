@@ -106,9 +106,8 @@ class RobotCollisionQuery {
   const Domains& domains_;
   const robot::RobotModel& model_;
   std::size_t bodies_;
-  robot::RobotInWorld world_;    // for poses outside the cache
-  mutable BodyPoseCache poses_;  // posing a value changes no answer
-  std::size_t variable_count_;
+  robot::RobotInWorld world_;                       // for poses outside the cache
+  mutable BodyPoseCache poses_;                     // posing a value changes no answer
   std::vector<std::unique_ptr<PairTable>> tables_;  // indexed x * n + y for x < y
   std::size_t dense_bytes_ = 0;                     // of the dense tables
   std::size_t sparse_entries_ = 0;                  // in all hash maps
