@@ -102,44 +102,6 @@ TEST(Chair, AnytimeReachesTheOneRegraspMinimumAndThePlanValidates) {
   EXPECT_EQ(report.transfers_checked, result.transfers);
 }
 
-// With a random stream and a collision query of its own per operation (the exact planner's warm
-// start), the all-regrasps plan is solved on all threads: the run, its work and the collision
-// questions it asked (each lane's joined to the shared query) are the same with one thread or two,
-// and it still reaches the one-regrasp minimum with a plan that validates.
-TEST(Chair, OperationStreamsGiveTheSameRunWithAnyThreads) {
-  const auto& p = chair();
-  struct Run {
-    PlannerResult result;
-    domain::RobotCollisionQuery::Statistics asked;
-  };
-  const auto run = [&p](int threads) {
-    GraspCsp csp(p.problem, p.domains);
-    const PlannerOptions options{.seed = 3, .operation_streams = true, .threads = threads};
-    Run done{solve_within(*make_planner(kAnytimePlanner), csp, options,
-                          {.budget = {.solver_calls = kChairCalls}, .target_regrasps = 1}),
-             csp.collision_query().statistics()};
-    if (done.result.best) {
-      const auto document = make_plan_document(csp, done.result, "anytime", 3, {});
-      const auto report = validate::validate_plan(p.problem, document);
-      EXPECT_TRUE(report.valid()) << describe(report.violations);
-    }
-    return done;
-  };
-  const Run one = run(1);
-  const Run two = run(2);
-  ASSERT_TRUE(one.result.best.has_value());
-  EXPECT_EQ(one.result.stopped_by, StopReason::kTarget);
-  EXPECT_EQ(one.result.regrasps, 1);
-  EXPECT_EQ(one.result.best, two.result.best);
-  EXPECT_EQ(one.result.trace.size(), two.result.trace.size());
-  EXPECT_EQ(one.result.solver_calls, two.result.solver_calls);
-  EXPECT_GT(one.asked.queries, 0U);
-  EXPECT_EQ(one.asked.queries, two.asked.queries);
-  EXPECT_EQ(one.asked.narrow_phase_queries, two.asked.narrow_phase_queries);
-  EXPECT_EQ(one.asked.queries,
-            one.asked.memo_hits + one.asked.broad_phase_rejects + one.asked.narrow_phase_queries);
-}
-
 // The minimum is one regrasp: the structure gives the lower bound and anytime reaches it. The
 // naive baseline agrees: with label arc consistency it runs to its end on the chair and proves
 // that minimum. (With the paper's plain forward checking it does not finish in any time a test

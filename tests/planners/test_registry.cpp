@@ -243,8 +243,6 @@ TEST(Parameters, ResolutionOverridesReadTheirUnitsAndRefuseBadSteps) {
 
 // A planner run stops on its budget at the same point whatever the machine: the same trace and
 // the same count of solver calls, which is the budget (or one more: the call that saw it spent).
-// The exact planner's warm start solves the operations in batches on all threads and counts a
-// batch once it has ended, so it may pass the budget by one batch, but stops before its end.
 TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
   const auto& p = loaded(data_file("small_tight.yaml"));  // each planner needs two calls or more
   for (const PlannerInfo& info : planner_registry()) {
@@ -257,9 +255,7 @@ TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
     const auto second = solve_within(*planner, second_csp, {.seed = 5}, run);
     EXPECT_EQ(first.stopped_by, StopReason::kBudget);
     EXPECT_GE(first.solver_calls, 1u);
-    if (info.name != kExactPlanner) {
-      EXPECT_LE(first.solver_calls, 2u);
-    }
+    EXPECT_LE(first.solver_calls, 2u);
     EXPECT_FALSE(first.optimal);
     EXPECT_EQ(first.solver_calls, second.solver_calls);
     EXPECT_EQ(first.trace.size(), second.trace.size());
@@ -274,9 +270,6 @@ TEST(Budget, ARunStopsOnItsSolverCallBudgetTheSameWayEachTime) {
     EXPECT_EQ(whole.stopped_by, StopReason::kCompleted);
     EXPECT_TRUE(whole.best.has_value());
     EXPECT_GE(whole.trace.size(), first.trace.size());
-    if (info.name == kExactPlanner) {
-      EXPECT_LT(first.solver_calls, whole.solver_calls);
-    }
   }
 }
 

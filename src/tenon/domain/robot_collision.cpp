@@ -4,7 +4,6 @@
 #include <new>
 #include <utility>
 
-#include "tenon/core/error.h"
 #include "tenon/geometry/collision.h"
 
 namespace tenon::domain {
@@ -202,26 +201,6 @@ std::size_t RobotCollisionQuery::memo_bytes() const {
     bytes += table->packed_bytes + table->sparse.bytes();
   }
   return bytes;
-}
-
-void RobotCollisionQuery::adopt_memo(RobotCollisionQuery& lane) {
-  if (&lane.domains_ != &domains_) throw Error("collision query: a lane of other domains");
-  for (std::size_t pair = 0; pair < tables_.size(); ++pair) {
-    std::unique_ptr<PairTable>& theirs = lane.tables_[pair];
-    if (!theirs || tables_[pair]) continue;
-    if (theirs->dense) {
-      if (dense_bytes_ + theirs->packed_bytes > kDenseBudgetBytes) continue;
-      dense_bytes_ += theirs->packed_bytes;
-    } else {
-      if (sparse_entries_ + theirs->sparse.size() > kSparseBudgetEntries) continue;
-      sparse_entries_ += theirs->sparse.size();
-    }
-    tables_[pair] = std::move(theirs);
-  }
-  count_external(lane.statistics_);
-  statistics_.memo_flushes += lane.statistics_.memo_flushes;
-  lane.release_memo();
-  lane.statistics_ = {};
 }
 
 void RobotCollisionQuery::release_memo() {

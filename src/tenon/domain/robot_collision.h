@@ -71,7 +71,6 @@ class RobotCollisionQuery {
     std::uint64_t narrow_phase_queries = 0;
     std::uint64_t memo_flushes = 0;  // times the hash maps were emptied to stay in budget
   };
-  [[nodiscard]] const Domains& domains() const { return domains_; }
   // The body poses of the values the narrow phase compared.
   [[nodiscard]] const BodyPoseCache& body_poses() const { return poses_; }
   [[nodiscard]] const Statistics& statistics() const { return statistics_; }
@@ -82,12 +81,6 @@ class RobotCollisionQuery {
   // Frees the memo tables, for a caller that asks no more questions through the memo (the exact
   // planner after its warm start). Answers are asked again if needed; none changes.
   void release_memo();
-  // Takes over another query's memo tables (of the same domains) for the variable pairs this one
-  // has none for, and adds its statistics to these: for a caller that let several threads ask
-  // questions about disjoint sets of variables, each through a query of its own (a lane), and
-  // then goes on alone. A table past this query's budgets is left out; its answers are asked
-  // again if needed, and none changes.
-  void adopt_memo(RobotCollisionQuery& lane);
 
  private:
   // 2 bits per (u, v): 0 unknown, 1 free, 2 collide.

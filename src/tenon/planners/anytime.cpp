@@ -2,14 +2,9 @@
 // local search that imposes more and more transfer constraints in growing neighbourhoods.
 
 #include <algorithm>
-#include <functional>
 #include <map>
-#include <memory>
-#include <mutex>
-#include <numeric>
 #include <set>
 
-#include "tenon/core/parallel.h"
 #include "tenon/csp/backtracking.h"
 #include "tenon/csp/decomposed.h"
 #include "tenon/csp/min_conflicts.h"
@@ -68,42 +63,15 @@ class AnytimePlanner final : public Planner {
   // enough to tell a base in everybody's way from one at the edge, few enough that scoring costs
   // about as much as a short search.
   static constexpr std::size_t kValueScoreSamples = 8;
-  // Operations solved at once with PlannerOptions::operation_streams, between two checks of the
-  // run's stop: enough for the five-robot cells of a grid row to share the cores.
-  static constexpr std::size_t kOperationBatch = 8;
 
   // Lines 1-3: each operation's component by backtracking with MRV and forward checking.
   bool solve_operations_alone(Run& run) {
-    const std::size_t count = run.csp.problem().operations.size();
-    std::vector<std::optional<csp::SearchOutcome>> outcomes(count);
-    if (run.options.operation_streams) {
-      solve_on_all_threads(run, outcomes);
-    } else {
-      // The paper's order: one operation after the other, all from the run's random stream.
-      const OperationSearch search{run.rng, run.stop(),
-                                   [&run](std::uint64_t nodes) { run.count_solver_call(nodes); }};
-      for (std::size_t o = 0; o < count; ++o) {
-        outcomes[o] = solve_operation(run, OperationId(o), search);
-        if (!outcomes[o] || outcomes[o]->status != csp::SearchStatus::kSolved) break;
-        run.progress(0);
-      }
-    }
-    return take_operations_alone(run, outcomes);
-  }
-
-  // The all-regrasps plan from the operations' outcomes, read in operation order: false, with the
-  // run's status, at the first that was stopped (empty: while scoring values) or has no solution.
-  bool take_operations_alone(Run& run,
-                             const std::vector<std::optional<csp::SearchOutcome>>& outcomes) {
-    const auto& problem = run.csp.problem();
     csp::Assignment plan(run.csp.model().num_variables());
-    for (std::size_t o = 0; o < outcomes.size(); ++o) {
+    const auto& problem = run.csp.problem();
+    for (std::size_t o = 0; o < problem.operations.size(); ++o) {
       const auto& free = run.csp.operation_variables(OperationId(o));
-      const std::optional<csp::SearchOutcome>& outcome = outcomes[o];
-      if (!outcome || outcome->status == csp::SearchStatus::kStopped) {
-        run.result.stopped_by = outcome ? outcome->stop_reason : run.stop_reason();
-        return false;
-      }
+      const std::optional<csp::SearchOutcome> outcome = solve_operation(run, OperationId(o));
+      if (!outcome) return false;
       if (outcome->status == csp::SearchStatus::kInfeasible) {
         run.result.status = PlannerResult::Status::kInfeasible;
         run.result.infeasible_reason =
@@ -111,110 +79,25 @@ class AnytimePlanner final : public Planner {
             std::to_string(free.size()) + " robots exists at this resolution";
         return false;
       }
+      if (outcome->status == csp::SearchStatus::kStopped) {
+        run.result.stopped_by = outcome->stop_reason;
+        return false;
+      }
       for (VariableId x : free) plan.assign(x, outcome->assignment.value(x));
+      run.progress(0);
     }
     run.offer(plan, 0);
     return true;
   }
 
-  // What one operation's search draws from, polls and reports its work to.
-  struct OperationSearch {
-    Rng& rng;
-    StopConditionPtr stop;
-    std::function<void(std::uint64_t nodes)> count_call;
-  };
-
-  // PlannerOptions::operation_streams: every operation from a random stream of its own, split off
-  // the run's in operation order, and with a collision query of its own (a lane of the grasp
-  // CSP's, whose memo the shared query takes over afterwards), so that the operations are solved
-  // on all threads at once, largest first, and the outcome does not depend on how many there are.
-  // The run's stop is polled under a lock. The operations go in fixed batches, whose searches are
-  // counted once the whole batch has ended, so that a stop on counted work falls at the same point
-  // with any thread count (past the budget by one batch at most).
-  void solve_on_all_threads(Run& run, std::vector<std::optional<csp::SearchOutcome>>& outcomes) {
-    const std::size_t count = outcomes.size();
-    std::vector<Rng> streams;
-    streams.reserve(count);
-    for (std::size_t o = 0; o < count; ++o) streams.push_back(run.rng.split());
-    std::vector<std::size_t> order(count);
-    std::iota(order.begin(), order.end(), 0);
-    const auto work = [&run](std::size_t o) {
-      std::size_t values = 0;
-      const auto& variables = run.csp.operation_variables(OperationId(o));
-      for (VariableId x : variables) values += run.csp.model().domain_size(x);
-      return std::pair(variables.size(), values);
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&work](std::size_t a, std::size_t b) { return work(a) > work(b); });
-    // order_by_scores writes each operation's own variables only: the vector must not move.
-    value_scores_.assign(run.csp.model().num_variables(), {});
-    const int threads = thread_count(run.options.threads);
-    auto& shared = run.csp.collision_query();
-    const std::size_t posed_values = std::max<std::size_t>(
-        shared.body_poses().capacity() / static_cast<std::size_t>(threads), 2);
-    std::vector<std::vector<std::uint64_t>> searches(count);  // nodes of each, per operation
-    std::mutex lanes_mutex, run_mutex;
-    std::vector<std::unique_ptr<domain::RobotCollisionQuery>> lanes;  // one per thread at most
-    std::vector<domain::RobotCollisionQuery*> idle;
-    const auto stop = stop_when([&run, &run_mutex] {
-      const std::lock_guard lock(run_mutex);
-      return run.stop_reason();
-    });
-    const auto solve_one = [&](std::size_t o) {
-      domain::RobotCollisionQuery* lane = nullptr;
-      {
-        const std::lock_guard lock(lanes_mutex);
-        if (idle.empty()) {
-          lanes.push_back(std::make_unique<domain::RobotCollisionQuery>(
-              run.csp.domains(), *run.csp.problem().team.model, posed_values));
-          idle.push_back(lanes.back().get());
-        }
-        lane = idle.back();
-        idle.pop_back();
-      }
-      {
-        // Back to the shared query even when the search throws: the lanes do not outlive this.
-        struct Route {
-          GraspCsp& csp;
-          OperationId operation;
-          ~Route() { csp.route_operation(operation, nullptr); }
-        } const route{run.csp, OperationId(o)};
-        run.csp.route_operation(route.operation, lane);
-        const OperationSearch search{streams[o], stop, [&searches, o](std::uint64_t nodes) {
-                                       searches[o].push_back(nodes);
-                                     }};
-        outcomes[o] = solve_operation(run, route.operation, search);
-      }
-      const std::lock_guard lock(lanes_mutex);
-      idle.push_back(lane);
-    };
-    for (std::size_t first = 0; first < count; first += kOperationBatch) {
-      const std::size_t size = std::min(kOperationBatch, count - first);
-      run_parallel(size, threads, [&](std::size_t k) { solve_one(order[first + k]); });
-      for (std::size_t k = first; k < first + size; ++k) {
-        for (const std::uint64_t nodes : searches[order[k]]) run.count_solver_call(nodes);
-      }
-      if (run.stop_reason() != StopReason::kNone) break;  // the operations left stay empty
-    }
-    for (auto& lane : lanes) shared.adopt_memo(*lane);
-    // No preference at all, as in the paper's order, unless some operation needed scores.
-    if (std::all_of(value_scores_.begin(), value_scores_.end(),
-                    [](const auto& scores) { return scores.empty(); })) {
-      value_scores_.clear();
-    }
-    run.progress(0);
-  }
-
   // One operation's backtracking, with restarts; empty when the run stopped while scoring values.
-  std::optional<csp::SearchOutcome> solve_operation(Run& run, OperationId operation,
-                                                    const OperationSearch& search) {
+  std::optional<csp::SearchOutcome> solve_operation(Run& run, OperationId operation) {
     csp::SearchSpec spec;
     spec.free = run.csp.operation_variables(operation);
-    spec.stop = search.stop;
+    spec.stop = run.stop();
     spec.value_order = csp::ValueOrder::kShuffled;
     const bool least_constraining = run.options.least_constraining_values;
-    if (least_constraining && run.options.restart_nodes == 0 &&
-        !order_by_scores(run, spec, search.rng)) {
+    if (least_constraining && run.options.restart_nodes == 0 && !order_by_scores(run, spec)) {
       return std::nullopt;
     }
     // Restarts with a fresh value order and a doubling node budget: a tight operation (five
@@ -222,32 +105,35 @@ class AnytimePlanner final : public Planner {
     // succeeds at once. The budget grows without bound, so the search stays complete.
     for (std::uint64_t budget = run.options.restart_nodes;; budget *= 2) {
       spec.node_budget = budget == 0 ? std::nullopt : std::optional<std::uint64_t>(budget);
-      csp::SearchOutcome outcome = csp::backtracking(run.csp.model(), spec, search.rng);
-      search.count_call(outcome.stats.nodes);
+      csp::SearchOutcome outcome = csp::backtracking(run.csp.model(), spec, run.rng);
+      run.count_solver_call(outcome.stats.nodes);
       const bool out_of_nodes = outcome.status == csp::SearchStatus::kStopped &&
                                 outcome.stop_reason == StopReason::kBudget;
       if (budget == 0 || !out_of_nodes) return outcome;
       // The run's own stop condition may read kBudget too (a planner-level budget): restart only
       // while it has not fired.
-      if (const StopReason reason = search.stop->check(); reason != StopReason::kNone) {
+      if (const StopReason reason = run.stop_reason(); reason != StopReason::kNone) {
         outcome.stop_reason = reason;
         return outcome;
       }
       // New scores from new samples at every restart: one unlucky sample can rank a whole
       // region of the cell badly, and reshuffling among equal scores would not undo that.
-      if (least_constraining && !order_by_scores(run, spec, search.rng)) return std::nullopt;
+      if (least_constraining && !order_by_scores(run, spec)) return std::nullopt;
     }
   }
 
   // Least-constraining scores cost more than an easy operation's whole search, so they are
   // computed only once the first, shuffled attempt has run out of nodes. They go straight into
   // value_scores_, which min-conflicts uses later. False when the run stopped meanwhile.
-  bool order_by_scores(const Run& run, csp::SearchSpec& spec, Rng& rng) {
+  bool order_by_scores(Run& run, csp::SearchSpec& spec) {
     const auto& model = run.csp.model();
     auto scores =
-        csp::least_constraining_scores(model, spec.free, kValueScoreSamples, rng, spec.stop);
-    if (!scores) return false;
-    if (value_scores_.size() != model.num_variables()) value_scores_.resize(model.num_variables());
+        csp::least_constraining_scores(model, spec.free, kValueScoreSamples, run.rng, spec.stop);
+    if (!scores) {
+      run.result.stopped_by = run.stop_reason();
+      return false;
+    }
+    value_scores_.resize(model.num_variables());
     for (VariableId x : spec.free) value_scores_[x.index()] = std::move((*scores)[x.index()]);
     spec.value_order = csp::ValueOrder::kScored;
     spec.value_scores = &value_scores_;

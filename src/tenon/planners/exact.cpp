@@ -346,7 +346,6 @@ class ExactPlanner final : public Planner {
     PlannerOptions inner_options = run.options;
     inner_options.local_search = LocalSearch::kMinConflicts;
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
-    inner_options.operation_streams = true;
     auto inner_progress = std::make_shared<PlannerProgress>();
     auto stop =
         std::make_shared<WarmStartStop>(run, inner_progress, [&run, &plans](std::uint64_t work) {

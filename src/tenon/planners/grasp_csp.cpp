@@ -2,24 +2,22 @@
 
 #include <algorithm>
 
-#include "tenon/core/error.h"
 #include "tenon/csp/assignment.h"
 
 namespace tenon::planners {
 namespace {
 
-// Hard collision constraints ask the shared, memoized robot-robot query, or a lane the constraints
-// of one operation were routed to.
+// Hard collision constraints ask the shared, memoized robot-robot query.
 class RobotCollisionOracle final : public csp::ConflictOracle {
  public:
-  explicit RobotCollisionOracle(domain::RobotCollisionQuery& query) : query_(&query) {}
+  explicit RobotCollisionOracle(std::shared_ptr<domain::RobotCollisionQuery> query)
+      : query_(std::move(query)) {}
   bool consistent(VariableId x, ValueId u, VariableId y, ValueId v) override {
     return !query_->collide(x, u, y, v);
   }
-  void route(domain::RobotCollisionQuery& query) { query_ = &query; }
 
  private:
-  domain::RobotCollisionQuery* query_;
+  std::shared_ptr<domain::RobotCollisionQuery> query_;
 };
 
 }  // namespace
@@ -43,10 +41,8 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
     const VariableId id = model_.add_variable(std::move(labels));
     if (id != variable.id) throw Error("grasp CSP: variable ids out of step with the domains");
   }
-  // One oracle per operation, so that one operation's questions can go to a lane of their own.
+  auto oracle = std::make_shared<RobotCollisionOracle>(query_);
   for (const auto& variables : domains.of_operation) {
-    auto oracle = std::make_shared<RobotCollisionOracle>(*query_);
-    oracles_.push_back(oracle);
     for (std::size_t i = 0; i < variables.size(); ++i) {
       for (std::size_t j = i + 1; j < variables.size(); ++j) {
         model_.add_hard_constraint(variables[i], variables[j], oracle);
@@ -68,13 +64,6 @@ GraspCsp::GraspCsp(const scene::Problem& problem, const domain::Domains& domains
     }
     slots_.push_back(std::move(slot));
   }
-}
-
-void GraspCsp::route_operation(OperationId o, domain::RobotCollisionQuery* lane) {
-  if (lane != nullptr && &lane->domains() != &domains_) {
-    throw Error("grasp CSP: a collision lane of other domains");
-  }
-  static_cast<RobotCollisionOracle&>(*oracles_.at(o.index())).route(lane ? *lane : *query_);
 }
 
 TransferVia GraspCsp::transfers(const csp::Assignment& assignment) const {

@@ -41,8 +41,7 @@ using TransferVia = std::vector<std::optional<CandidateIndex>>;
 // is its grasp identity (part, grasp index), so a soft constraint holds when both configurations
 // grasp the same part with the same gripper pose on it.
 //
-// Variable ids are the domains' variable ids. Not thread-safe (the collision query memoizes),
-// except through lanes (route_operation).
+// Variable ids are the domains' variable ids. Not thread-safe (the collision query memoizes).
 class GraspCsp {
  public:
   GraspCsp(const scene::Problem& problem, const domain::Domains& domains);
@@ -57,10 +56,6 @@ class GraspCsp {
     return domains_.of_operation.at(o.index());
   }
   [[nodiscard]] domain::RobotCollisionQuery& collision_query() { return *query_; }
-  // Sends the questions of operation o's collision constraints to `lane` (a query of the same
-  // domains), or back to the shared query when null. Operations share no variables, so threads
-  // that each solve other operations, each through its own lane, ask nothing of each other.
-  void route_operation(OperationId o, domain::RobotCollisionQuery* lane);
 
   // For each slot, the first candidate that holds in the assignment, or none.
   [[nodiscard]] TransferVia transfers(const csp::Assignment& assignment) const;
@@ -83,7 +78,6 @@ class GraspCsp {
   const domain::Domains& domains_;
   std::shared_ptr<domain::RobotCollisionQuery> query_;
   csp::Model model_;
-  std::vector<std::shared_ptr<csp::ConflictOracle>> oracles_;  // per operation
   std::vector<TransferSlot> slots_;
 };
 

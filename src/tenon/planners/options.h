@@ -62,12 +62,6 @@ struct PlannerOptions {
   // Grid-3x3 and the staircases the warm start's own last plans come later than such a limit
   // would let them, so it is off unless asked for.
   std::uint64_t warm_start_patience = 0;
-  // Anytime's all-regrasps plan: each operation from a random stream of its own (split off the
-  // run's in operation order) and with a collision query of its own, so that operations are
-  // solved on all `threads` at once with the same outcome for any thread count. Off: the paper's
-  // order, one operation after the other from the run's stream, so that recorded anytime runs
-  // repeat. The exact planner's warm start turns it on.
-  bool operation_streams = false;
   // Threads of the planners that use several (exact); 0: one per hardware core. The result does
   // not depend on it, so it is not recorded with the other options.
   int threads = 0;
