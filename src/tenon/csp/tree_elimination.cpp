@@ -103,7 +103,7 @@ class TreeSolver {
   std::optional<ClusterSolution> keep_all_question(RowCache& rows, const ClusterCosts& preference,
                                                    const std::vector<Bitset>& domains, Rng& rng);
   [[nodiscard]] bool keep_all_spent() const {
-    return keep_all_work_ >= options_.keep_every_link_work || keep_all_stopped_;
+    return keep_all_work_ >= keep_all_limit_ || keep_all_stopped_;
   }
   static constexpr std::size_t kFar = 1000;
   std::size_t pass_depth(std::size_t c, std::int64_t label);
@@ -165,6 +165,7 @@ class TreeSolver {
   std::size_t keep_all_row_bytes_ = 0;
   // The second pass: a question's dive is followed by a search with arc consistency maintained.
   bool keep_all_thorough_ = false;
+  std::uint64_t keep_all_limit_ = 0;  // of keep_all_work_, in the current pass
 };
 
 void TreeSolver::check_tree() {
@@ -317,6 +318,10 @@ bool TreeSolver::keep_every_link() {
   bool kept = false;
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
+    const double share =
+        thorough || !options_.keep_every_link_thorough ? 1.0 : options_.keep_every_link_dive_share;
+    keep_all_limit_ =
+        static_cast<std::uint64_t>(share * static_cast<double>(options_.keep_every_link_work));
     kept = true;
     for (std::size_t c = 0; c < tree_.clusters.size() && kept; ++c) {
       if (tree_.links[c]) continue;
@@ -324,6 +329,7 @@ bool TreeSolver::keep_every_link() {
       if (values) read_off_kept(c, *values, plan);
       kept = values.has_value();
     }
+    keep_all_limit_ = options_.keep_every_link_work;
     if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
     kept_.clear();
   }
@@ -380,7 +386,7 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
                                                              const std::vector<Bitset>& domains,
                                                              Rng& rng) {
   // The search's work left bounds this question too: one question can fill rows by the million.
-  const std::uint64_t left = options_.keep_every_link_work - keep_all_work_;
+  const std::uint64_t left = keep_all_limit_ - keep_all_work_;
   const std::uint64_t before = rows.checks();
   const ClusterSearch* current = nullptr;
   std::uint64_t nodes = 0;  // of the searches before `current`

@@ -78,6 +78,10 @@ struct TreeSolveOptions {
   // Its second pass (see solve_tree), which can cost hundreds of times the first's checks; false:
   // the first pass only.
   bool keep_every_link_thorough = true;
+  // With the second pass on, the share of keep_every_link_work the first may spend: its dives can
+  // take all the work and leave none to the second, which near a plan that keeps all links but one
+  // or two finds the assignments the dives miss. 1: no limit of its own.
+  double keep_every_link_dive_share = 1.0;
   // Only that search, from the known plans (one at least), and no proofs: the outcome is optimal
   // with the plan it found, or else stopped (kBudget when its checks ran out or it found none).
   // For a caller that runs it between rounds of another search.
