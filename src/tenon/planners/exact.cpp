@@ -159,15 +159,11 @@ csp::TreeCsp grasp_tree(GraspCsp& csp) {
 // and Grid-4x4's warm starts stall at one in 22 and one in 27, the chair's (whose optimum is a
 // regrasp) at one in 10.
 constexpr int kCloseShare = 16;
-// A probe from a close plan leaves the dives this share of its work, the rest to the second pass:
-// from a close plan of the coarse Grid-2x2 the dives took a whole probe's work and found nothing
-// where the second pass finds a plan keeping every link with half of it, and from Grid-3x3's the
-// dives that succeeded took a tenth.
+// With its second pass on, a probe leaves its dives this share of its work and the rest to that
+// pass: from a close plan of the coarse Grid-2x2 the dives took a whole probe's work and found
+// nothing, where the second pass finds a plan keeping every link within half of it; the dives that
+// succeeded from Grid-3x3's close plans took a tenth.
 constexpr double kCloseDiveShare = 0.25;
-// A close plan is probed once the warm start has answered this share of the questions it had
-// answered up to that plan since (a far one after as many): min-conflicts seldom gets further from
-// there, and on the coarse Grid-2x2 it took ten times as long as the probe that did.
-constexpr double kCloseProbeAfter = 0.25;
 
 // Checks and nodes the search for a plan keeping every link may spend without a warm start.
 constexpr std::uint64_t kWorkWithoutWarmStart = 1'000'000;
@@ -248,8 +244,7 @@ class ExactPlanner final : public Planner {
   // start too. The inner run checks it from its own thread only.
   //
   // Once the warm start has answered as many collision questions since its last better plan as
-  // up to it (a quarter as many after a close plan, kCloseProbeAfter), it pauses for the search
-  // for a plan keeping every link (`probe`, from that plan,
+  // up to it, it pauses for the search for a plan keeping every link (`probe`, from that plan,
   // within half as many compatibility checks and search nodes as the questions so far) and ends
   // if that search found one; the next pause comes after twice as many again, or after as many as
   // up to the next better plan. The probes' work then stays within about as many as the warm
@@ -282,8 +277,7 @@ class ExactPlanner final : public Planner {
       const std::uint64_t stalled = since - at_last_better_;
       const std::uint64_t patience = outer_.options.warm_start_patience;
       if (patience != 0 && stalled > patience * at_last_better_) return StopReason::kBudget;
-      if (probe_ &&
-          static_cast<double>(stalled) > probe_after_ * static_cast<double>(at_last_better_)) {
+      if (probe_ && stalled > probe_after_ * at_last_better_) {
         probe_after_ *= 2;
         const std::uint64_t before = answered();
         kept_every_link_ = probe_(since / kProbeShare);
@@ -293,12 +287,11 @@ class ExactPlanner final : public Planner {
       }
       return StopReason::kNone;
     }
-    // Called on every better plan, which breaks `broken` transfers.
-    void improved(int broken) {
+    // Called on every better plan.
+    void improved() {
       improved_ = true;
       at_last_better_ = answered_since_start();
-      const bool close = broken * kCloseShare <= outer_.csp.potential_transfers();
-      probe_after_ = close ? kCloseProbeAfter : 1.0;
+      probe_after_ = 1;
     }
     // The collision questions the warm start answered since it began, the probes' not counted.
     [[nodiscard]] std::uint64_t answered_since_start() const {
@@ -321,7 +314,7 @@ class ExactPlanner final : public Planner {
     std::uint64_t start_;
     std::uint64_t at_last_better_ = 0;
     bool improved_ = false;
-    mutable double probe_after_ = 1.0;
+    mutable std::uint64_t probe_after_ = 1;
     mutable std::uint64_t probed_ = 0;
     mutable bool kept_every_link_ = false;
     mutable std::uint64_t calls_seen_ = 0, nodes_seen_ = 0;
@@ -334,7 +327,7 @@ class ExactPlanner final : public Planner {
     WarmStartObserver(Run& outer, WarmStartStop& stop, std::vector<csp::Assignment>& plans)
         : outer_(outer), stop_(stop), plans_(plans) {}
     void on_new_best(const plan::TracePoint& /*point*/, const csp::Assignment& best) override {
-      stop_.improved(outer_.csp.potential_transfers() - outer_.csp.transfer_count(best));
+      stop_.improved();
       plans_.push_back(best);
       outer_.offer(best, outer_.csp.transfer_count(best));
     }
