@@ -484,6 +484,26 @@ TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEac
   EXPECT_EQ(first_pass.status, TreeStatus::kStopped);
   EXPECT_LT(first_pass.compatibility_checks * 2, roomy.compatibility_checks);
   options.keep_every_link_thorough = true;
+  // The dives' share of the work when the second pass follows: with none, the dives ask nothing
+  // and the second pass asks what it asked after them; a quarter of a budget the dives alone would
+  // spend stops them there, and the second pass still runs on what is left.
+  options.keep_every_link_dive_share = 0.0;
+  const TreeOutcome second_pass = solve_tree(tree, options);
+  EXPECT_EQ(second_pass.status, TreeStatus::kStopped);
+  EXPECT_EQ(second_pass.compatibility_checks + first_pass.compatibility_checks,
+            roomy.compatibility_checks);
+  options.keep_every_link_work = first_pass.compatibility_checks + first_pass.nodes;
+  options.keep_every_link_dive_share = 1.0;
+  const TreeOutcome dives_take_all = solve_tree(tree, options);
+  options.keep_every_link_dive_share = 0.25;
+  const TreeOutcome dives_take_a_quarter = solve_tree(tree, options);
+  // The dives spend it all and the second pass, left nothing, asks nothing.
+  EXPECT_EQ(dives_take_all.compatibility_checks, first_pass.compatibility_checks);
+  // Stopped at a quarter, the dives leave the second pass the rest, which it asks, within the
+  // budget (and the row it was filling).
+  EXPECT_GT(dives_take_a_quarter.compatibility_checks, dives_take_all.compatibility_checks);
+  EXPECT_LE(dives_take_a_quarter.compatibility_checks, options.keep_every_link_work + 2 * kValues);
+  options.keep_every_link_dive_share = 1.0;
   // With the elimination after it, a spent budget ends nothing: the optimum is proven.
   options.keep_every_link_work = kBudget;
   options.keep_every_link_only = false;
