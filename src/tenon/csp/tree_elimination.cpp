@@ -329,6 +329,7 @@ bool TreeSolver::keep_every_link() {
       if (values) read_off_kept(c, *values, plan);
       kept = values.has_value();
     }
+    // Whether work is left for the second pass goes by the whole budget, not the first's share.
     keep_all_limit_ = options_.keep_every_link_work;
     if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
     kept_.clear();

@@ -122,7 +122,8 @@ struct TreeOutcome {
 // variable. It runs in two passes: in the first each question is a short dive and then a longer
 // one, in the second a short dive and then a short search with arc consistency maintained, which
 // finds assignments the dives miss at many more checks. Both passes together spend at most
-// keep_every_link_work compatibility checks and search nodes. It proves nothing,
+// keep_every_link_work compatibility checks and search nodes, the first at most
+// keep_every_link_dive_share of them. It proves nothing,
 // but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
 // least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
 // least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),
