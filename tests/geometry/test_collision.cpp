@@ -60,9 +60,10 @@ Vec3 random_box_size(Rng& rng) {
   return Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
 }
 
-// Bodies of boxes skip FCL for box pairs that a separating axis proves apart. Against FCL on
-// every primitive pair (the shape-level query has no such shortcut), on random poses, many of
-// them near contact and some with aligned edges, where a rounding slip would show.
+// Bodies of boxes skip FCL for box pairs that a separating axis proves apart, with or without the
+// bodies' own boxes first. Against FCL on every primitive pair (the shape-level query has no such
+// shortcut), on random poses, many of them near contact and some with aligned edges, where a
+// rounding slip would show; one body in ten has more primitives than are posed at once.
 TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
   Rng rng(21);
   const auto random_box = [&] { return Box{random_box_size(rng)}; };
@@ -74,7 +75,8 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
   for (int trial = 0; trial < 20000; ++trial) {
     const bool aligned = rng.below(4) == 0;
     std::vector<Primitive> parts_a, parts_b;
-    for (int i = 0; i < 3; ++i) {
+    const int count = trial % 10 == 0 ? 10 : 3;
+    for (int i = 0; i < count; ++i) {
       parts_a.push_back({random_box(),
                          make_pose(Vec3(rng.uniform(-0.3, 0.3), 0, 0), random_rotation(aligned)),
                          "box"});
@@ -97,6 +99,7 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
       }
     }
     ASSERT_EQ(intersects(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
+    ASSERT_EQ(primitives_intersect(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
     (any_pair ? hits : misses) += 1;
   }
   EXPECT_GT(hits, 2000);

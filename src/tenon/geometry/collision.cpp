@@ -1,5 +1,7 @@
 #include "tenon/geometry/collision.h"
 
+#include <array>
+
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
@@ -10,6 +12,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -346,25 +349,55 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
                 const Pose& X_WB) {
   if (a.empty() || b.empty()) return false;
   if (!a.local_aabb().transformed(X_WA).overlaps(b.local_aabb().transformed(X_WB))) return false;
-  const std::size_t na = a.shapes().size();
+  return primitives_intersect(a, X_WA, b, X_WB);
+}
+
+namespace {
+
+// A primitive in the world, its box, and the box's half sizes when it is one.
+struct PosedPrimitive {
+  Pose X_WS;
+  Aabb box;
+  const Box* cuboid = nullptr;
+};
+
+PosedPrimitive pose_primitive(const CollisionBody& body, std::size_t i, const Pose& X_WB) {
+  PosedPrimitive posed;
+  posed.X_WS = X_WB * body.primitives()[i].X_FS;
+  posed.box = body.shapes()[i].local_aabb().transformed(posed.X_WS);
+  posed.cuboid = std::get_if<Box>(&body.primitives()[i].shape);
+  return posed;
+}
+
+bool posed_primitives_intersect(const CollisionShape& shape_a, const PosedPrimitive& a,
+                                const CollisionShape& shape_b, const PosedPrimitive& b) {
+  if (!a.box.overlaps(b.box)) return false;
+  if (a.cuboid != nullptr && b.cuboid != nullptr) {
+    if (boxes_apart(a.cuboid->size / 2, a.X_WS, b.cuboid->size / 2, b.X_WS)) return false;
+    if (boxes_overlap(a.cuboid->size / 2, a.X_WS, b.cuboid->size / 2, b.X_WS)) return true;
+  }
+  return intersects(shape_a, a.X_WS, shape_b, b.X_WS);
+}
+
+}  // namespace
+
+bool primitives_intersect(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                          const Pose& X_WB) {
+  // b's primitives are posed once, not once per primitive of a: robot links have few, and a
+  // robot-robot check asks this for every pair of links whose boxes overlap.
+  constexpr std::size_t kPosedOnStack = 8;
   const std::size_t nb = b.shapes().size();
-  for (std::size_t i = 0; i < na; ++i) {
-    const Pose X_WSa = X_WA * a.primitives()[i].X_FS;
-    const Aabb box_a = a.shapes()[i].local_aabb().transformed(X_WSa);
-    const auto* cuboid_a = std::get_if<Box>(&a.primitives()[i].shape);
+  std::array<PosedPrimitive, kPosedOnStack> posed_b;
+  if (nb <= kPosedOnStack) {
+    for (std::size_t j = 0; j < nb; ++j) posed_b[j] = pose_primitive(b, j, X_WB);
+  }
+  PosedPrimitive posed_now;  // past kPosedOnStack, one at a time
+  for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+    const PosedPrimitive posed_a = pose_primitive(a, i, X_WA);
     for (std::size_t j = 0; j < nb; ++j) {
-      const Pose X_WSb = X_WB * b.primitives()[j].X_FS;
-      if (!box_a.overlaps(b.shapes()[j].local_aabb().transformed(X_WSb))) continue;
-      const auto* cuboid_b = std::get_if<Box>(&b.primitives()[j].shape);
-      if (cuboid_a != nullptr && cuboid_b != nullptr &&
-          boxes_apart(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
-        continue;
-      }
-      if (cuboid_a != nullptr && cuboid_b != nullptr &&
-          boxes_overlap(cuboid_a->size / 2, X_WSa, cuboid_b->size / 2, X_WSb)) {
-        return true;
-      }
-      if (intersects(a.shapes()[i], X_WSa, b.shapes()[j], X_WSb)) return true;
+      if (nb > kPosedOnStack) posed_now = pose_primitive(b, j, X_WB);
+      const PosedPrimitive& posed = nb <= kPosedOnStack ? posed_b[j] : posed_now;
+      if (posed_primitives_intersect(a.shapes()[i], posed_a, b.shapes()[j], posed)) return true;
     }
   }
   return false;

@@ -62,6 +62,9 @@ class CollisionBody {
 
 // Body-against-body test: AABB rejects first (per body, then per primitive), then FCL.
 bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b, const Pose& X_WB);
+// The same without the bodies' own boxes, for a caller that has found them overlapping already.
+bool primitives_intersect(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                          const Pose& X_WB);
 // Body against a single shape (e.g. the floor).
 bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
                 const Pose& X_WB);
