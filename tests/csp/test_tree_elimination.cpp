@@ -437,6 +437,68 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
   EXPECT_THROW(solve_tree(t->tree, without_plan), Error);
 }
 
+// Asked again and again with a small budget and a memo, the search for a plan keeping every link
+// goes on where the last call stopped: it finds the plan a fresh search with room finds, where a
+// fresh search with the small budget finds none. A memo from another plan is dropped.
+TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereItStopped) {
+  Rng rng(41);
+  int found_only_with_the_memo = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = make_random_tree(rng, trial % 2 == 1);
+    build(*t, /*concurrent=*/trial % 3 == 0);
+    const std::vector<Assignment> solutions = t->all_solutions();
+    if (solutions.empty() || t->clusters.size() < 2) continue;
+    const auto by_cost = [&](const Assignment& a, const Assignment& b) {
+      return t->cost(t->values_of(a)) < t->cost(t->values_of(b));
+    };
+    const Assignment costliest = *std::max_element(solutions.begin(), solutions.end(), by_cost);
+    if (t->cost(t->values_of(costliest)) == 0.0) continue;
+    TreeSolveOptions options;
+    options.known_plans = {costliest};
+    options.keep_every_link_only = true;
+    const TreeOutcome roomy = solve_tree(t->tree, options);
+    if (roomy.status != TreeStatus::kOptimal) continue;
+    const std::uint64_t work = roomy.compatibility_checks + roomy.nodes;
+    if (work < 8) continue;
+    // Budgets doubling from an eighth of what the fresh search needed, as the exact planner's
+    // probes grow: progress is kept per finished question, so each call must reach past the
+    // question where the last one stopped.
+    options.keep_every_link_memo = std::make_shared<KeepEveryLinkMemo>();
+    std::optional<TreeOutcome> with_memo;
+    for (std::uint64_t budget = work / 8; !with_memo; budget *= 2) {
+      ASSERT_LE(budget, 2 * work);  // at the fresh search's budget it cannot fail
+      options.keep_every_link_work = budget;
+      const TreeOutcome outcome = solve_tree(t->tree, options);
+      if (outcome.status != TreeStatus::kOptimal) {
+        EXPECT_EQ(outcome.stop_reason, StopReason::kBudget);
+        continue;
+      }
+      with_memo = outcome;
+      TreeSolveOptions fresh = options;
+      fresh.keep_every_link_memo = nullptr;
+      found_only_with_the_memo += solve_tree(t->tree, fresh).status == TreeStatus::kOptimal ? 0 : 1;
+    }
+    EXPECT_EQ(*with_memo->best, *roomy.best);
+    EXPECT_EQ(with_memo->cost, 0.0);
+    // From another plan the memo's answers do not hold: the search starts afresh.
+    const auto other = std::find_if(solutions.begin(), solutions.end(), [&](const Assignment& a) {
+      return a != costliest && t->cost(t->values_of(a)) > 0.0;
+    });
+    if (other == solutions.end()) continue;
+    TreeSolveOptions from_other = options;
+    from_other.known_plans = {*other};
+    from_other.keep_every_link_work = TreeSolveOptions{}.keep_every_link_work;
+    const TreeOutcome continued = solve_tree(t->tree, from_other);
+    from_other.keep_every_link_memo = nullptr;
+    const TreeOutcome fresh = solve_tree(t->tree, from_other);
+    EXPECT_EQ(continued.status, fresh.status);
+    EXPECT_EQ(continued.best, fresh.best);
+    EXPECT_EQ(continued.compatibility_checks, fresh.compatibility_checks);
+  }
+  EXPECT_GT(found_only_with_the_memo, 15);
+}
+
 // One question of the search for a plan keeping every link can fill rows by the hundred thousand
 // (here, its second pass's proof that no assignment with a struck label exists): the
 // search's check budget bounds each question too, within a row, and a spent budget leaves the
@@ -511,6 +573,60 @@ TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEac
   EXPECT_EQ(proven.status, TreeStatus::kOptimal);
   EXPECT_EQ(proven.cost, 1.0);
   EXPECT_EQ(proven.lower_bound, 1.0);
+}
+
+// The second pass revises domains of a thousand values and more on the solver's threads, in
+// batches: the outcome, the checks and the nodes are those of one thread, also when the budget
+// stops it part way.
+TEST(TreeElimination, TheSecondPassGivesTheSameAnswerOnEveryThreadCount) {
+  constexpr std::size_t kValues = 2048;
+  struct SumsToZero final : ConcurrentCompatibility {
+    bool consistent(VariableId, ValueId u, VariableId, ValueId v) const override {
+      return (u.index() + v.index()) % kValues == 0;
+    }
+  } sums_to_zero;
+  Model model;
+  std::vector<std::int64_t> own_labels(kValues);
+  for (std::size_t v = 0; v < kValues; ++v) own_labels[v] = static_cast<std::int64_t>(v);
+  for (int i = 0; i < 3; ++i) model.add_variable(own_labels);
+  model.add_variable(std::vector<std::int64_t>{7});  // the child asks for a label no plan has
+  const auto oracle =
+      std::make_shared<FunctionOracle>([&](VariableId x, ValueId u, VariableId y, ValueId v) {
+        return sums_to_zero.consistent(x, u, y, v);
+      });
+  model.add_hard_constraint(VariableId(0), VariableId(1), oracle);
+  model.add_hard_constraint(VariableId(1), VariableId(2), oracle);
+  model.add_hard_constraint(VariableId(0), VariableId(2), oracle);
+  TreeCsp tree{&model,
+               {{VariableId(0), VariableId(1), VariableId(2)}, {VariableId(3)}},
+               {std::nullopt, TreeLink{0, VariableId(0), 1.0}},
+               &sums_to_zero};
+  Assignment known(4);
+  for (int x = 0; x < 3; ++x) known.assign(VariableId(x), ValueId(0));
+  known.assign(VariableId(3), ValueId(0));
+  TreeSolveOptions options;
+  options.known_plans = {known};
+  options.keep_every_link_only = true;
+  options.keep_every_link_dive_share = 0.0;  // the second pass only
+  const auto on_threads = [&](int threads, std::uint64_t work) {
+    options.threads = threads;
+    options.keep_every_link_work = work;
+    return solve_tree(tree, options);
+  };
+  const TreeOutcome whole = on_threads(1, 100'000'000);
+  EXPECT_EQ(whole.status, TreeStatus::kStopped);
+  EXPECT_GT(whole.compatibility_checks, 2 * kValues * kValues);  // whole rows, many of them
+  for (const std::uint64_t work : {whole.compatibility_checks + whole.nodes, std::uint64_t{20000},
+                                   (whole.compatibility_checks + whole.nodes) / 3}) {
+    SCOPED_TRACE("work " + std::to_string(work));
+    const TreeOutcome one = on_threads(1, work);
+    const TreeOutcome two = on_threads(2, work);
+    EXPECT_EQ(two.status, one.status);
+    EXPECT_EQ(two.stop_reason, one.stop_reason);
+    EXPECT_EQ(two.compatibility_checks, one.compatibility_checks);
+    EXPECT_EQ(two.nodes, one.nodes);
+    EXPECT_EQ(two.best, one.best);
+  }
 }
 
 TEST(TreeElimination, RefusesAKnownPlanThatBreaksAHardConstraintOrIsIncomplete) {

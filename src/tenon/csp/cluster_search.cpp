@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "tenon/core/parallel.h"
+
 namespace tenon::csp::detail {
 
 RowCache::RowCache(const Model& model, std::vector<VariableId> variables,
@@ -97,24 +99,30 @@ bool RowCache::restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& dom
 }
 
 bool RowCache::supported(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain) {
-  Bitset fresh, consistent;
-  bool found = false;
-  {
-    std::lock_guard guard(stripe(i, u, j));
-    Row& r = row(i, u, j);
-    if (r.residue != Bitset::npos && domain.test(r.residue)) return true;
-    r.residue = r.consistent.first_common(domain);
-    if (r.residue != Bitset::npos) return true;
-    Bitset unknown = domain;
-    unknown.remove(r.known);
-    if (!unknown.any()) return false;
-    fresh = ask_row(i, u, j, unknown, true, r);
-    consistent = r.consistent;
-    r.residue = r.consistent.first_common(domain);
-    found = r.residue != Bitset::npos;
-  }
-  mirror(i, u, j, fresh, consistent);
+  Answers answers;
+  const bool found = supported_unmirrored(i, u, j, domain, answers);
+  mirror(i, u, j, answers);
   return found;
+}
+
+bool RowCache::supported_unmirrored(std::size_t i, std::size_t u, std::size_t j,
+                                    const Bitset& domain, Answers& answers) {
+  std::lock_guard guard(stripe(i, u, j));
+  Row& r = row(i, u, j);
+  if (r.residue != Bitset::npos && domain.test(r.residue)) return true;
+  r.residue = r.consistent.first_common(domain);
+  if (r.residue != Bitset::npos) return true;
+  Bitset unknown = domain;
+  unknown.remove(r.known);
+  if (!unknown.any()) return false;
+  answers.fresh = ask_row(i, u, j, unknown, true, r);
+  answers.consistent = r.consistent;
+  r.residue = r.consistent.first_common(domain);
+  return r.residue != Bitset::npos;
+}
+
+void RowCache::mirror(std::size_t i, std::size_t u, std::size_t j, const Answers& answers) {
+  mirror(i, u, j, answers.fresh, answers.consistent);
 }
 
 bool RowCache::consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v) {
@@ -295,12 +303,49 @@ bool ClusterSearch::prune_by_cost(std::vector<Bitset>& domains, double assigned_
   return true;
 }
 
+// Each value's support is its own question (its row of a against b, and the mirrored answers in
+// b's rows against a, which this revision does not read), so a batch's values can be asked on
+// several threads with the answers, the rows made and the checks asked all as on one. The stop
+// is polled between batches on every thread count, so where a search stops does not depend on
+// it either.
+bool ClusterSearch::revise_in_batches(std::size_t a, std::size_t b, std::vector<Bitset>& domains,
+                                      bool& changed) {
+  std::vector<std::size_t> values;
+  for (std::size_t u = domains[a].first(); u != Bitset::npos; u = domains[a].next(u + 1)) {
+    values.push_back(u);
+  }
+  std::vector<char> supported(kRevisionBatch);
+  std::vector<RowCache::Answers> answers(kRevisionBatch);
+  for (std::size_t first = 0; first < values.size(); first += kRevisionBatch) {
+    const std::size_t count = std::min(kRevisionBatch, values.size() - first);
+    // The answers are mirrored afterwards, from this thread: two threads mirroring at once would
+    // write to the same rows' words and locks for every value.
+    run_parallel(count, threads_, [&](std::size_t k) {
+      answers[k] = {};
+      supported[k] =
+          rows_.supported_unmirrored(a, values[first + k], b, domains[b], answers[k]) ? 1 : 0;
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+      rows_.mirror(a, values[first + k], b, answers[k]);
+      if (supported[k] != 0) continue;
+      domains[a].reset(values[first + k]);
+      changed = true;
+    }
+    if (poll_stop()) return false;
+  }
+  return domains[a].any();
+}
+
 bool ClusterSearch::revise_small(std::vector<Bitset>& domains, bool& changed) {
   for (std::size_t a = 0; a < rows_.size(); ++a) {
     if (assigned_[a] || domains[a].count() > revise_limit_) continue;
     for (std::size_t b = 0; b < rows_.size(); ++b) {
       if (b == a || assigned_[b] || !rows_.joined(a, b)) continue;
       if (poll_stop()) return false;  // revising large domains can take long
+      if (domains[a].count() >= kBatchedRevision) {
+        if (!revise_in_batches(a, b, domains, changed)) return false;
+        continue;
+      }
       for (std::size_t u = domains[a].first(); u != Bitset::npos; u = domains[a].next(u + 1)) {
         // A value's support can take a whole row to find.
         if (++revisions_ >= poll_interval_) {

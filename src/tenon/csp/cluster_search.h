@@ -43,6 +43,16 @@ class RowCache {
   bool restrict(std::size_t i, std::size_t u, std::size_t j, Bitset& domain);
   // Whether some value in `domain` (of j) is consistent with value u of i.
   bool supported(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain);
+  // The answers a question asked afresh, to be mirrored into the rows of j against i.
+  struct Answers {
+    Bitset fresh;       // the values of j asked about
+    Bitset consistent;  // the row's consistent values after them
+  };
+  // supported() without the mirroring, which the caller does (mirror) once no other thread asks
+  // about j against i.
+  bool supported_unmirrored(std::size_t i, std::size_t u, std::size_t j, const Bitset& domain,
+                            Answers& answers);
+  void mirror(std::size_t i, std::size_t u, std::size_t j, const Answers& answers);
   // Whether value u of i and value v of j are consistent.
   bool consistent(std::size_t i, std::size_t u, std::size_t j, std::size_t v);
   [[nodiscard]] std::uint64_t checks() const { return checks_.load(); }
@@ -124,6 +134,9 @@ class ClusterSearch {
   // Polls the stop condition every `nodes` nodes (default 64): 1 for a stop that counts the
   // compatibility checks of the rows, which one node can fill by the thousand.
   void poll_every(std::uint32_t nodes) { poll_interval_ = std::max<std::uint32_t>(1, nodes); }
+  // Threads for revising large domains (see revise_in_batches); the search's answers do not
+  // depend on the count. Only with a RowCache over a ConcurrentCompatibility.
+  void use_threads(int threads) { threads_ = std::max(1, threads); }
   [[nodiscard]] RowCache& rows() const { return rows_; }
   [[nodiscard]] const ClusterCosts& costs() const { return costs_; }
   // Takes another search's stop, so that the caller reads one reason.
@@ -151,6 +164,10 @@ class ClusterSearch {
   bool propagate(std::vector<Bitset>& domains, double assigned_cost);
   bool prune_by_cost(std::vector<Bitset>& domains, double assigned_cost, bool& changed);
   bool revise_small(std::vector<Bitset>& domains, bool& changed);
+  // Domains of at least kBatchedRevision values are revised kRevisionBatch values at a time.
+  static constexpr std::size_t kBatchedRevision = 1024;
+  static constexpr std::size_t kRevisionBatch = 256;
+  bool revise_in_batches(std::size_t a, std::size_t b, std::vector<Bitset>& domains, bool& changed);
   void search(std::vector<Bitset>& domains, double assigned_cost);
   void branch(std::vector<Bitset>& domains, std::size_t x, double assigned_cost);
   bool try_value(const std::vector<Bitset>& domains, std::size_t x, std::size_t u,
@@ -160,6 +177,7 @@ class ClusterSearch {
   [[nodiscard]] bool finished() const { return stopped_ || exhausted_ || (first_only_ && best_); }
 
   std::size_t revise_limit_;
+  int threads_ = 1;
   RowCache& rows_;
   const ClusterCosts& costs_;
   const StopConditionPtr& stop_;

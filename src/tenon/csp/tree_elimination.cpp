@@ -311,13 +311,18 @@ TreeOutcome TreeSolver::solve() {
 // the variable and the cluster searched again. Each question is a dive, then a short search with
 // arc consistency maintained, within a node budget for the whole search: it proves nothing, but
 // where every link can be kept (the grids), it finds such a plan long before the elimination's
-// proofs would, and a plan that costs nothing ends the run. One thread, so the plan does not
-// depend on the thread count.
+// proofs would, and a plan that costs nothing ends the run. The questions come one at a time, so
+// the plan does not depend on the thread count; the second pass's revisions of large domains run
+// on the solver's threads (ClusterSearch::use_threads). With a memo, answers from earlier calls
+// from the same plan are reused.
 bool TreeSolver::keep_every_link() {
   Assignment plan = alone_;
   bool kept = false;
+  KeepEveryLinkMemo* memo = options_.keep_every_link_memo.get();
+  if (memo != nullptr && memo->from != alone_) *memo = KeepEveryLinkMemo{alone_, {}};
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
+    if (memo != nullptr) kept_.swap(memo->answers[thorough ? 1 : 0]);
     const double share =
         thorough || !options_.keep_every_link_thorough ? 1.0 : options_.keep_every_link_dive_share;
     keep_all_limit_ =
@@ -331,6 +336,9 @@ bool TreeSolver::keep_every_link() {
     }
     // Whether work is left for the second pass goes by the whole budget, not the first's share.
     keep_all_limit_ = options_.keep_every_link_work;
+    if (memo != nullptr) {
+      memo->answers[thorough ? 1 : 0] = kept_;  // kept_ stays for reading the plan off
+    }
     if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
     kept_.clear();
   }
@@ -404,6 +412,7 @@ std::optional<ClusterSolution> TreeSolver::keep_all_question(RowCache& rows,
   const auto ask = [&](std::size_t revise_limit, const auto& search_with) {
     ClusterSearch search(rows, preference, stop, revise_limit);
     search.poll_every(1);
+    search.use_threads(threads());
     current = &search;
     std::optional<ClusterSolution> found = search_with(search);
     count_search(search.nodes());
@@ -508,7 +517,9 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
     }
   }
   rows.reset();
-  if (label && !keep_all_spent()) kept_[{c, *label}] = found;
+  // An assignment found holds whatever the work left; a label not found is only worth keeping
+  // when no question was cut short.
+  if (label && (found || !keep_all_spent())) kept_[{c, *label}] = found;
   release(c);
   return found;
 }

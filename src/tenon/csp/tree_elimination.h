@@ -1,8 +1,11 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -54,9 +57,23 @@ struct TreeCsp {
 // The sum of the costs of the links that do not hold in a complete assignment.
 double tree_cost(const TreeCsp& tree, const Assignment& assignment);
 
+// What the search for a plan keeping every link (see solve_tree) learned in one call, for a later
+// call on the same tree from the same plan: each question it answered without running out of
+// work, per pass. Given it, a later call answers those at once and spends its work on the
+// questions the earlier calls did not reach, so that it finds what a fresh search with its work
+// would, or more: a caller that asks again with more work does not pay again for what it asked.
+// Answers from another plan are dropped.
+struct KeepEveryLinkMemo {
+  using Answers =
+      std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>>;
+  Assignment from;                 // the plan whose values the answers preferred
+  std::array<Answers, 2> answers;  // first pass, second pass; per (cluster, label)
+};
+
 struct TreeSolveOptions {
-  // The clusters alone, and the label queries of one cluster, run in parallel; the result and
-  // the search nodes are the same for every count.
+  // The clusters alone, the label queries of one cluster and the large revisions of the search
+  // for a plan keeping every link run in parallel; the result and the search nodes are the same
+  // for every count.
   int threads = 1;
   StopConditionPtr stop;  // may be null
   // Each better complete assignment and its cost, from the calling thread.
@@ -86,6 +103,8 @@ struct TreeSolveOptions {
   // with the plan it found, or else stopped (kBudget when its checks ran out or it found none).
   // For a caller that runs it between rounds of another search.
   bool keep_every_link_only = false;
+  // Null: every call searches afresh. Shared by the calls that pass it, one at a time.
+  std::shared_ptr<KeepEveryLinkMemo> keep_every_link_memo;
 };
 
 enum class TreeStatus {
@@ -123,7 +142,8 @@ struct TreeOutcome {
 // one, in the second a short dive and then a short search with arc consistency maintained, which
 // finds assignments the dives miss at many more checks. Both passes together spend at most
 // keep_every_link_work compatibility checks and search nodes, the first at most
-// keep_every_link_dive_share of them. It proves nothing,
+// keep_every_link_dive_share of them; the second pass revises domains of a thousand values or
+// more on the solver's threads, in fixed batches. It proves nothing,
 // but a plan it finds costs nothing and ends the run. Then, children before parents, f*(C) = the
 // least cost of C's subtree and, for each label l of the parent's link variable, f(C, l) = the
 // least cost when some variable of C takes label l; a parent's variable then costs min(f(C, l),

@@ -176,11 +176,16 @@ class ExactPlanner final : public Planner {
   void run(Run& run) override {
     std::vector<csp::Assignment> known_plans;
     std::uint64_t warm_start_checks = 0;
-    if (run.options.warm_start_passes > 0 && !warm_start(run, known_plans, warm_start_checks)) {
+    // What the probes' searches for a plan keeping every link answered, for the next probe and for
+    // the search after the warm start, when they start from the same plan.
+    const auto memo = std::make_shared<csp::KeepEveryLinkMemo>();
+    if (run.options.warm_start_passes > 0 &&
+        !warm_start(run, known_plans, warm_start_checks, memo)) {
       return;
     }
     csp::TreeSolveOptions options = tree_options(run);
     options.known_plans = std::move(known_plans);
+    options.keep_every_link_memo = memo;
     // The search for a plan keeping every link gets as much work as the warm start had: where no
     // such plan exists (the chair) it costs the proof no more than the warm start did, and after a
     // warm start ended by its patience it has the room it needs. Without a warm start, a fixed
@@ -223,10 +228,13 @@ class ExactPlanner final : public Planner {
   }
 
   // The search for a plan keeping every link, from the warm start's best plan, within `work`
-  // compatibility checks and search nodes; true when it found one (offered to the run). One
-  // thread.
-  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t work) {
+  // compatibility checks and search nodes; true when it found one (offered to the run). The
+  // warm start waits for it, so its second pass revises large domains on every core.
+  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t work,
+                                   const std::shared_ptr<csp::KeepEveryLinkMemo>& memo) {
     csp::TreeSolveOptions options = tree_options(run);
+    options.keep_every_link_memo = memo;
+    options.threads = thread_count(run.options.threads);
     options.known_plans = {best};
     options.keep_every_link_work = work;
     options.keep_every_link_only = true;
@@ -348,15 +356,15 @@ class ExactPlanner final : public Planner {
   // nothing needs no proof. `checks`: the collision questions it answered. False when the run
   // stopped. A warm start that found no plan (an operation it could not solve) leaves the verdict
   // to the elimination, which explains an infeasible operation.
-  static bool warm_start(Run& run, std::vector<csp::Assignment>& plans, std::uint64_t& checks) {
+  static bool warm_start(Run& run, std::vector<csp::Assignment>& plans, std::uint64_t& checks,
+                         const std::shared_ptr<csp::KeepEveryLinkMemo>& memo) {
     PlannerOptions inner_options = run.options;
     inner_options.local_search = LocalSearch::kMinConflicts;
     inner_options.min_conflicts_passes = run.options.warm_start_passes;
     auto inner_progress = std::make_shared<PlannerProgress>();
-    auto stop =
-        std::make_shared<WarmStartStop>(run, inner_progress, [&run, &plans](std::uint64_t work) {
-          return keep_every_link_from(run, plans.back(), work);
-        });
+    auto stop = std::make_shared<WarmStartStop>(run, inner_progress, [&](std::uint64_t work) {
+      return keep_every_link_from(run, plans.back(), work, memo);
+    });
     WarmStartObserver observer(run, *stop, plans);
     const auto anytime = make_planner(kAnytimePlanner);
     const PlannerResult inner =
