@@ -185,8 +185,8 @@ bool RobotCollisionQuery::bodies_collide(const robot::WorldBodies& posed_u,
     if (!box_i.overlaps(posed_v.robot_aabb)) continue;
     for (std::size_t j = 0; j < bodies_; ++j) {
       if (!box_i.overlaps(posed_v.body_aabbs[j])) continue;
-      if (!bodies[i].geometry.empty() && !bodies[j].geometry.empty() &&
-          geometry::primitives_intersect(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
+      // The bodies' world boxes overlap (above): only their primitives are left to compare.
+      if (geometry::primitives_intersect(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
                                          posed_v.X_WB[j])) {
         return true;
       }

@@ -1,7 +1,5 @@
 #include "tenon/geometry/collision.h"
 
-#include <array>
-
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
@@ -354,7 +352,8 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
 
 namespace {
 
-// A primitive in the world, its box, and the box's half sizes when it is one.
+// A primitive posed in the world, its world box, and its shape when that is a box (for the
+// separating-axis shortcuts).
 struct PosedPrimitive {
   Pose X_WS;
   Aabb box;
