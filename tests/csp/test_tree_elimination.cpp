@@ -111,6 +111,13 @@ struct RandomTree : ConcurrentCompatibility {
     for (std::size_t x = 0; x < domain.size(); ++x) value.push_back(a.value(VariableId(x)).index());
     return value;
   }
+  // The first of the costliest solutions (a search for a plan keeping every link starts there).
+  [[nodiscard]] Assignment costliest(const std::vector<Assignment>& solutions) const {
+    return *std::max_element(solutions.begin(), solutions.end(),
+                             [&](const Assignment& a, const Assignment& b) {
+                               return cost(values_of(a)) < cost(values_of(b));
+                             });
+  }
   [[nodiscard]] bool some_solution_keeps_every_link(
       const std::vector<Assignment>& solutions) const {
     return std::any_of(solutions.begin(), solutions.end(),
@@ -182,6 +189,14 @@ void build(RandomTree& t, bool concurrent) {
     }
   }
   t.tree.compatibility = concurrent ? &t : nullptr;
+}
+
+// The tree of one trial: weighted links on odd trials, the concurrent compatibility on every
+// third.
+std::unique_ptr<RandomTree> draw_tree(Rng& rng, int trial) {
+  auto t = make_random_tree(rng, trial % 2 == 1);
+  build(*t, /*concurrent=*/trial % 3 == 0);
+  return t;
 }
 
 void expect_optimal(const RandomTree& t, const TreeOutcome& outcome,
@@ -324,8 +339,7 @@ TEST(TreeElimination, KnownPlansGiveTheSameOptimum) {
   int ended_at_once = 0;
   for (int trial = 0; trial < 300; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = make_random_tree(rng, trial % 2 == 1);
-    build(*t, /*concurrent=*/trial % 3 == 0);
+    auto t = draw_tree(rng, trial);
     const auto solutions = t->all_solutions();
     if (solutions.empty()) continue;
     ++seeded;
@@ -361,8 +375,7 @@ TEST(TreeElimination, APlanKeepingEveryLinkEndsTheRunBeforeAnyElimination) {
   int needs_proof = 0;
   for (int trial = 0; trial < 400; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = make_random_tree(rng, trial % 2 == 1);
-    build(*t, /*concurrent=*/trial % 3 == 0);
+    auto t = draw_tree(rng, trial);
     const auto optimum = t->brute_force_optimum();
     if (!optimum || t->clusters.size() < 2) continue;
     TreeSolveOptions options;
@@ -397,14 +410,10 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
   int none_to_find = 0;
   for (int trial = 0; trial < 400; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = make_random_tree(rng, trial % 2 == 1);
-    build(*t, /*concurrent=*/trial % 3 == 0);
+    auto t = draw_tree(rng, trial);
     const std::vector<Assignment> solutions = t->all_solutions();
     if (solutions.empty() || t->clusters.size() < 2) continue;
-    const Assignment costliest = *std::max_element(
-        solutions.begin(), solutions.end(), [&](const Assignment& a, const Assignment& b) {
-          return t->cost(t->values_of(a)) < t->cost(t->values_of(b));
-        });
+    const Assignment costliest = t->costliest(solutions);
     const bool every_link_kept = t->some_solution_keeps_every_link(solutions);
     TreeSolveOptions options;
     options.known_plans = {costliest};
@@ -445,14 +454,10 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
   int found_only_with_the_memo = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = make_random_tree(rng, trial % 2 == 1);
-    build(*t, /*concurrent=*/trial % 3 == 0);
+    auto t = draw_tree(rng, trial);
     const std::vector<Assignment> solutions = t->all_solutions();
     if (solutions.empty() || t->clusters.size() < 2) continue;
-    const auto by_cost = [&](const Assignment& a, const Assignment& b) {
-      return t->cost(t->values_of(a)) < t->cost(t->values_of(b));
-    };
-    const Assignment costliest = *std::max_element(solutions.begin(), solutions.end(), by_cost);
+    const Assignment costliest = t->costliest(solutions);
     if (t->cost(t->values_of(costliest)) == 0.0) continue;
     TreeSolveOptions options;
     options.known_plans = {costliest};

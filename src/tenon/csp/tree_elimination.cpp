@@ -158,7 +158,7 @@ class TreeSolver {
   std::mutex search_lock_;
   // The search for a plan keeping every link: per (cluster, label) an assignment of the cluster
   // with the label and every link below it kept, or none when none was found.
-  std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>> kept_;
+  KeepEveryLinkMemo::Answers kept_;
   std::uint64_t keep_all_work_ = 0;  // compatibility checks and search nodes
   bool keep_all_stopped_ = false;
   // Bytes of the rows held by the clusters above the one being searched.
@@ -322,7 +322,9 @@ bool TreeSolver::keep_every_link() {
   if (memo != nullptr && memo->from != alone_) *memo = KeepEveryLinkMemo{alone_, {}};
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
-    if (memo != nullptr) kept_.swap(memo->answers[thorough ? 1 : 0]);
+    // The pass works on the memo's answers and hands them back, grown, once the plan is read off.
+    KeepEveryLinkMemo::Answers* remembered = memo ? &memo->answers[thorough ? 1 : 0] : nullptr;
+    if (remembered != nullptr) kept_.swap(*remembered);
     const double share =
         thorough || !options_.keep_every_link_thorough ? 1.0 : options_.keep_every_link_dive_share;
     keep_all_limit_ =
@@ -336,9 +338,7 @@ bool TreeSolver::keep_every_link() {
     }
     // Whether work is left for the second pass goes by the whole budget, not the first's share.
     keep_all_limit_ = options_.keep_every_link_work;
-    if (memo != nullptr) {
-      memo->answers[thorough ? 1 : 0] = kept_;  // kept_ stays for reading the plan off
-    }
+    if (remembered != nullptr) kept_.swap(*remembered);
     if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
     kept_.clear();
   }
