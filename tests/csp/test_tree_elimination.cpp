@@ -486,7 +486,8 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
     }
     EXPECT_EQ(*with_memo->best, *roomy.best);
     EXPECT_EQ(with_memo->cost, 0.0);
-    // From another plan the memo's answers do not hold: the search starts afresh.
+    // From another plan the memo's answers do not hold: the search starts afresh, with only the
+    // rows kept, which answer some of its checks.
     const auto other = std::find_if(solutions.begin(), solutions.end(), [&](const Assignment& a) {
       return a != costliest && t->cost(t->values_of(a)) > 0.0;
     });
@@ -499,9 +500,58 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
     const TreeOutcome fresh = solve_tree(t->tree, from_other);
     EXPECT_EQ(continued.status, fresh.status);
     EXPECT_EQ(continued.best, fresh.best);
-    EXPECT_EQ(continued.compatibility_checks, fresh.compatibility_checks);
+    EXPECT_LE(continued.compatibility_checks, fresh.compatibility_checks);
+    EXPECT_EQ(continued.nodes, fresh.nodes);
   }
   EXPECT_GT(found_only_with_the_memo, 15);
+}
+
+// The rows the search for a plan keeping every link keeps for its later questions and calls
+// answer checks it would otherwise ask again, and change no answer: with room for none, each
+// question asks its rows afresh and the search finds the same plan, within the same nodes.
+TEST(TreeElimination, TheRowsKeptForLaterQuestionsSaveChecksAndChangeNoAnswer) {
+  Rng rng(43);
+  int fewer_checks = 0, fewer_across_calls = 0, compared = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    auto t = draw_tree(rng, trial);
+    const std::vector<Assignment> solutions = t->all_solutions();
+    if (solutions.empty() || t->clusters.size() < 2) continue;
+    const Assignment costliest = t->costliest(solutions);
+    if (t->cost(t->values_of(costliest)) == 0.0) continue;
+    TreeSolveOptions options;
+    options.known_plans = {costliest};
+    options.keep_every_link_only = true;
+    const TreeOutcome kept = solve_tree(t->tree, options);
+    TreeSolveOptions without_room = options;
+    without_room.keep_every_link_row_bytes = 0;
+    const TreeOutcome afresh = solve_tree(t->tree, without_room);
+    ASSERT_EQ(kept.status, afresh.status);
+    EXPECT_EQ(kept.best, afresh.best);
+    EXPECT_EQ(kept.nodes, afresh.nodes);
+    EXPECT_LE(kept.compatibility_checks, afresh.compatibility_checks);
+    fewer_checks += kept.compatibility_checks < afresh.compatibility_checks ? 1 : 0;
+    ++compared;
+    // A second call through a memo, from another plan: only the rows carry over, and it asks
+    // fewer checks than the same call made alone.
+    const auto other = std::find_if(solutions.begin(), solutions.end(), [&](const Assignment& a) {
+      return a != costliest && t->cost(t->values_of(a)) > 0.0;
+    });
+    if (other == solutions.end()) continue;
+    options.keep_every_link_memo = std::make_shared<KeepEveryLinkMemo>();
+    static_cast<void>(solve_tree(t->tree, options));
+    options.known_plans = {*other};
+    const TreeOutcome second = solve_tree(t->tree, options);
+    options.keep_every_link_memo = nullptr;
+    const TreeOutcome alone = solve_tree(t->tree, options);
+    ASSERT_EQ(second.status, alone.status);
+    EXPECT_EQ(second.best, alone.best);
+    EXPECT_LE(second.compatibility_checks, alone.compatibility_checks);
+    fewer_across_calls += second.compatibility_checks < alone.compatibility_checks ? 1 : 0;
+  }
+  ASSERT_GT(compared, 100);
+  EXPECT_GT(fewer_checks, 20);
+  EXPECT_GT(fewer_across_calls, 50);
 }
 
 // One question of the search for a plan keeping every link can fill rows by the hundred thousand
@@ -557,8 +607,21 @@ TEST(TreeElimination, TheCheckBudgetOfTheSearchForAPlanKeepingEveryLinkBoundsEac
   options.keep_every_link_dive_share = 0.0;
   const TreeOutcome second_pass = solve_tree(tree, options);
   EXPECT_EQ(second_pass.status, TreeStatus::kStopped);
-  EXPECT_EQ(second_pass.compatibility_checks + first_pass.compatibility_checks,
-            roomy.compatibility_checks);
+  // After the dives the second pass reads the rows they made, unless there is no room to keep
+  // rows: then the two passes ask their checks apart.
+  EXPECT_LT(roomy.compatibility_checks,
+            second_pass.compatibility_checks + first_pass.compatibility_checks);
+  {
+    TreeSolveOptions without_room = options;
+    without_room.keep_every_link_row_bytes = 0;
+    const std::uint64_t second_alone = solve_tree(tree, without_room).compatibility_checks;
+    without_room.keep_every_link_dive_share = 1.0;
+    const std::uint64_t both = solve_tree(tree, without_room).compatibility_checks;
+    without_room.keep_every_link_thorough = false;
+    const std::uint64_t first_alone = solve_tree(tree, without_room).compatibility_checks;
+    EXPECT_EQ(second_alone + first_alone, both);
+    EXPECT_GT(both, roomy.compatibility_checks);
+  }
   options.keep_every_link_work = first_pass.compatibility_checks + first_pass.nodes;
   options.keep_every_link_dive_share = 1.0;
   const TreeOutcome dives_take_all = solve_tree(tree, options);

@@ -33,6 +33,12 @@ class RowCache {
   RowCache(const Model& model, std::vector<VariableId> variables,
            const ConcurrentCompatibility* compatibility);
 
+  // The rows stay valid with another compatibility that gives the same answers (one per call of
+  // the tree solver).
+  void use_compatibility(const ConcurrentCompatibility* compatibility) {
+    compatibility_ = compatibility;
+  }
+
   [[nodiscard]] std::size_t size() const { return variables_.size(); }
   [[nodiscard]] VariableId variable(std::size_t i) const { return variables_[i]; }
   [[nodiscard]] std::size_t domain_size(std::size_t i) const { return sizes_[i]; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "tenon/core/error.h"
@@ -10,6 +11,48 @@
 #include "tenon/csp/cluster_search.h"
 
 namespace tenon::csp {
+
+// Per cluster, the rows of the search for a plan keeping every link, kept across its questions
+// and across calls; the least recently used cluster's are let go first once they hold more than
+// the budget.
+struct KeepEveryLinkRowStore {
+  struct Entry {
+    std::unique_ptr<detail::RowCache> rows;
+    std::uint64_t last_used = 0;
+  };
+  std::vector<Entry> clusters;
+  std::uint64_t clock = 0;
+
+  // Cluster c's rows, made if none are kept, answered by `compatibility` from now on.
+  detail::RowCache& of(std::size_t c, const Model& model, const std::vector<VariableId>& variables,
+                       const ConcurrentCompatibility* compatibility) {
+    if (clusters.size() <= c) clusters.resize(c + 1);
+    Entry& entry = clusters[c];
+    if (!entry.rows) {
+      entry.rows = std::make_unique<detail::RowCache>(model, variables, compatibility);
+    }
+    entry.rows->use_compatibility(compatibility);
+    entry.last_used = ++clock;
+    return *entry.rows;
+  }
+
+  // Lets rows go, least recently used first, until they hold at most `budget` bytes.
+  void trim(std::size_t budget) {
+    std::size_t held = 0;
+    for (const Entry& entry : clusters) held += entry.rows ? entry.rows->bytes() : 0;
+    while (held > budget) {
+      Entry* oldest = nullptr;
+      for (Entry& entry : clusters) {
+        if (entry.rows && (oldest == nullptr || entry.last_used < oldest->last_used)) {
+          oldest = &entry;
+        }
+      }
+      held -= oldest->rows->bytes();
+      oldest->rows.reset();
+    }
+  }
+};
+
 namespace {
 
 using detail::ClusterCosts;
@@ -36,9 +79,6 @@ constexpr std::uint64_t kKeepAllQuestionNodes = 2000;
 // The first pass's second dive: a dive's node asks a check or two, so it costs little, and it
 // finds most of what the search with arc consistency would at a small part of its checks.
 constexpr std::uint64_t kKeepAllLongerDiveNodes = 50000;
-// Rows the search for a plan keeping every link may hold for the clusters on its path, for the
-// question after a struck label: about 512 MiB.
-constexpr std::size_t kKeepAllRowBytes = std::size_t{512} << 20;
 
 // The generator of the dives in cluster c for `label`: seeded by them alone, so that the answer
 // depends on nothing else (not on threads).
@@ -161,8 +201,9 @@ class TreeSolver {
   KeepEveryLinkMemo::Answers kept_;
   std::uint64_t keep_all_work_ = 0;  // compatibility checks and search nodes
   bool keep_all_stopped_ = false;
-  // Bytes of the rows held by the clusters above the one being searched.
-  std::size_t keep_all_row_bytes_ = 0;
+  // The rows of its questions: the memo's, or this call's own without a memo.
+  KeepEveryLinkRowStore* keep_all_rows_ = nullptr;
+  KeepEveryLinkRowStore own_rows_;
   // The second pass: a question's dive is followed by a search with arc consistency maintained.
   bool keep_all_thorough_ = false;
   std::uint64_t keep_all_limit_ = 0;  // of keep_all_work_, in the current pass
@@ -319,7 +360,12 @@ bool TreeSolver::keep_every_link() {
   Assignment plan = alone_;
   bool kept = false;
   KeepEveryLinkMemo* memo = options_.keep_every_link_memo.get();
-  if (memo != nullptr && memo->from != alone_) *memo = KeepEveryLinkMemo{alone_, {}};
+  if (memo != nullptr && memo->from != alone_) {
+    memo->from = alone_;
+    memo->answers = {};
+  }
+  if (memo != nullptr && !memo->rows) memo->rows = std::make_shared<KeepEveryLinkRowStore>();
+  keep_all_rows_ = memo != nullptr ? memo->rows.get() : &own_rows_;
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
     // The pass works on the memo's answers and hands them back, grown, once the plan is read off.
@@ -352,6 +398,11 @@ bool TreeSolver::keep_every_link() {
   }
   kept_.clear();
   pass_depths_.clear();
+  // The elimination after it makes rows of its own.
+  if (!options_.keep_every_link_only) {
+    if (memo != nullptr) memo->rows.reset();
+    own_rows_.clusters.clear();
+  }
   return !keep_all_stopped_;
 }
 
@@ -483,24 +534,16 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
   }
   std::optional<std::vector<std::size_t>> found;
   Rng rng = probe_rng(c, label.value_or(-3));
-  // The rows stay for the question after a struck label while the clusters above hold less than
-  // kKeepAllRowBytes; past that they are let go before the children are asked, so that the rows
-  // held stay bounded however deep the tree, and that question fills them in again.
-  std::unique_ptr<RowCache> rows;
   for (std::size_t holder = 0; holder < variables.size() && !found && !keep_all_spent(); ++holder) {
     std::vector<Bitset> domains = full_domains(variables);
     if (label && !domains[holder].intersect(label_values(variables[holder], *label))) continue;
     if (!label && holder > 0) break;
     while (!found && !keep_all_spent()) {
-      if (!rows) rows = std::make_unique<RowCache>(model_, variables, tree_.compatibility);
-      const std::optional<ClusterSolution> solution = keep_all_question(*rows, costs, domains, rng);
+      const std::optional<ClusterSolution> solution = keep_all_question(
+          keep_all_rows_->of(c, model_, variables, tree_.compatibility), costs, domains, rng);
+      // Before the children are asked, so that the rows kept stay bounded however deep the tree.
+      keep_all_rows_->trim(options_.keep_every_link_row_bytes);
       if (!solution) break;
-      std::size_t held = rows->bytes();
-      if (keep_all_row_bytes_ + held > kKeepAllRowBytes) {
-        rows.reset();
-        held = 0;
-      }
-      keep_all_row_bytes_ += held;
       bool all_kept = true;
       for (std::size_t i = 0; i < variables.size() && all_kept; ++i) {
         const std::int64_t asked = model_.label(variables[i], ValueId(solution->values[i]));
@@ -512,11 +555,9 @@ std::optional<std::vector<std::size_t>> TreeSolver::keep_links_below(
           break;
         }
       }
-      keep_all_row_bytes_ -= held;
       if (all_kept) found = solution->values;
     }
   }
-  rows.reset();
   // An assignment found holds whatever the work left; a label not found is only worth keeping
   // when no question was cut short.
   if (label && (found || !keep_all_spent())) kept_[{c, *label}] = found;

@@ -63,11 +63,17 @@ double tree_cost(const TreeCsp& tree, const Assignment& assignment);
 // questions the earlier calls did not reach, so that it finds what a fresh search with its work
 // would, or more: a caller that asks again with more work does not pay again for what it asked.
 // Answers from another plan are dropped.
+//
+// It also keeps, per cluster, the compatibility rows the questions made, whatever the plan (they
+// depend on the domains alone), within a byte budget: a question asked again, or another label's
+// question on the same cluster, reads them instead of asking the compatibility again.
+struct KeepEveryLinkRowStore;
 struct KeepEveryLinkMemo {
   using Answers =
       std::map<std::pair<std::size_t, std::int64_t>, std::optional<std::vector<std::size_t>>>;
-  Assignment from;                 // the plan whose values the answers preferred
-  std::array<Answers, 2> answers;  // first pass, second pass; per (cluster, label)
+  Assignment from;                              // the plan whose values the answers preferred
+  std::array<Answers, 2> answers;               // first pass, second pass; per (cluster, label)
+  std::shared_ptr<KeepEveryLinkRowStore> rows;  // made by the first call that needs it
 };
 
 struct TreeSolveOptions {
@@ -105,6 +111,11 @@ struct TreeSolveOptions {
   bool keep_every_link_only = false;
   // Null: every call searches afresh. Shared by the calls that pass it, one at a time.
   std::shared_ptr<KeepEveryLinkMemo> keep_every_link_memo;
+  // Bytes of compatibility rows that search keeps for its later questions, and with a memo for
+  // later calls; past them the least recently used cluster's rows are let go. No question's
+  // answer depends on it, only how many checks are asked again, and so how far a work budget
+  // goes.
+  std::size_t keep_every_link_row_bytes = std::size_t{512} << 20;
 };
 
 enum class TreeStatus {

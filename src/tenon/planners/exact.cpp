@@ -251,15 +251,15 @@ class ExactPlanner final : public Planner {
   // outer run's counters at every check, so that a work budget of the outer run counts the warm
   // start too. The inner run checks it from its own thread only.
   //
-  // Once the warm start has answered as many collision questions since its last better plan as
-  // up to it, it pauses for the search for a plan keeping every link (`probe`, from that plan,
-  // within half as many compatibility checks and search nodes as the questions so far) and ends
-  // if that search found one; the next pause comes after twice as many again, or after as many as
-  // up to the next better plan. The probes' work then stays within about as many as the warm
-  // start's questions.
-  // Min-conflicts finds the staircases' plans fast but stalls a few regrasps short on the larger
-  // grids, where the row changes need a grasp passed along through several operations; there the
-  // search for a plan keeping every link, from the stalled plan, finds one.
+  // Once the warm start has answered as many collision questions (kMemoHitsPerQuestion) since its
+  // last better plan as up to it, it pauses for the search for a plan keeping every link
+  // (`probe`, from that plan, within half as many compatibility checks and search nodes as the
+  // questions so far) and ends if that search found one; the next pause comes after twice as many
+  // again, or after as many as up to the next better plan. The probes' work then stays within about
+  // as many as the warm start's questions. Min-conflicts finds the staircases' plans fast but
+  // stalls a few regrasps short on the larger grids, where the row changes need a grasp passed
+  // along through several operations; there the search for a plan keeping every link, from the
+  // stalled plan, finds one.
   //
   // With a patience, it also ends the warm start, as out of budget, once it has answered that
   // many times as many collision questions since its last better plan as it had up to that plan
@@ -310,10 +310,15 @@ class ExactPlanner final : public Planner {
 
    private:
     static constexpr std::uint64_t kProbeShare = 2;  // the questions so far per check
+    // A memo hit counts as a quarter of a question asked afresh: once stalled, min-conflicts
+    // mostly asks again what it asked before, and counting fresh questions alone let it run on for
+    // seconds of memo hits before a pause (the coarse Grid-2x2 with seed 7: 2.8 s, against 0.2 s
+    // up to its last better plan).
+    static constexpr std::uint64_t kMemoHitsPerQuestion = 4;
 
     [[nodiscard]] std::uint64_t answered() const {
       const auto& asked = outer_.csp.collision_query().statistics();
-      return asked.queries - asked.memo_hits;
+      return asked.queries - asked.memo_hits + asked.memo_hits / kMemoHitsPerQuestion;
     }
 
     Run& outer_;

@@ -56,7 +56,8 @@ struct PlannerOptions {
   // every operation solved alone.
   std::uint64_t warm_start_passes = 2;
   // Exact: the warm start also gives up once it has answered this many times as many collision
-  // questions since its last better plan as it had up to that plan. 0: no such limit. On Grid-4x4
+  // questions since its last better plan as it had up to that plan, a question answered from the
+  // memo counting a quarter. 0: no such limit. On Grid-4x4
   // min-conflicts finds one plan short of each row change within a minute and nothing better for
   // ten, where the search for a plan keeping every transfer finds one in a few minutes; on
   // Grid-3x3 and the staircases the warm start's own last plans come later than such a limit

@@ -210,8 +210,9 @@ std::vector<Parameter> make_planner_parameters() {
             "start)"),
       field("warm_start_patience", &PlannerOptions::warm_start_patience,
             "exact: the warm start also gives up once it has answered this many times as many "
-            "collision questions since its last better plan as up to it, so that the search for "
-            "a plan keeping every transfer and the elimination start sooner (0: no limit)"),
+            "collision questions since its last better plan as up to it (one answered from the "
+            "memo counts a quarter), so that the search for a plan keeping every transfer and "
+            "the elimination start sooner (0: no limit)"),
   };
 }
 
