@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -197,6 +198,42 @@ std::unique_ptr<RandomTree> draw_tree(Rng& rng, int trial) {
   auto t = make_random_tree(rng, trial % 2 == 1);
   build(*t, /*concurrent=*/trial % 3 == 0);
   return t;
+}
+
+// A trial of the search for a plan keeping every link: a drawn tree of two clusters or more with
+// a solution, its solutions, and the costliest, the plan that search starts from.
+struct SearchTrial {
+  std::unique_ptr<RandomTree> t;
+  std::vector<Assignment> solutions;
+  Assignment costliest;
+
+  // That search alone, from the costliest plan.
+  [[nodiscard]] TreeSolveOptions keep_every_link_only() const {
+    TreeSolveOptions options;
+    options.known_plans = {costliest};
+    options.keep_every_link_only = true;
+    return options;
+  }
+};
+
+// None when the draw has no such tree, or, with `costly`, when its costliest plan costs nothing.
+std::optional<SearchTrial> draw_search_trial(Rng& rng, int trial, bool costly) {
+  SearchTrial drawn{draw_tree(rng, trial), {}, {}};
+  drawn.solutions = drawn.t->all_solutions();
+  if (drawn.solutions.empty() || drawn.t->clusters.size() < 2) return std::nullopt;
+  drawn.costliest = drawn.t->costliest(drawn.solutions);
+  if (costly && drawn.t->cost(drawn.t->values_of(drawn.costliest)) == 0.0) return std::nullopt;
+  return drawn;
+}
+
+// `body` for each of `trials` draws that give a search trial, under a trace of the trial's number.
+void for_each_search_trial(Rng& rng, int trials, bool costly,
+                           const std::function<void(const SearchTrial&)>& body) {
+  for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const std::optional<SearchTrial> drawn = draw_search_trial(rng, trial, costly);
+    if (drawn) body(*drawn);
+  }
 }
 
 void expect_optimal(const RandomTree& t, const TreeOutcome& outcome,
@@ -408,16 +445,12 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
   Rng rng(37);
   int found = 0;
   int none_to_find = 0;
-  for (int trial = 0; trial < 400; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = draw_tree(rng, trial);
-    const std::vector<Assignment> solutions = t->all_solutions();
-    if (solutions.empty() || t->clusters.size() < 2) continue;
-    const Assignment costliest = t->costliest(solutions);
+  for_each_search_trial(rng, 400, /*costly=*/false, [&](const SearchTrial& drawn) {
+    const auto& t = drawn.t;
+    const std::vector<Assignment>& solutions = drawn.solutions;
+    const Assignment& costliest = drawn.costliest;
     const bool every_link_kept = t->some_solution_keeps_every_link(solutions);
-    TreeSolveOptions options;
-    options.known_plans = {costliest};
-    options.keep_every_link_only = true;
+    const TreeSolveOptions options = drawn.keep_every_link_only();
     const TreeOutcome outcome = solve_tree(t->tree, options);
     EXPECT_EQ(outcome.clusters_eliminated, 0U);
     ASSERT_TRUE(outcome.best.has_value());
@@ -436,7 +469,7 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
       EXPECT_FALSE(every_link_kept);
       none_to_find += 1;
     }
-  }
+  });
   EXPECT_GT(found, 40);
   EXPECT_GT(none_to_find, 40);
   TreeSolveOptions without_plan;
@@ -452,20 +485,15 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
 TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereItStopped) {
   Rng rng(41);
   int found_only_with_the_memo = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = draw_tree(rng, trial);
-    const std::vector<Assignment> solutions = t->all_solutions();
-    if (solutions.empty() || t->clusters.size() < 2) continue;
-    const Assignment costliest = t->costliest(solutions);
-    if (t->cost(t->values_of(costliest)) == 0.0) continue;
-    TreeSolveOptions options;
-    options.known_plans = {costliest};
-    options.keep_every_link_only = true;
+  for_each_search_trial(rng, 2000, /*costly=*/true, [&](const SearchTrial& drawn) {
+    const auto& t = drawn.t;
+    const std::vector<Assignment>& solutions = drawn.solutions;
+    const Assignment& costliest = drawn.costliest;
+    TreeSolveOptions options = drawn.keep_every_link_only();
     const TreeOutcome roomy = solve_tree(t->tree, options);
-    if (roomy.status != TreeStatus::kOptimal) continue;
+    if (roomy.status != TreeStatus::kOptimal) return;
     const std::uint64_t work = roomy.compatibility_checks + roomy.nodes;
-    if (work < 8) continue;
+    if (work < 8) return;
     // Budgets doubling from an eighth of what the fresh search needed, as the exact planner's
     // probes grow: progress is kept per finished question, so each call must reach past the
     // question where the last one stopped.
@@ -491,7 +519,7 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
     const auto other = std::find_if(solutions.begin(), solutions.end(), [&](const Assignment& a) {
       return a != costliest && t->cost(t->values_of(a)) > 0.0;
     });
-    if (other == solutions.end()) continue;
+    if (other == solutions.end()) return;
     TreeSolveOptions from_other = options;
     from_other.known_plans = {*other};
     from_other.keep_every_link_work = TreeSolveOptions{}.keep_every_link_work;
@@ -502,7 +530,7 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
     EXPECT_EQ(continued.best, fresh.best);
     EXPECT_LE(continued.compatibility_checks, fresh.compatibility_checks);
     EXPECT_EQ(continued.nodes, fresh.nodes);
-  }
+  });
   EXPECT_GT(found_only_with_the_memo, 15);
 }
 
@@ -512,16 +540,11 @@ TEST(TreeElimination, TheMemoOfTheSearchForAPlanKeepingEveryLinkLetsItGoOnWhereI
 TEST(TreeElimination, TheRowsKeptForLaterQuestionsSaveChecksAndChangeNoAnswer) {
   Rng rng(43);
   int fewer_checks = 0, fewer_across_calls = 0, compared = 0;
-  for (int trial = 0; trial < 1000; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    auto t = draw_tree(rng, trial);
-    const std::vector<Assignment> solutions = t->all_solutions();
-    if (solutions.empty() || t->clusters.size() < 2) continue;
-    const Assignment costliest = t->costliest(solutions);
-    if (t->cost(t->values_of(costliest)) == 0.0) continue;
-    TreeSolveOptions options;
-    options.known_plans = {costliest};
-    options.keep_every_link_only = true;
+  for_each_search_trial(rng, 1000, /*costly=*/true, [&](const SearchTrial& drawn) {
+    const auto& t = drawn.t;
+    const std::vector<Assignment>& solutions = drawn.solutions;
+    const Assignment& costliest = drawn.costliest;
+    TreeSolveOptions options = drawn.keep_every_link_only();
     const TreeOutcome kept = solve_tree(t->tree, options);
     TreeSolveOptions without_room = options;
     without_room.keep_every_link_row_bytes = 0;
@@ -537,7 +560,7 @@ TEST(TreeElimination, TheRowsKeptForLaterQuestionsSaveChecksAndChangeNoAnswer) {
     const auto other = std::find_if(solutions.begin(), solutions.end(), [&](const Assignment& a) {
       return a != costliest && t->cost(t->values_of(a)) > 0.0;
     });
-    if (other == solutions.end()) continue;
+    if (other == solutions.end()) return;
     options.keep_every_link_memo = std::make_shared<KeepEveryLinkMemo>();
     static_cast<void>(solve_tree(t->tree, options));
     options.known_plans = {*other};
@@ -548,7 +571,7 @@ TEST(TreeElimination, TheRowsKeptForLaterQuestionsSaveChecksAndChangeNoAnswer) {
     EXPECT_EQ(second.best, alone.best);
     EXPECT_LE(second.compatibility_checks, alone.compatibility_checks);
     fewer_across_calls += second.compatibility_checks < alone.compatibility_checks ? 1 : 0;
-  }
+  });
   ASSERT_GT(compared, 100);
   EXPECT_GT(fewer_checks, 20);
   EXPECT_GT(fewer_across_calls, 50);
