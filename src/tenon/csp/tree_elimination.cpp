@@ -202,8 +202,7 @@ class TreeSolver {
   std::uint64_t keep_all_work_ = 0;  // compatibility checks and search nodes
   bool keep_all_stopped_ = false;
   // The rows of its questions: the memo's, or this call's own without a memo.
-  KeepEveryLinkRowStore* keep_all_rows_ = nullptr;
-  KeepEveryLinkRowStore own_rows_;
+  std::shared_ptr<KeepEveryLinkRowStore> keep_all_rows_;
   // The second pass: a question's dive is followed by a search with arc consistency maintained.
   bool keep_all_thorough_ = false;
   std::uint64_t keep_all_limit_ = 0;  // of keep_all_work_, in the current pass
@@ -365,7 +364,7 @@ bool TreeSolver::keep_every_link() {
     memo->answers = {};
   }
   if (memo != nullptr && !memo->rows) memo->rows = std::make_shared<KeepEveryLinkRowStore>();
-  keep_all_rows_ = memo != nullptr ? memo->rows.get() : &own_rows_;
+  keep_all_rows_ = memo != nullptr ? memo->rows : std::make_shared<KeepEveryLinkRowStore>();
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
     // The pass works on the memo's answers and hands them back, grown, once the plan is read off.
@@ -401,7 +400,7 @@ bool TreeSolver::keep_every_link() {
   // The elimination after it makes rows of its own.
   if (!options_.keep_every_link_only) {
     if (memo != nullptr) memo->rows.reset();
-    own_rows_.clusters.clear();
+    keep_all_rows_.reset();
   }
   return !keep_all_stopped_;
 }
