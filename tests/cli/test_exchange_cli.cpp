@@ -46,6 +46,14 @@ TEST(Resolution, APlanRecordsTheDiscretizationItUsed) {
   EXPECT_EQ(plan.at("planner").at("options").at("grasp_step"), "0.030000");
   // Its grasps are those generated at that step: the validator generates them the same way.
   EXPECT_EQ(run_tenon({"validate", kSmallPair, out, "--grasp-step", "0.03"}).exit_code, 0);
+  // At the file's own step the grasp indices name other grasps: invalid, and the report ends
+  // with the flag that checks the plan at its own step.
+  const auto at_file_steps = run_tenon({"validate", kSmallPair, out});
+  EXPECT_EQ(at_file_steps.exit_code, 4);
+  EXPECT_NE(at_file_steps.out.find("Check it again with: --grasp-step 0.03\n"), std::string::npos)
+      << at_file_steps.out;
+  const auto at_its_steps = run_tenon({"validate", kSmallPair, out, "--grasp-step", "0.03"});
+  EXPECT_EQ(at_its_steps.out.find("Check it again"), std::string::npos) << at_its_steps.out;
 }
 
 TEST(Export, WritesTheNetworkAndTheMapBesideIt) {

@@ -1,6 +1,8 @@
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include "tenon/cli/commands.h"
@@ -43,6 +45,42 @@ void print_violations(const std::vector<validate::Violation>& violations) {
   }
 }
 
+// A plan names each grasp by its index among the grasps generated at the plan's steps, so a plan
+// checked at other steps fails on nearly every grasp. When the steps the plan records differ from
+// the ones validated at, the flags that reproduce the plan's; empty when they agree or the plan
+// records none.
+std::string resolution_hint(const scene::Problem& problem, const plan::PlanDocument& plan) {
+  struct Step {
+    const char* recorded_name;
+    const char* flag;
+    double used;
+    double to_flag_unit;
+  };
+  const auto& steps = problem.discretization;
+  const Step checked[] = {
+      {"base_distance_step", "--base-distance-step", steps.base_distance_step, 1.0},
+      {"base_yaw_step", "--base-yaw-step-deg", steps.base_yaw_step, 180.0 / std::numbers::pi},
+      {"grasp_step", "--grasp-step", steps.grasp_step, 1.0}};
+  std::ostringstream flags;
+  for (const Step& step : checked) {
+    const auto recorded = plan.options.find(step.recorded_name);
+    if (recorded == plan.options.end()) continue;
+    // plan writes std::to_string of the value, so the same text means the same step.
+    if (recorded->second == std::to_string(step.used)) continue;
+    double value = 0.0;
+    try {
+      value = std::stod(recorded->second);
+    } catch (const std::exception&) {
+      continue;  // not a number: the plan reader's checks are the place to say so
+    }
+    flags << " " << step.flag << " " << value * step.to_flag_unit;
+  }
+  if (flags.str().empty()) return "";
+  return "note: the plan was made at other resolution steps than it was checked at; its grasp "
+         "indices refer to the grasps generated at its own steps. Check it again with:" +
+         flags.str() + "\n";
+}
+
 int run_validate(const ValidateOptions& options) {
   const scene::Problem problem =
       io::load_problem(options.problem_file, options.resolution->given());
@@ -50,6 +88,7 @@ int run_validate(const ValidateOptions& options) {
   const auto report = validate::validate_plan(problem, plan);
   if (!report.valid()) {
     print_violations(report.violations);
+    std::cout << resolution_hint(problem, plan);
     return status(ExitCode::kInvalidPlan);
   }
   std::cout << "valid: " << plan.operations.size() << " operations, "
