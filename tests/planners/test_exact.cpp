@@ -125,9 +125,10 @@ TEST_P(Exact, StoppedEarlyTheBoundIsProven) {
     if (run.regrasp_cost != 0.0) {
       EXPECT_FALSE(run.optimal);
     }
-    if (run.lower_bound) {
-      EXPECT_LE(*run.lower_bound, optimum);
-    }
+    // Recorded from the start: 0 until the elimination proves more.
+    ASSERT_TRUE(run.lower_bound.has_value());
+    EXPECT_GE(*run.lower_bound, 0.0);
+    EXPECT_LE(*run.lower_bound, optimum);
     if (run.best) {
       EXPECT_GE(run.regrasp_cost, optimum);
     }

@@ -174,6 +174,16 @@ class ExactPlanner final : public Planner {
 
  protected:
   void run(Run& run) override {
+    // No plan costs less than nothing (costs are never negative): the bound a stopped run records
+    // and the progress line shows until the elimination proves more.
+    run.raise_lower_bound(0.0);
+    search(run);
+    // An infeasible problem has no cost to bound.
+    if (run.result.status == PlannerResult::Status::kInfeasible) run.result.lower_bound.reset();
+  }
+
+ private:
+  static void search(Run& run) {
     std::vector<csp::Assignment> known_plans;
     std::uint64_t warm_start_checks = 0;
     // What the probes' searches for a plan keeping every link answered, for the next probe and for
@@ -199,7 +209,6 @@ class ExactPlanner final : public Planner {
     finish(run, solve_grasp_tree(run, options));
   }
 
- private:
   // What every call of the tree solver shares: the run's stop, better plans offered to the run,
   // searches counted for the progress line and work budgets.
   static csp::TreeSolveOptions tree_options(Run& run) {
