@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "cli/run_tenon.h"
@@ -65,6 +67,48 @@ TEST(Export, WritesTheNetworkAndTheMapBesideIt) {
   const auto map = nlohmann::json::parse(slurp(out + ".map.json"));
   EXPECT_EQ(map.at("format"), "tenon value map");
   EXPECT_EQ(map.at("variables").size(), 9u);
+}
+
+// The pairs an export checks: for every two variables of an operation, the product of their
+// domain sizes, from `tenon domains --json`.
+double configuration_pairs(const std::string& problem) {
+  const auto result = run_tenon({"domains", problem, "--json"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  const auto report = nlohmann::json::parse(result.out);
+  double pairs = 0;
+  for (const auto& operation : report.at("operations")) {
+    const auto& variables = operation.at("variables");
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      for (std::size_t j = i + 1; j < variables.size(); ++j) {
+        pairs += variables[i].at("values").get<double>() * variables[j].at("values").get<double>();
+      }
+    }
+  }
+  return pairs;
+}
+
+TEST(Export, RefusesMorePairsThanMaxPairsBeforeWritingAnything) {
+  TempFolder folder;
+  const std::string out = folder.file("net.wcsp");
+  const double pairs = configuration_pairs(kSmallPair);
+  ASSERT_GT(pairs, 1000);
+  const auto refused =
+      run_tenon({"export", kSmallPair, "--out", out, "--max-pairs", std::to_string(pairs - 1)});
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("configuration pairs (operation 'join'"), std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("--base-distance-step"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".map.json"));
+  // At exactly the count it checks them and says how many.
+  const auto done =
+      run_tenon({"export", kSmallPair, "--out", out, "--max-pairs", std::to_string(pairs)});
+  EXPECT_EQ(done.exit_code, 0) << done.err;
+  char count[32];
+  std::snprintf(count, sizeof count, "checking %.3g configuration pairs", pairs);
+  EXPECT_NE(done.err.find(count), std::string::npos) << done.err;
+  EXPECT_TRUE(std::filesystem::exists(out));
+  EXPECT_EQ(run_tenon({"export", kSmallPair, "--out", out, "--max-pairs", "0"}).exit_code, 2);
 }
 
 TEST(Export, RefusesAnUnknownFormat) {

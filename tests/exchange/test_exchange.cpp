@@ -28,11 +28,16 @@ using tenon::testing::loaded;
 Cost network_cost(const CostNetwork& network, const std::vector<std::size_t>& values) {
   Cost total = 0;
   for (const auto& function : network.functions) {
-    std::vector<std::size_t> tuple;
-    for (const std::size_t variable : function.scope) tuple.push_back(values[variable]);
-    const auto it = std::find(function.tuples.begin(), function.tuples.end(), tuple);
-    total += it == function.tuples.end() ? function.default_cost
-                                         : function.costs[it - function.tuples.begin()];
+    Cost cost = function.default_cost;
+    for (std::size_t k = 0; k < function.tuple_count(); ++k) {
+      const auto listed = function.tuple(k);
+      bool same = true;
+      for (std::size_t i = 0; i < function.arity(); ++i) {
+        same = same && listed[i] == values[function.scope[i]];
+      }
+      if (same) cost = function.costs[k];
+    }
+    total += cost;
   }
   return total;
 }

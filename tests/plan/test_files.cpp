@@ -35,6 +35,33 @@ TEST(WriteFileAtomically, WritesAndReplacesLeavingNoTemporary) {
       << "a temporary was left";
 }
 
+// Streamed contents: written whole, or, when the writer throws half way, not at all, and no
+// temporary is left beside the old file.
+TEST(WriteFileAtomically, StreamedContentsAreWholeOrNotWrittenAtAll) {
+  TempFolder folder;
+  const std::string path = folder.file("network.wcsp");
+  write_file_atomically(path, [](std::ostream& out) {
+    for (int i = 0; i < 100000; ++i) out << i << '\n';
+  });
+  const std::string whole = slurp(path);
+  EXPECT_EQ(std::count(whole.begin(), whole.end(), '\n'), 100000);
+  EXPECT_EQ(whole.substr(whole.size() - 6), "99999\n");
+  EXPECT_THROW(write_file_atomically(path,
+                                     [](std::ostream& out) {
+                                       out << "half a network";
+                                       throw Error("the writer failed");
+                                     }),
+               Error);
+  EXPECT_EQ(slurp(path), whole);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "a temporary was left";
+  EXPECT_THROW(write_file_atomically(folder.file("missing/network.wcsp"),
+                                     [](std::ostream& out) { out << "text"; }),
+               Error);
+}
+
 TEST(WriteFileAtomically, AFolderThatDoesNotExistIsAnErrorAndWritesNothing) {
   TempFolder folder;
   const std::string path = folder.file("missing/plan.json");

@@ -2,12 +2,33 @@
 
 #include "tenon/cli/commands.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
 
 namespace tenon::cli {
+
+domain::Domains build_domains_telling(const scene::Problem& problem, int threads, bool quiet,
+                                      const StopConditionPtr& stop) {
+  domain::DomainOptions domain_options;
+  domain_options.threads = threads;
+  domain_options.stop = stop;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (!quiet) {
+    std::cerr << "tenon: building the domains of " << problem.operations.size() << " operations"
+              << (terminal ? "" : "\n") << std::flush;
+    domain_options.progress = [terminal](std::size_t done, std::size_t total) {
+      if (terminal) {
+        std::cerr << "\r\033[Ktenon: building domains: " << done << " of " << total << " variables"
+                  << (done == total ? "\n" : "") << std::flush;
+      }
+    };
+  }
+  return domain::build_domains(problem, domain_options);
+}
 
 bool report_empty_domains(const scene::Problem& problem, const domain::Domains& domains) {
   const auto empty = domains.empty_variables();

@@ -2,10 +2,16 @@
 
 #include <ostream>
 
+#include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
 #include "tenon/scene/problem.h"
 
 namespace tenon::cli {
+
+// Builds the domains, telling stderr what it builds unless `quiet` (a line of variables built on a
+// terminal, one line otherwise). `stop` may be null.
+domain::Domains build_domains_telling(const scene::Problem& problem, int threads, bool quiet,
+                                      const StopConditionPtr& stop);
 
 // Prints one line on stderr for every variable with an empty domain, naming the operation and
 // input, why every candidate was rejected and what to try. Returns true if there were any.

@@ -1,4 +1,8 @@
+#include <unistd.h>
+
+#include <chrono>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -8,6 +12,7 @@
 #include "tenon/cli/exit_codes.h"
 #include "tenon/cli/parameter_flags.h"
 #include "tenon/core/error.h"
+#include "tenon/core/text.h"
 #include "tenon/domain/domain.h"
 #include "tenon/exchange/cost_network.h"
 #include "tenon/exchange/toulbar2.h"
@@ -26,7 +31,14 @@ struct ExportOptions {
   std::string out;
   std::string map;  // default: out + ".map.json"
   int threads = 0;
+  double max_pairs = kDefaultMaxPairs;
+  bool quiet = false;
   std::shared_ptr<ResolutionFlags> resolution;
+
+  // About half a minute of collision checks on one core, for a network of at most half as many
+  // tuples (under 1 GB of memory and of file): beyond it toulbar2 is rarely of use. The full
+  // resolution of a Table I instance is far beyond (Stairs-4: 3.8e9 pairs, up to 1.9e9 tuples).
+  static constexpr double kDefaultMaxPairs = 1e8;
 };
 
 struct ImportOptions {
@@ -58,6 +70,53 @@ domain::Domains domains_of(const scene::Problem& problem, int threads) {
   return domain::build_domains(problem, options);
 }
 
+// Refuses an export that would check more configuration pairs than --max-pairs, before any is
+// checked, naming the operation with the most and what to do.
+void check_pair_count(const ExportOptions& options, const scene::Problem& problem,
+                      const exchange::PairCount& pairs) {
+  if (static_cast<double>(pairs.total) <= options.max_pairs) return;
+  throw Error(
+      "exporting " + options.problem_file + " would check " +
+          rough_text(static_cast<double>(pairs.total)) + " configuration pairs (operation " +
+          in_quotes(problem.operation(pairs.operation_with_most).name) + " alone " +
+          rough_text(static_cast<double>(pairs.largest_operation)) + "), more than --max-pairs " +
+          rough_text(options.max_pairs) + ": at a few million pairs a second that is " +
+          rough_text(static_cast<double>(pairs.total) / 3e6 / 60) +
+          " minutes or so, for a network of up to " +
+          rough_text(static_cast<double>(pairs.total) / 2) +
+          " tuples. Export at coarser steps (for example --base-distance-step 0.12 "
+          "--base-yaw-step-deg 60 --grasp-step 0.06, docs/exchange.md), or raise --max-pairs if "
+          "you mean it",
+      ErrorKind::kInput);
+}
+
+// The pair checks' progress on stderr: a line redrawn on a terminal, else a line every 10 s.
+class PairProgressLine {
+ public:
+  PairProgressLine() : terminal_(isatty(STDERR_FILENO) != 0) {}
+  void operator()(std::uint64_t checked, std::uint64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    const double interval = terminal_ ? 0.1 : 10.0;
+    const bool done = checked == total;
+    if (!done && std::chrono::duration<double>(now - last_).count() < interval) return;
+    last_ = now;
+    std::ostringstream line;
+    line << "tenon: checking configuration pairs: " << rough_text(static_cast<double>(checked))
+         << " of " << rough_text(static_cast<double>(total)) << " (" << std::fixed
+         << std::setprecision(0)
+         << 100.0 * static_cast<double>(checked) / static_cast<double>(total) << " %)";
+    if (terminal_) {
+      std::cerr << "\r\033[K" << line.str() << (done ? "\n" : "") << std::flush;
+    } else if (!done) {
+      std::cerr << line.str() << "\n";
+    }
+  }
+
+ private:
+  bool terminal_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 int run_export(const ExportOptions& options) {
   const auto format = exchange::format_named(options.format);
   const std::string map_file = map_file_of(options);
@@ -65,11 +124,22 @@ int run_export(const ExportOptions& options) {
   plan::check_output_file(map_file, {options.problem_file, options.out});
   const scene::Problem problem =
       io::load_problem(options.problem_file, options.resolution->given());
-  const domain::Domains domains = domains_of(problem, options.threads);
+  const domain::Domains domains =
+      build_domains_telling(problem, options.threads, options.quiet, nullptr);
   if (report_empty_domains(problem, domains)) return status(ExitCode::kInfeasible);
+  const exchange::PairCount pairs = exchange::configuration_pairs(domains);
+  check_pair_count(options, problem, pairs);
+  if (!options.quiet) {
+    std::cerr << "tenon: " << domains.total_values() << " configurations in "
+              << domains.variables.size() << " variables; checking "
+              << rough_text(static_cast<double>(pairs.total)) << " configuration pairs\n";
+  }
   planners::GraspCsp csp(problem, domains);
-  const exchange::CostNetwork network = exchange::build_cost_network(csp);
-  plan::write_file_atomically(options.out, exchange::to_text(network, *format));
+  PairProgressLine progress;
+  const exchange::CostNetwork network = exchange::build_cost_network(
+      csp, options.quiet || pairs.total == 0 ? exchange::PairProgress{} : std::ref(progress));
+  plan::write_file_atomically(
+      options.out, [&](std::ostream& out) { exchange::write_text(out, network, *format); });
   plan::write_file_atomically(map_file, exchange::value_map_json(csp, network, *format));
   std::cerr << "tenon: " << network.variables.size() << " variables (" << domains.variables.size()
             << " configurations, " << csp.slots().size() << " transfers), "
@@ -138,6 +208,12 @@ Command add_export_command(CLI::App& app) {
   options->resolution = std::make_shared<ResolutionFlags>(*sub);
   sub->add_option("--threads", options->threads, "threads for building domains (0: all cores)")
       ->check(non_negative_number());
+  sub->add_option("--max-pairs", options->max_pairs,
+                  "the most configuration pairs the export may check (every two robots of an "
+                  "operation); more is refused with exit 2 before any check")
+      ->check(CLI::PositiveNumber)
+      ->default_str("1e8");
+  sub->add_flag("--quiet", options->quiet, "no progress on stderr, only the closing line");
   return {sub, [options] { return run_export(*options); }};
 }
 

@@ -184,25 +184,6 @@ std::map<std::string, std::string> recorded_options(const planners::RunOptions& 
   return recorded;
 }
 
-domain::Domains build_domains(const scene::Problem& problem, const PlanOptions& options,
-                              const StopConditionPtr& interrupt) {
-  domain::DomainOptions domain_options;
-  domain_options.threads = options.threads;
-  domain_options.stop = interrupt;
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  if (!options.quiet) {
-    std::cerr << "tenon: building the domains of " << problem.operations.size() << " operations"
-              << (terminal ? "" : "\n") << std::flush;
-    domain_options.progress = [terminal](std::size_t done, std::size_t total) {
-      if (terminal) {
-        std::cerr << "\r\033[Ktenon: building domains: " << done << " of " << total << " variables"
-                  << (done == total ? "\n" : "") << std::flush;
-      }
-    };
-  }
-  return domain::build_domains(problem, domain_options);
-}
-
 // Writes the plan to --out (atomically) or standard output.
 void write_plan(const PlanOptions& options, const planners::RunOptions& run,
                 const planners::GraspCsp& csp, const planners::PlannerResult& result) {
@@ -336,7 +317,8 @@ int run_plan(const PlanOptions& options) {
   const scene::Problem problem =
       io::load_problem(options.problem_file, options.resolution->given());
   Stopwatch clock;
-  const domain::Domains domains = build_domains(problem, options, interrupt);
+  const domain::Domains domains =
+      build_domains_telling(problem, options.threads, options.quiet, interrupt);
   if (!domains.complete) {
     std::cerr << "tenon: interrupted while building domains; no plan written\n";
     return status(ExitCode::kNoPlan);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -18,12 +19,13 @@ CostFunction hard_binary(std::size_t first, std::size_t second, std::size_t colu
   const auto allowed_count =
       static_cast<std::size_t>(std::count(allowed.begin(), allowed.end(), true));
   const bool list_allowed = allowed_count < allowed.size() - allowed_count;
-  CostFunction function{
-      .scope = {first, second}, .default_cost = list_allowed ? top : 0, .tuples = {}, .costs = {}};
+  CostFunction function{.scope = {first, second}, .default_cost = list_allowed ? top : 0};
+  const std::size_t listed = list_allowed ? allowed_count : allowed.size() - allowed_count;
+  function.values.reserve(2 * listed);
+  function.costs.reserve(listed);
   for (std::size_t cell = 0; cell < allowed.size(); ++cell) {
     if (allowed[cell] != list_allowed) continue;
-    function.tuples.push_back({cell / columns, cell % columns});
-    function.costs.push_back(list_allowed ? 0 : top);
+    function.add({cell / columns, cell % columns}, list_allowed ? 0 : top);
   }
   return function;
 }
@@ -80,8 +82,11 @@ std::vector<bool> transfer_agreement(const NetworkVariable& transfer,
   return allowed;
 }
 
-void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network) {
+void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network,
+                             const PairProgress& progress) {
   auto& query = csp.collision_query();
+  const std::uint64_t total = configuration_pairs(csp.domains()).total;
+  std::uint64_t checked = 0;
   for (const auto& variables : csp.domains().of_operation) {
     for (std::size_t i = 0; i < variables.size(); ++i) {
       for (std::size_t j = i + 1; j < variables.size(); ++j) {
@@ -109,6 +114,8 @@ void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network) {
             }
             allowed[u * columns + v] = !query.bodies_collide(posed_u, posed_y[v]);
           }
+          checked += columns;
+          if (progress) progress(checked, total);
         }
         network.functions.push_back(
             hard_binary(x.index(), y.index(), columns, allowed, network.top));
@@ -122,8 +129,9 @@ void add_transfer_functions(const planners::GraspCsp& csp, CostNetwork& network)
     const auto& slot = csp.slot(SlotIndex(s));
     const std::size_t t = csp.domains().variables.size() + s;
     const NetworkVariable& transfer = network.variables[t];
-    network.functions.push_back(CostFunction{
-        .scope = {t}, .tuples = {{0}}, .costs = {regrasp_cost(csp.problem(), slot.pair)}});
+    CostFunction regrasp{.scope = {t}};
+    regrasp.add({0}, regrasp_cost(csp.problem(), slot.pair));
+    network.functions.push_back(std::move(regrasp));
     const auto consumer = identities(csp.domains().variable(slot.consumer_variable));
     network.functions.push_back(hard_binary(t, slot.consumer_variable.index(), consumer.size(),
                                             transfer_agreement(transfer, consumer, std::nullopt),
@@ -148,7 +156,41 @@ std::size_t CostNetwork::max_domain_size() const {
 
 std::size_t CostNetwork::tuple_count() const {
   std::size_t count = 0;
-  for (const auto& function : functions) count += function.tuples.size();
+  for (const auto& function : functions) count += function.tuple_count();
+  return count;
+}
+
+void CostFunction::add(std::initializer_list<std::size_t> tuple, Cost cost) {
+  if (tuple.size() != arity())
+    throw Error("a tuple of " + std::to_string(tuple.size()) +
+                " values for a cost function of arity " + std::to_string(arity()));
+  for (const std::size_t value : tuple) {
+    if (value > std::numeric_limits<std::uint32_t>::max()) {
+      throw Error("value index " + std::to_string(value) +
+                  " is past what a cost network holds (2^32 values per variable)");
+    }
+    values.push_back(static_cast<std::uint32_t>(value));
+  }
+  costs.push_back(cost);
+}
+
+PairCount configuration_pairs(const domain::Domains& domains) {
+  PairCount count;
+  for (std::size_t o = 0; o < domains.of_operation.size(); ++o) {
+    const auto& variables = domains.of_operation[o];
+    std::uint64_t pairs = 0;
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      for (std::size_t j = i + 1; j < variables.size(); ++j) {
+        pairs += static_cast<std::uint64_t>(domains.variable(variables[i]).values.size()) *
+                 domains.variable(variables[j]).values.size();
+      }
+    }
+    count.total += pairs;
+    if (pairs > count.largest_operation) {
+      count.largest_operation = pairs;
+      count.operation_with_most = OperationId(o);
+    }
+  }
   return count;
 }
 
@@ -166,7 +208,7 @@ Cost regrasp_cost(const scene::Problem& problem, const scene::SequentialPair& pa
   return static_cast<Cost>(cost);
 }
 
-CostNetwork build_cost_network(planners::GraspCsp& csp) {
+CostNetwork build_cost_network(planners::GraspCsp& csp, const PairProgress& progress) {
   const auto& domains = csp.domains();
   if (!domains.complete) throw Error("the domains were not built to the end; nothing to export");
   if (const auto empty = domains.empty_variables(); !empty.empty()) {
@@ -186,7 +228,7 @@ CostNetwork build_cost_network(planners::GraspCsp& csp) {
     network.variables.push_back(transfer_variable(csp, SlotIndex(s)));
     network.top += regrasp_cost(csp.problem(), csp.slot(SlotIndex(s)).pair);
   }
-  add_collision_functions(csp, network);
+  add_collision_functions(csp, network, progress);
   add_transfer_functions(csp, network);
   return network;
 }

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,12 +34,22 @@ struct NetworkVariable {
   std::vector<TransferValue> transfer_values{};
 };
 
-// A cost function in extension: `default_cost` for every tuple not listed.
+// A cost function in extension: `default_cost` for every tuple not listed. The listed tuples are
+// kept flat, a value index per scope variable each, 4 bytes a value: an export lists up to tens
+// of millions of pairs, and a vector per tuple took 56 bytes each.
 struct CostFunction {
   std::vector<std::size_t> scope;  // network variable indices
   Cost default_cost = 0;
-  std::vector<std::vector<std::size_t>> tuples;  // value indices, one per scope variable
-  std::vector<Cost> costs;                       // of each tuple
+  std::vector<std::uint32_t> values;  // tuple k: values[k * arity() ...], one per scope variable
+  std::vector<Cost> costs;            // of each tuple
+
+  [[nodiscard]] std::size_t arity() const { return scope.size(); }
+  [[nodiscard]] std::size_t tuple_count() const { return costs.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> tuple(std::size_t k) const {
+    return std::span<const std::uint32_t>(values).subspan(k * arity(), arity());
+  }
+  // A value index must be below 2^32 (domains are far smaller; throws Error otherwise).
+  void add(std::initializer_list<std::size_t> tuple, Cost cost);
 };
 
 // The whole coupled discrete problem as a cost function network (a weighted CSP): for every two
@@ -59,8 +72,21 @@ struct CostNetwork {
 // the paper's count. The one place to change when pairs get their own costs.
 Cost regrasp_cost(const scene::Problem& problem, const scene::SequentialPair& pair);
 
+// The configuration pairs build_cost_network asks the collision query about: for every two
+// variables of an operation, the product of their domain sizes.
+struct PairCount {
+  std::uint64_t total = 0;
+  std::uint64_t largest_operation = 0;  // of one operation
+  OperationId operation_with_most{};
+};
+PairCount configuration_pairs(const domain::Domains& domains);
+
+// Told after each value's row of a pair of variables: the configuration pairs checked so far and
+// all of them (configuration_pairs().total). Called from the building thread.
+using PairProgress = std::function<void(std::uint64_t checked, std::uint64_t total)>;
+
 // Asks the collision query for every pair of values of every two variables of an operation. The
 // domains must be complete and every domain non-empty (throws Error otherwise).
-CostNetwork build_cost_network(planners::GraspCsp& csp);
+CostNetwork build_cost_network(planners::GraspCsp& csp, const PairProgress& progress = {});
 
 }  // namespace tenon::exchange

@@ -23,9 +23,9 @@ std::string plain_name(const std::string& name) {
 void write_wcsp_function(std::ostream& out, const CostFunction& function) {
   out << function.scope.size();
   for (const std::size_t variable : function.scope) out << ' ' << variable;
-  out << ' ' << function.default_cost << ' ' << function.tuples.size() << '\n';
-  for (std::size_t k = 0; k < function.tuples.size(); ++k) {
-    for (const std::size_t value : function.tuples[k]) out << value << ' ';
+  out << ' ' << function.default_cost << ' ' << function.tuple_count() << '\n';
+  for (std::size_t k = 0; k < function.tuple_count(); ++k) {
+    for (const std::uint32_t value : function.tuple(k)) out << value << ' ';
     out << function.costs[k] << '\n';
   }
 }
@@ -37,9 +37,9 @@ void write_cfn_function(std::ostream& out, const CostNetwork& network, std::size
     out << (i ? " " : "") << network.variables[function.scope[i]].name;
   }
   out << "], defaultcost: " << function.default_cost << ", costs: [";
-  for (std::size_t k = 0; k < function.tuples.size(); ++k) {
+  for (std::size_t k = 0; k < function.tuple_count(); ++k) {
     out << (k ? "\n    " : "");
-    for (const std::size_t value : function.tuples[k]) out << value << ' ';
+    for (const std::uint32_t value : function.tuple(k)) out << value << ' ';
     out << function.costs[k];
   }
   out << "]}" << (index + 1 < network.functions.size() ? "," : "") << '\n';
@@ -57,8 +57,7 @@ std::string_view to_string(Format format) {
   return format == Format::kWcsp ? "wcsp" : "cfn";
 }
 
-std::string to_wcsp(const CostNetwork& network) {
-  std::ostringstream out;
+void write_wcsp(std::ostream& out, const CostNetwork& network) {
   out << plain_name(network.name) << ' ' << network.variables.size() << ' '
       << network.max_domain_size() << ' ' << network.functions.size() << ' ' << network.top << '\n';
   for (std::size_t i = 0; i < network.variables.size(); ++i) {
@@ -66,11 +65,9 @@ std::string to_wcsp(const CostNetwork& network) {
   }
   out << '\n';
   for (const auto& function : network.functions) write_wcsp_function(out, function);
-  return out.str();
 }
 
-std::string to_cfn(const CostNetwork& network) {
-  std::ostringstream out;
+void write_cfn(std::ostream& out, const CostNetwork& network) {
   out << "{problem: {name: " << plain_name(network.name) << ", mustbe: \"<" << network.top
       << "\"},\n variables: {";
   for (std::size_t i = 0; i < network.variables.size(); ++i) {
@@ -79,11 +76,20 @@ std::string to_cfn(const CostNetwork& network) {
   out << "},\n functions: {\n";
   for (std::size_t f = 0; f < network.functions.size(); ++f) write_cfn_function(out, network, f);
   out << "}}\n";
-  return out.str();
+}
+
+void write_text(std::ostream& out, const CostNetwork& network, Format format) {
+  if (format == Format::kWcsp) {
+    write_wcsp(out, network);
+  } else {
+    write_cfn(out, network);
+  }
 }
 
 std::string to_text(const CostNetwork& network, Format format) {
-  return format == Format::kWcsp ? to_wcsp(network) : to_cfn(network);
+  std::ostringstream out;
+  write_text(out, network, format);
+  return out.str();
 }
 
 std::vector<std::size_t> read_solution(const std::string& text, const std::string& file,

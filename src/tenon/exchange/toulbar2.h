@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,8 +20,10 @@ enum class Format { kWcsp, kCfn };
 std::optional<Format> format_named(std::string_view name);
 std::string_view to_string(Format format);
 
-std::string to_wcsp(const CostNetwork& network);
-std::string to_cfn(const CostNetwork& network);
+void write_wcsp(std::ostream& out, const CostNetwork& network);
+void write_cfn(std::ostream& out, const CostNetwork& network);
+// Streams the network, so that a large one is never held as text in memory too.
+void write_text(std::ostream& out, const CostNetwork& network, Format format);
 std::string to_text(const CostNetwork& network, Format format);
 
 // A solution as toulbar2 writes it (`-w=FILE`): one value index per network variable, in order,

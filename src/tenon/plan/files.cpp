@@ -1,5 +1,6 @@
 #include "tenon/plan/files.h"
 
+#include <fcntl.h>
 #include <openssl/evp.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -117,6 +118,46 @@ void check_output_folder(const std::string& path) {
   fs::create_directories(folder, error);
   if (error) refuse_output(path, "the folder cannot be created (" + error.message() + ")");
   if (!can_create_in(folder)) refuse_output(path, "the folder is not writable");
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
+  if (is_special_file(path)) {
+    std::ofstream out(path, std::ios::binary);
+    write(out);
+    out.flush();
+    if (!out) throw IoError("writing '" + path + "' failed");
+    return;
+  }
+  const fs::path target = rename_target(path);
+  std::string temporary;
+  close(create_temporary(target, temporary));
+  bool written = false;
+  try {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    write(out);
+    out.close();
+    written = !out.fail();
+  } catch (...) {
+    unlink(temporary.c_str());
+    throw;
+  }
+  if (written) {
+    // On disk before the rename, as write_all makes sure for a string.
+    const int fd = open(temporary.c_str(), O_WRONLY);
+    written = fd >= 0 && fsync(fd) == 0;
+    if (fd >= 0) close(fd);
+  }
+  if (!written) {
+    unlink(temporary.c_str());
+    throw IoError("writing '" + temporary + "' failed");
+  }
+  std::error_code error;
+  fs::rename(temporary, target, error);
+  if (error) {
+    unlink(temporary.c_str());
+    throw IoError("cannot replace '" + path + "': " + error.message());
+  }
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {

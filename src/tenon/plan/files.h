@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,9 @@ namespace tenon::plan {
 // never leaves a half-written file. A symbolic link stays a link: the file it points to is
 // replaced. A device, FIFO or socket (/dev/stdout) is written in place. Throws IoError.
 void write_file_atomically(const std::string& path, const std::string& contents);
+// The same for contents too large to hold as one string: `write` streams them into the temporary.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 
 // Checks, before any work, that write_file_atomically(path) can succeed: the path is no folder,
 // its folder exists and a file can be created there, and it is not the same file as one of

@@ -17,13 +17,6 @@ namespace {
 
 constexpr double kRigidTolerance = 1e-9;
 
-// A count too large to spell exactly, to three figures.
-std::string rough_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
-
 bool known(const SourceLocation& where) {
   return !where.file.empty() || where.line > 0;
 }
