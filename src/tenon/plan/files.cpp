@@ -56,25 +56,6 @@ bool is_special_file(const fs::path& target) {
   return !error && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status);
 }
 
-void write_in_place(const fs::path& target, const std::string& contents) {
-  std::ofstream out(target, std::ios::binary);
-  out << contents;
-  out.flush();
-  if (!out) throw IoError("writing '" + target.string() + "' failed");
-}
-
-// Writes all of `contents` to `fd`; false on any failure.
-bool write_all(int fd, const std::string& contents) {
-  std::size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    written += static_cast<std::size_t>(n);
-  }
-  return fsync(fd) == 0;
-}
-
 // A new temporary beside `target`, with a name no other run shares, and the permissions a plain
 // new file gets (mkstemp makes it readable by its owner only).
 int create_temporary(const fs::path& target, std::string& name) {
@@ -143,7 +124,7 @@ void write_file_atomically(const std::string& path,
     throw;
   }
   if (written) {
-    // On disk before the rename, as write_all makes sure for a string.
+    // On disk before the rename: a crash after it must not leave an empty file behind.
     const int fd = open(temporary.c_str(), O_WRONLY);
     written = fd >= 0 && fsync(fd) == 0;
     if (fd >= 0) close(fd);
@@ -161,22 +142,7 @@ void write_file_atomically(const std::string& path,
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
-  if (is_special_file(path)) return write_in_place(path, contents);
-  const fs::path target = rename_target(path);
-  std::string temporary;
-  const int fd = create_temporary(target, temporary);
-  const bool written = write_all(fd, contents);
-  close(fd);
-  if (!written) {
-    unlink(temporary.c_str());
-    throw IoError("writing '" + temporary + "' failed");
-  }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) {
-    unlink(temporary.c_str());
-    throw IoError("cannot replace '" + path + "': " + error.message());
-  }
+  write_file_atomically(path, [&contents](std::ostream& out) { out << contents; });
 }
 
 std::string sha256_of_file(const std::string& path) {
