@@ -247,6 +247,37 @@ TEST(Interrupt, SigtermBeforeAnyPlanExitsFiveAndWritesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
 }
 
+// An export stopped by a signal writes neither the network nor the map, and leaves no temporary:
+// while the pairs are checked (the full Stairs-4 has 3.8e9 of them, some twenty minutes' work)
+// and while the domains are built (the chair's take seconds; a signal raises the flag again and
+// again). With --max-pairs high enough that neither run is refused for its size.
+TEST(Interrupt, AnExportStoppedWhileItChecksPairsExitsFiveAndWritesNothing) {
+  TempFolder folder;
+  const std::string out = folder.file("stairs.wcsp");
+  const std::vector<std::string> args{
+      "export", kSource + "/examples/stairs-4.yaml", "--out", out, "--max-pairs", "1e11"};
+  SCOPED_TRACE(command_line(args));
+  const auto run = interrupt_when(args, "; checking");
+  ASSERT_TRUE(run.triggered) << run.err;
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  EXPECT_NE(run.err.find("interrupted after checking"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("configuration pairs; nothing written"), std::string::npos) << run.err;
+  EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
+}
+
+TEST(Interrupt, AnExportStoppedWhileItBuildsDomainsExitsFiveAndWritesNothing) {
+  TempFolder folder;
+  const std::string out = folder.file("chair.wcsp");
+  const std::vector<std::string> args{"export", kChair, "--out", out, "--max-pairs", "1e11"};
+  SCOPED_TRACE(command_line(args));
+  const auto run = signal_when(args, "building the domains", SIGTERM, true);
+  ASSERT_TRUE(run.triggered) << run.err;
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  EXPECT_NE(run.err.find("interrupted while building domains; nothing written"), std::string::npos)
+      << run.err;
+  EXPECT_TRUE(std::filesystem::is_empty(folder.path()));
+}
+
 // Whether the process catches the signal: bit signal - 1 of SigCgt in /proc/PID/status.
 bool catches(pid_t pid, int signal) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");

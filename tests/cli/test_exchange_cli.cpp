@@ -104,7 +104,7 @@ TEST(Export, RefusesMorePairsThanMaxPairsBeforeWritingAnything) {
   const auto done =
       run_tenon({"export", kSmallPair, "--out", out, "--max-pairs", std::to_string(pairs)});
   EXPECT_EQ(done.exit_code, 0) << done.err;
-  char count[32];
+  char count[64];
   std::snprintf(count, sizeof count, "checking %.3g configuration pairs", pairs);
   EXPECT_NE(done.err.find(count), std::string::npos) << done.err;
   EXPECT_TRUE(std::filesystem::exists(out));

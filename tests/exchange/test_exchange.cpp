@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 #include <limits>
+#include <memory>
 
 #include "exchange/toulbar2_run.h"
 #include "planners/budget.h"
@@ -74,7 +75,7 @@ planners::PlannerResult naive_optimum(planners::GraspCsp& csp) {
 TEST(CostNetwork, ForbidsExactlyThePairsTheCollisionQueryReports) {
   const auto& p = loaded(data_file("small_pair.yaml"));
   planners::GraspCsp csp(p.problem, p.domains);
-  const CostNetwork network = build_cost_network(csp);
+  const CostNetwork network = build_cost_network(csp).value();
   domain::RobotCollisionQuery query(p.domains, *p.problem.team.model);
   int forbidden = 0, checked = 0;
   for (const auto& variables : p.domains.of_operation) {
@@ -97,12 +98,44 @@ TEST(CostNetwork, ForbidsExactlyThePairsTheCollisionQueryReports) {
   EXPECT_LT(forbidden, checked);
 }
 
+// A stop ends the checks within one value's row and leaves no network to write: one asked from
+// the start stops them before any row, one asked after a few rows before the last.
+TEST(CostNetwork, AStopEndsTheChecksAndReturnsNoNetwork) {
+  const auto& p = loaded(data_file("small_chain.yaml"));
+  planners::GraspCsp csp(p.problem, p.domains);
+  const std::uint64_t total = configuration_pairs(p.domains).total;
+  ASSERT_GT(total, 0U);
+  std::uint64_t rows_seen = 0, last_checked = 0;
+  const auto count_rows = [&](std::uint64_t checked, std::uint64_t) {
+    ++rows_seen;
+    last_checked = checked;
+  };
+  auto flag = std::make_shared<StopFlag>();
+  flag->request();
+  EXPECT_FALSE(build_cost_network(csp, count_rows, stop_on_flag(flag)).has_value());
+  EXPECT_EQ(rows_seen, 0U);
+
+  int asked = 0;
+  const auto after_three_rows =
+      stop_when([&asked] { return ++asked > 3 ? StopReason::kInterrupt : StopReason::kNone; });
+  EXPECT_FALSE(build_cost_network(csp, count_rows, after_three_rows).has_value());
+  EXPECT_EQ(rows_seen, 3U) << "the checks went on past the stop, or stopped before it";
+  EXPECT_LT(last_checked, total);
+
+  rows_seen = 0;
+  const auto whole =
+      build_cost_network(csp, count_rows, stop_on_flag(std::make_shared<StopFlag>()));
+  ASSERT_TRUE(whole.has_value());
+  EXPECT_EQ(last_checked, total);
+  EXPECT_EQ(whole->tuple_count(), build_cost_network(csp).value().tuple_count());
+}
+
 TEST(CostNetwork, PricesEveryPlanAtItsRegraspsAndTopIsAboveThemAll) {
   for (const auto& name : tenon::testing::small_problem_names()) {
     SCOPED_TRACE(name);
     const auto& p = loaded(data_file(name + ".yaml"));
     planners::GraspCsp csp(p.problem, p.domains);
-    const CostNetwork network = build_cost_network(csp);
+    const CostNetwork network = build_cost_network(csp).value();
     EXPECT_EQ(network.top, static_cast<Cost>(csp.slots().size()) + 1);
     const auto result = naive_optimum(csp);
     ASSERT_TRUE(result.best);
@@ -116,7 +149,7 @@ class Toulbar2CrossCheck : public ::testing::TestWithParam<Format> {};
 void expect_toulbar2_agrees(const scene::Problem& problem, const domain::Domains& domains,
                             int expected_regrasps, Format format) {
   planners::GraspCsp csp(problem, domains);
-  const CostNetwork network = build_cost_network(csp);
+  const CostNetwork network = build_cost_network(csp).value();
   tenon::testing::TempFolder folder;
   const std::string file = folder.file(std::string("network.") + std::string(to_string(format)));
   const std::string solution_file = folder.file("solution.txt");
@@ -182,7 +215,7 @@ TEST(Solution, RefusesTextThatIsNotOneIndexPerVariable) {
 TEST(ValueMap, RecordsTheDiscretizationAndEveryDomainSize) {
   const auto& p = loaded(data_file("small_chain.yaml"));
   planners::GraspCsp csp(p.problem, p.domains);
-  const CostNetwork network = build_cost_network(csp);
+  const CostNetwork network = build_cost_network(csp).value();
   const ValueMap map = read_value_map(value_map_json(csp, network, Format::kWcsp), "map");
   EXPECT_EQ(map.problem_name, p.problem.name);
   EXPECT_EQ(map.discretization.base_yaw_step, p.problem.discretization.base_yaw_step);

@@ -18,11 +18,6 @@ struct Command {
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
 
-// From the call on, SIGINT and SIGTERM stop a plan command and keep its best plan (exit 0, or 5
-// when there is none) instead of ending the process. main calls it first thing when the command
-// is `plan`, so that a signal while the arguments are read gives 5, not 130. Idempotent.
-void stop_plan_on_signals();
-
 Command add_domains_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);

@@ -5,12 +5,14 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "tenon/cli/commands.h"
 #include "tenon/cli/domain_report.h"
 #include "tenon/cli/exit_codes.h"
 #include "tenon/cli/parameter_flags.h"
+#include "tenon/cli/signals.h"
 #include "tenon/core/error.h"
 #include "tenon/core/text.h"
 #include "tenon/domain/domain.h"
@@ -107,13 +109,21 @@ class PairProgressLine {
          << 100.0 * static_cast<double>(checked) / static_cast<double>(total) << " %)";
     if (terminal_) {
       std::cerr << "\r\033[K" << line.str() << (done ? "\n" : "") << std::flush;
+      open_line_ = !done;
     } else if (!done) {
       std::cerr << line.str() << "\n";
     }
   }
 
+  // Ends a line left open on a terminal, so that what follows starts on a line of its own.
+  void close_line() {
+    if (open_line_) std::cerr << "\n";
+    open_line_ = false;
+  }
+
  private:
   bool terminal_;
+  bool open_line_ = false;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
@@ -124,8 +134,14 @@ int run_export(const ExportOptions& options) {
   plan::check_output_file(map_file, {options.problem_file, options.out});
   const scene::Problem problem =
       io::load_problem(options.problem_file, options.resolution->given());
+  // main has installed the handlers already; an export run in-process has not.
+  const StopConditionPtr interrupt = interrupt_stop();
   const domain::Domains domains =
-      build_domains_telling(problem, options.threads, options.quiet, nullptr);
+      build_domains_telling(problem, options.threads, options.quiet, interrupt);
+  if (!domains.complete) {
+    std::cerr << "tenon: interrupted while building domains; nothing written\n";
+    return status(ExitCode::kNoPlan);
+  }
   if (report_empty_domains(problem, domains)) return status(ExitCode::kInfeasible);
   const exchange::PairCount pairs = exchange::configuration_pairs(domains);
   check_pair_count(options, problem, pairs);
@@ -136,8 +152,23 @@ int run_export(const ExportOptions& options) {
   }
   planners::GraspCsp csp(problem, domains);
   PairProgressLine progress;
-  const exchange::CostNetwork network = exchange::build_cost_network(
-      csp, options.quiet || pairs.total == 0 ? exchange::PairProgress{} : std::ref(progress));
+  std::uint64_t pairs_checked = 0;
+  const auto tell = [&](std::uint64_t checked, std::uint64_t total) {
+    pairs_checked = checked;
+    if (!options.quiet) progress(checked, total);
+  };
+  const std::optional<exchange::CostNetwork> built =
+      exchange::build_cost_network(csp, tell, interrupt);
+  if (!built) {
+    progress.close_line();
+    std::cerr << "tenon: interrupted after checking "
+              << rough_text(static_cast<double>(pairs_checked)) << " of "
+              << rough_text(static_cast<double>(pairs.total))
+              << " configuration pairs; nothing written\n";
+    return status(ExitCode::kNoPlan);
+  }
+  // From here a signal only raises the flag again: both files are written whole.
+  const exchange::CostNetwork& network = *built;
   plan::write_file_atomically(
       options.out, [&](std::ostream& out) { exchange::write_text(out, network, *format); });
   plan::write_file_atomically(map_file, exchange::value_map_json(csp, network, *format));

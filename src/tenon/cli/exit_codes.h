@@ -12,7 +12,8 @@ enum class ExitCode : int {
   kInvalidInput = 2,  // a problem file, plan file or option that makes no sense
   kInfeasible = 3,    // a variable has an empty domain, or an operation has no solution
   kInvalidPlan = 4,   // `tenon validate` found violations
-  kNoPlan = 5,        // stopped (time limit, Ctrl-C) before any plan existed
+  kNoPlan = 5,        // stopped (time limit, Ctrl-C) before any plan existed, or an export before
+                      // its last check
 };
 
 constexpr ExitCode exit_code_for(ErrorKind kind) {

@@ -6,13 +6,16 @@
 
 #include "tenon/cli/commands.h"
 #include "tenon/cli/exit_codes.h"
+#include "tenon/cli/signals.h"
 #include "tenon/core/error.h"
 #include "tenon/core/version.h"
 
 int main(int argc, char** argv) {
   using tenon::cli::ExitCode;
   using tenon::cli::status;
-  if (argc > 1 && std::string_view(argv[1]) == "plan") tenon::cli::stop_plan_on_signals();
+  if (argc > 1 && (std::string_view(argv[1]) == "plan" || std::string_view(argv[1]) == "export")) {
+    tenon::cli::stop_on_signals();
+  }
   CLI::App app{
       "tenon: multi-robot grasp planning for sequential assembly.\n"
       "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan,\n"

@@ -1,7 +1,5 @@
-#include <signal.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -14,6 +12,7 @@
 #include "tenon/cli/domain_report.h"
 #include "tenon/cli/exit_codes.h"
 #include "tenon/cli/parameter_flags.h"
+#include "tenon/cli/signals.h"
 #include "tenon/core/error.h"
 #include "tenon/core/stop.h"
 #include "tenon/domain/domain.h"
@@ -62,32 +61,6 @@ std::string cost_text(const planners::PlannerResult& result) {
   }
   return text;
 }
-
-// Raised by SIGINT and SIGTERM; the planners poll it through a stop condition.
-std::shared_ptr<StopFlag> g_interrupt;  // NOLINT: a signal handler can reach nothing else
-
-extern "C" void on_interrupt(int) {
-  if (g_interrupt) g_interrupt->request();
-}
-
-}  // namespace
-
-// SIGINT (Ctrl-C) and SIGTERM (timeout, container stops, schedulers) stop the run and keep the
-// best plan, from the first moment of the command until the process ends: a signal at any point,
-// and any number of them, only raises the flag again, so that none can lose the plan while it is
-// written or turn the exit code into a signal's once it is in place.
-void stop_plan_on_signals() {
-  if (g_interrupt) return;
-  g_interrupt = std::make_shared<StopFlag>();
-  struct sigaction action {};
-  action.sa_handler = on_interrupt;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;  // a write under way resumes instead of failing with EINTR
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-namespace {
 
 // The progress line on stderr: redrawn in place on a terminal, plain lines otherwise.
 class ProgressLine final : public planners::PlannerObserver {
@@ -259,7 +232,7 @@ int plan_reachable(const PlanOptions& options, const planners::RunOptions& run,
                    domain::Domains domains) {
   planners::PlannerOptions planner_options = run.planner_options;
   planner_options.threads = options.threads;
-  const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
+  const auto interrupt = interrupt_stop();
   validate::ReachabilityCache proven;  // what every round's check found, by operation
   for (int round = 1, struck = 0;; ++round) {
     auto progress = std::make_shared<planners::PlannerProgress>();
@@ -305,8 +278,8 @@ int plan_reachable(const PlanOptions& options, const planners::RunOptions& run,
 }
 
 int run_plan(const PlanOptions& options) {
-  stop_plan_on_signals();  // main has done so already; a plan command run in-process has not
-  const auto interrupt = stop_on_flag(g_interrupt, StopReason::kInterrupt);
+  // main has installed the handlers already; a plan command run in-process has not.
+  const auto interrupt = interrupt_stop();
   // Before any work: a plan that cannot be written is found out now, not after planning.
   if (!options.out.empty() && options.out != "-") {
     plan::check_output_file(options.out, {options.problem_file, options.options_from});

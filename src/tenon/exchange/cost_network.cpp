@@ -19,7 +19,8 @@ CostFunction hard_binary(std::size_t first, std::size_t second, std::size_t colu
   const auto allowed_count =
       static_cast<std::size_t>(std::count(allowed.begin(), allowed.end(), true));
   const bool list_allowed = allowed_count < allowed.size() - allowed_count;
-  CostFunction function{.scope = {first, second}, .default_cost = list_allowed ? top : 0};
+  CostFunction function{
+      .scope = {first, second}, .default_cost = list_allowed ? top : 0, .values = {}, .costs = {}};
   const std::size_t listed = list_allowed ? allowed_count : allowed.size() - allowed_count;
   function.values.reserve(2 * listed);
   function.costs.reserve(listed);
@@ -82,8 +83,9 @@ std::vector<bool> transfer_agreement(const NetworkVariable& transfer,
   return allowed;
 }
 
-void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network,
-                             const PairProgress& progress) {
+// False when `stop` ended the checks before the last pair.
+bool add_collision_functions(planners::GraspCsp& csp, CostNetwork& network,
+                             const PairProgress& progress, const StopConditionPtr& stop) {
   auto& query = csp.collision_query();
   const std::uint64_t total = configuration_pairs(csp.domains()).total;
   std::uint64_t checked = 0;
@@ -116,12 +118,14 @@ void add_collision_functions(planners::GraspCsp& csp, CostNetwork& network,
           }
           checked += columns;
           if (progress) progress(checked, total);
+          if (stop && stop->should_stop()) return false;
         }
         network.functions.push_back(
             hard_binary(x.index(), y.index(), columns, allowed, network.top));
       }
     }
   }
+  return true;
 }
 
 void add_transfer_functions(const planners::GraspCsp& csp, CostNetwork& network) {
@@ -129,7 +133,7 @@ void add_transfer_functions(const planners::GraspCsp& csp, CostNetwork& network)
     const auto& slot = csp.slot(SlotIndex(s));
     const std::size_t t = csp.domains().variables.size() + s;
     const NetworkVariable& transfer = network.variables[t];
-    CostFunction regrasp{.scope = {t}};
+    CostFunction regrasp{.scope = {t}, .default_cost = 0, .values = {}, .costs = {}};
     regrasp.add({0}, regrasp_cost(csp.problem(), slot.pair));
     network.functions.push_back(std::move(regrasp));
     const auto consumer = identities(csp.domains().variable(slot.consumer_variable));
@@ -208,7 +212,8 @@ Cost regrasp_cost(const scene::Problem& problem, const scene::SequentialPair& pa
   return static_cast<Cost>(cost);
 }
 
-CostNetwork build_cost_network(planners::GraspCsp& csp, const PairProgress& progress) {
+std::optional<CostNetwork> build_cost_network(planners::GraspCsp& csp, const PairProgress& progress,
+                                              const StopConditionPtr& stop) {
   const auto& domains = csp.domains();
   if (!domains.complete) throw Error("the domains were not built to the end; nothing to export");
   if (const auto empty = domains.empty_variables(); !empty.empty()) {
@@ -228,7 +233,8 @@ CostNetwork build_cost_network(planners::GraspCsp& csp, const PairProgress& prog
     network.variables.push_back(transfer_variable(csp, SlotIndex(s)));
     network.top += regrasp_cost(csp.problem(), csp.slot(SlotIndex(s)).pair);
   }
-  add_collision_functions(csp, network, progress);
+  if (stop && stop->should_stop()) return std::nullopt;
+  if (!add_collision_functions(csp, network, progress, stop)) return std::nullopt;
   add_transfer_functions(csp, network);
   return network;
 }

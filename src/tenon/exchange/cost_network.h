@@ -3,10 +3,12 @@
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "tenon/core/stop.h"
 #include "tenon/planners/grasp_csp.h"
 #include "tenon/scene/problem.h"
 
@@ -86,7 +88,11 @@ PairCount configuration_pairs(const domain::Domains& domains);
 using PairProgress = std::function<void(std::uint64_t checked, std::uint64_t total)>;
 
 // Asks the collision query for every pair of values of every two variables of an operation. The
-// domains must be complete and every domain non-empty (throws Error otherwise).
-CostNetwork build_cost_network(planners::GraspCsp& csp, const PairProgress& progress = {});
+// domains must be complete and every domain non-empty (throws Error otherwise). `stop` (may be
+// null) is asked after each value's row; nothing is returned when it ended the checks, so that no
+// part of a network can be written as if it were the whole.
+std::optional<CostNetwork> build_cost_network(planners::GraspCsp& csp,
+                                              const PairProgress& progress = {},
+                                              const StopConditionPtr& stop = nullptr);
 
 }  // namespace tenon::exchange
