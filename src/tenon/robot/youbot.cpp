@@ -71,11 +71,18 @@ struct PlanarSolution {
   bool elbow_down = false;
 };
 
+// An approach pitch phi (0 up, pi/2 horizontal outward, pi down; negative leans back over the
+// joint-1 axis) with its sine and cosine, worked out once: the placement sampler asks about one
+// pitch at hundreds of reaches.
+struct Pitch {
+  explicit Pitch(double angle) : phi(angle), s(std::sin(angle)), c(std::cos(angle)) {}
+  double phi, s, c;
+};
+
 // Wrist-point coordinates in the arm plane relative to the joint-2 axis, for the arm_link_5 origin
-// at horizontal distance `reach` from the joint-1 axis and `height` above kJ1Axis, approach pitch
-// phi (0 up, pi/2 horizontal outward, pi down; negative leans back over the joint-1 axis).
-void wrist_in_plane(double reach, double height, double phi, double& rho, double& zeta) {
-  const double s = std::sin(phi), c = std::cos(phi);
+// at horizontal distance `reach` from the joint-1 axis and `height` above kJ1Axis.
+void wrist_in_plane(double reach, double height, const Pitch& pitch, double& rho, double& zeta) {
+  const double s = pitch.s, c = pitch.c;
   // p5 = W + kWrist a + kWristOffset x4, a = (s, c), x4 = (c, -s) in (radial, up).
   rho = reach - kWrist * s - kWristOffset * c - kShoulderRadial;
   zeta = height - kWrist * c + kWristOffset * s - kShoulderUp;
@@ -89,10 +96,13 @@ int solve_planar(double rho, double zeta, double phi, std::array<PlanarSolution,
   cos3 = std::clamp(cos3, -1.0, 1.0);
   const double bend = std::acos(cos3);
   const double to_wrist = std::atan2(rho, zeta);  // from vertical, positive outward
+  // The elbow-down solution mirrors the elbow-up one: sine and arctangent are odd, cosine even, so
+  // its shoulder offset is exactly the negated one and needs no second evaluation.
+  const double shoulder_offset =
+      std::atan2(kForearm * std::sin(bend), kUpperArm + kForearm * std::cos(bend));
   for (int i = 0; i < 2; ++i) {
     const double theta3 = i == 0 ? bend : -bend;
-    const double theta2 =
-        to_wrist - std::atan2(kForearm * std::sin(theta3), kUpperArm + kForearm * std::cos(theta3));
+    const double theta2 = to_wrist - (i == 0 ? shoulder_offset : -shoulder_offset);
     out[static_cast<std::size_t>(i)] = {theta2, theta3, phi - theta2 - theta3, i == 1};
   }
   return 2;
@@ -370,7 +380,7 @@ void YouBot::solve(const Vec3& p5, const Mat3& R, Emit&& emit) const {
     const bool flipped =
         along < -kDirectionEpsilon || (std::abs(along) <= kDirectionEpsilon && offset.dot(u) < 0);
     double rho = 0, zeta = 0;
-    wrist_in_plane(offset.dot(u), offset.z(), phi, rho, zeta);
+    wrist_in_plane(offset.dot(u), offset.z(), Pitch(phi), rho, zeta);
     const int num_planar = solve_planar(rho, zeta, phi, planar);
     for (int e = 0; e < num_planar; ++e) {
       const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
@@ -434,7 +444,7 @@ bool YouBot::reachable(const Pose& X_WG, const PlanarPose& base) const {
 // c = p5 - sigma * (cos line, sin line), where the reach in the plane is sign * sigma.
 struct ReachFamily {
   double azimuth = 0;
-  double phi = 0;
+  Pitch pitch{0.0};
   double sign = 1;
   bool roll_fits = false;
   double yaw_low = 0;    // lowest base yaw of the window that keeps joint 1 inside its limits
@@ -521,7 +531,7 @@ std::vector<PlanarPose> YouBot::PlacementSampler::sample() {
 
 ReachFamily YouBot::PlacementSampler::make_family(double azimuth, double phi, double sign) const {
   const auto& limits = robot_.limits_;
-  ReachFamily family{azimuth, phi, sign, false, 0, yaw_width_};
+  ReachFamily family{azimuth, Pitch(phi), sign, false, 0, yaw_width_};
   const Vec3 u(std::cos(azimuth), std::sin(azimuth), 0.0);
   const Vec3 n(-u.y(), u.x(), 0.0);
   const Vec3 x4 = std::cos(phi) * u - std::sin(phi) * Vec3::UnitZ();
@@ -535,9 +545,9 @@ bool YouBot::PlacementSampler::planar_fits(const ReachFamily& family, double sig
   if (!family.roll_fits) return false;
   const auto& limits = robot_.limits_;
   double rho = 0, zeta = 0;
-  wrist_in_plane(family.sign * sigma, height_, family.phi, rho, zeta);
+  wrist_in_plane(family.sign * sigma, height_, family.pitch, rho, zeta);
   std::array<PlanarSolution, 2> planar{};
-  const int count = solve_planar(rho, zeta, family.phi, planar);
+  const int count = solve_planar(rho, zeta, family.pitch.phi, planar);
   for (int e = 0; e < count; ++e) {
     const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
     if (fits(s.theta2 + kJ2, limits[1]) && fits(s.theta3 - kJ3, limits[2]) &&
@@ -552,7 +562,7 @@ bool YouBot::PlacementSampler::planar_fits(const ReachFamily& family, double sig
 bool YouBot::PlacementSampler::sigma_range(const ReachFamily& family, double& low,
                                            double& high) const {
   double rho0 = 0, zeta = 0;
-  wrist_in_plane(0.0, height_, family.phi, rho0, zeta);
+  wrist_in_plane(0.0, height_, family.pitch, rho0, zeta);
   const double reach = kUpperArm + kForearm;
   if (std::abs(zeta) > reach) return false;
   const double half = std::sqrt(reach * reach - zeta * zeta);
