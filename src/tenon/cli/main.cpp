@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tenon: multi-robot grasp planning for sequential assembly.\n"
       "Exit codes: 0 success, 1 other failure, 2 invalid input, 3 infeasible, 4 invalid plan,\n"
-      "5 stopped before any plan was found."};
+      "5 stopped before any plan was found, or an export before its last check."};
   app.set_version_flag("--version", std::string("tenon ") + tenon::kVersion);
   app.require_subcommand(1);
 
