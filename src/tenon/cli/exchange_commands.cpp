@@ -66,12 +66,6 @@ std::string read_text(const std::string& path, const std::string& what) {
   return text.str();
 }
 
-domain::Domains domains_of(const scene::Problem& problem, int threads) {
-  domain::DomainOptions options;
-  options.threads = threads;
-  return domain::build_domains(problem, options);
-}
-
 // Refuses an export that would check more configuration pairs than --max-pairs, before any is
 // checked, naming the operation with the most and what to do.
 void check_pair_count(const ExportOptions& options, const scene::Problem& problem,
@@ -209,7 +203,8 @@ int run_import(const ImportOptions& options) {
   const auto solution = exchange::read_solution(read_text(options.solution_file, "solution file"),
                                                 options.solution_file, map.domain_sizes);
   const scene::Problem problem = problem_of_map(options, map);
-  const domain::Domains domains = domains_of(problem, options.threads);
+  const domain::Domains domains =
+      build_domains_telling(problem, options.threads, /*quiet=*/true, nullptr);
   planners::GraspCsp csp(problem, domains);
   const plan::PlanDocument document =
       exchange::plan_from_solution(csp, map, solution, options.solution_file);

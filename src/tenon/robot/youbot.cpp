@@ -89,7 +89,7 @@ void wrist_in_plane(double reach, double height, const Pitch& pitch, double& rho
 }
 
 // Up to two solutions (elbow up: theta3 >= 0, then elbow down). Returns the count.
-int solve_planar(double rho, double zeta, double phi, std::array<PlanarSolution, 2>& out) {
+int solve_planar(double rho, double zeta, const Pitch& pitch, std::array<PlanarSolution, 2>& out) {
   const double d2 = rho * rho + zeta * zeta;
   double cos3 = (d2 - kUpperArm * kUpperArm - kForearm * kForearm) / (2 * kUpperArm * kForearm);
   if (cos3 > 1.0 + 1e-12 || cos3 < -1.0 - 1e-12) return 0;
@@ -103,7 +103,7 @@ int solve_planar(double rho, double zeta, double phi, std::array<PlanarSolution,
   for (int i = 0; i < 2; ++i) {
     const double theta3 = i == 0 ? bend : -bend;
     const double theta2 = to_wrist - (i == 0 ? shoulder_offset : -shoulder_offset);
-    out[static_cast<std::size_t>(i)] = {theta2, theta3, phi - theta2 - theta3, i == 1};
+    out[static_cast<std::size_t>(i)] = {theta2, theta3, pitch.phi - theta2 - theta3, i == 1};
   }
   return 2;
 }
@@ -371,8 +371,8 @@ void YouBot::solve(const Vec3& p5, const Mat3& R, Emit&& emit) const {
     if (n1 == 0) continue;
 
     const double along = approach.dot(u);
-    const double phi = std::atan2(along, approach.z());
-    const Vec3 x4 = std::cos(phi) * u - std::sin(phi) * Vec3::UnitZ();
+    const Pitch pitch(std::atan2(along, approach.z()));
+    const Vec3 x4 = pitch.c * u - pitch.s * Vec3::UnitZ();
     const double theta5 = std::atan2(n.dot(gripper_x), x4.dot(gripper_x));
     const int n5 = shifts_into(kJ5 - theta5, limits_[4], q5s);
     if (n5 == 0) continue;
@@ -380,8 +380,8 @@ void YouBot::solve(const Vec3& p5, const Mat3& R, Emit&& emit) const {
     const bool flipped =
         along < -kDirectionEpsilon || (std::abs(along) <= kDirectionEpsilon && offset.dot(u) < 0);
     double rho = 0, zeta = 0;
-    wrist_in_plane(offset.dot(u), offset.z(), Pitch(phi), rho, zeta);
-    const int num_planar = solve_planar(rho, zeta, phi, planar);
+    wrist_in_plane(offset.dot(u), offset.z(), pitch, rho, zeta);
+    const int num_planar = solve_planar(rho, zeta, pitch, planar);
     for (int e = 0; e < num_planar; ++e) {
       const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
       const int n2 = shifts_into(s.theta2 + kJ2, limits_[1], q2s);
@@ -534,7 +534,7 @@ ReachFamily YouBot::PlacementSampler::make_family(double azimuth, double phi, do
   ReachFamily family{azimuth, Pitch(phi), sign, false, 0, yaw_width_};
   const Vec3 u(std::cos(azimuth), std::sin(azimuth), 0.0);
   const Vec3 n(-u.y(), u.x(), 0.0);
-  const Vec3 x4 = std::cos(phi) * u - std::sin(phi) * Vec3::UnitZ();
+  const Vec3 x4 = family.pitch.c * u - family.pitch.s * Vec3::UnitZ();
   const double theta5 = std::atan2(n.dot(R_.col(0)), x4.dot(R_.col(0)));
   family.roll_fits = fits(kJ5 - theta5, limits[4]);
   family.yaw_low = azimuth - (kJ1 - limits[0].lower) + kPlacementMargin;
@@ -547,7 +547,7 @@ bool YouBot::PlacementSampler::planar_fits(const ReachFamily& family, double sig
   double rho = 0, zeta = 0;
   wrist_in_plane(family.sign * sigma, height_, family.pitch, rho, zeta);
   std::array<PlanarSolution, 2> planar{};
-  const int count = solve_planar(rho, zeta, family.pitch.phi, planar);
+  const int count = solve_planar(rho, zeta, family.pitch, planar);
   for (int e = 0; e < count; ++e) {
     const PlanarSolution& s = planar[static_cast<std::size_t>(e)];
     if (fits(s.theta2 + kJ2, limits[1]) && fits(s.theta3 - kJ3, limits[2]) &&
