@@ -1,8 +1,13 @@
 #include "tenon/robot/youbot.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include "tenon/core/error.h"
 
@@ -108,6 +113,26 @@ int solve_planar(double rho, double zeta, const Pitch& pitch, std::array<PlanarS
   return 2;
 }
 
+// What a line's reach scan (PlacementSampler::feasible_intervals) depends on, to the bit: the
+// wrist point's height, each family's pitch, sign and roll fit, the scanned span and the distance
+// step. Not the line's azimuth nor the grasp's position: grasps along a bar at one height, and every
+// azimuth of a vertical approach, share one scan (the coarse chair's domains scan 2232 lines with
+// 103 different keys).
+struct ReachScanKey {
+  std::array<std::uint64_t, 9> bits{};
+  bool operator==(const ReachScanKey&) const = default;
+};
+
+struct ReachScanKeyHash {
+  std::size_t operator()(const ReachScanKey& key) const {
+    std::uint64_t hash = 1469598103934665603ull;
+    for (const std::uint64_t word : key.bits) hash = (hash ^ word) * 1099511628211ull;
+    return static_cast<std::size_t>(hash);
+  }
+};
+
+using ReachIntervals = std::vector<std::pair<double, double>>;
+
 class YouBot final : public RobotModel {
  public:
   explicit YouBot(const YouBotOptions& options);
@@ -174,6 +199,23 @@ class YouBot final : public RobotModel {
   Pose X_LA0_;                            // arm_link_0 in base_link
   std::array<Joint, kNumJoints> joints_;  // arm_joint_1..5
   Pose X_A5G_;                            // G in arm_link_5
+
+  // Reach scans already made, for any thread: a scan is a pure function of its key, so what is
+  // found here is what the scan would compute. Emptied when it holds kMaxReachScans.
+  std::optional<ReachIntervals> remembered_reach_scan(const ReachScanKey& key) const {
+    const std::lock_guard lock(reach_scans_mutex_);
+    const auto found = reach_scans_.find(key);
+    if (found == reach_scans_.end()) return std::nullopt;
+    return found->second;
+  }
+  void remember_reach_scan(const ReachScanKey& key, const ReachIntervals& intervals) const {
+    const std::lock_guard lock(reach_scans_mutex_);
+    if (reach_scans_.size() >= kMaxReachScans) reach_scans_.clear();
+    reach_scans_.emplace(key, intervals);
+  }
+  static constexpr std::size_t kMaxReachScans = 65536;
+  mutable std::mutex reach_scans_mutex_;
+  mutable std::unordered_map<ReachScanKey, ReachIntervals, ReachScanKeyHash> reach_scans_;
 };
 
 YouBot::YouBot(const YouBotOptions& options) {
@@ -480,7 +522,7 @@ class YouBot::PlacementSampler {
   [[nodiscard]] static bool in_window(double yaw, const ReachFamily& family);
 
   using Families = std::array<ReachFamily, 2>;
-  using Intervals = std::vector<std::pair<double, double>>;
+  using Intervals = ReachIntervals;
   void sample_line(double line_azimuth, const Families& families, bool forward_only);
   [[nodiscard]] bool feasible(const Families& families, double sigma) const {
     return planar_fits(families[0], sigma) || planar_fits(families[1], sigma);
@@ -592,7 +634,17 @@ void YouBot::PlacementSampler::sample_line(double line_azimuth, const Families& 
   }
   if (forward_only) low = std::max(low, 0.0);
   if (!(low < high)) return;
-  sample_intervals(line_azimuth, families, feasible_intervals(families, low, high));
+  const auto bits = [](double value) { return std::bit_cast<std::uint64_t>(value); };
+  const ReachScanKey key{{bits(height_), bits(families[0].pitch.phi), bits(families[1].pitch.phi),
+                          bits(families[0].sign), bits(families[1].sign),
+                          (families[0].roll_fits ? 1u : 0u) | (families[1].roll_fits ? 2u : 0u),
+                          bits(low), bits(high), bits(resolution_.distance_step)}};
+  std::optional<Intervals> intervals = robot_.remembered_reach_scan(key);
+  if (!intervals) {
+    intervals = feasible_intervals(families, low, high);
+    robot_.remember_reach_scan(key, *intervals);
+  }
+  sample_intervals(line_azimuth, families, *intervals);
 }
 
 double YouBot::PlacementSampler::feasible_edge(const Families& families, double outside,
