@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tenon/core/error.h"
@@ -400,6 +401,76 @@ TEST(YouBotBasePlacement, DeterministicAndInvariantToWorldShift) {
     EXPECT_NEAR(shifted[i].x, first[i].x + 1.5, 1e-9);
     EXPECT_NEAR(shifted[i].y, first[i].y - 0.5, 1e-9);
     EXPECT_NEAR(shifted[i].yaw, first[i].yaw, 1e-9);
+  }
+}
+
+void expect_same_placements(const std::vector<PlanarPose>& got,
+                            const std::vector<PlanarPose>& expected, const std::string& context) {
+  ASSERT_EQ(got.size(), expected.size()) << context;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].x, expected[i].x) << context << " placement " << i;
+    EXPECT_EQ(got[i].y, expected[i].y) << context << " placement " << i;
+    EXPECT_EQ(got[i].yaw, expected[i].yaw) << context << " placement " << i;
+  }
+}
+
+// The model remembers each line's reach scan for later gripper poses with the same height and
+// pitch: a shifted pose reads it, and a vertical approach turned about z reads the scans of the
+// same height with other roll fits. Whatever it remembers, from one thread or two at once, each
+// pose gets, to the bit, what a model that never saw another pose computes.
+TEST(YouBotBasePlacement, RememberedReachScansGiveWhatAFreshModelComputes) {
+  const BasePlacementResolution resolution{.distance_step = 0.03, .yaw_step = 15 * kDeg};
+  Rng rng(17);
+  std::vector<Pose> poses;
+  for (int i = 0; i < 24; ++i) {
+    const Target target = random_target(*make_youbot(), rng, i % 2 == 0);
+    poses.push_back(target.X_WG);
+    Pose shifted = target.X_WG;
+    shifted.translation() += Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), 0);
+    poses.push_back(shifted);
+    poses.push_back(make_pose(Vec3::Zero(), rot_z(rng.uniform(-kPi, kPi))) * target.X_WG);
+  }
+  // A horizontal approach with the fingers up and with them down (joint 5 reaches the second
+  // from the flipped branch only): the wrist point is 8 mm lower or higher, so the second is
+  // raised by that and by a few ulps either way, and one of them meets the first's wrist height to
+  // the bit, with the same pitch and other roll fits.
+  for (const double height : {0.15, 0.3}) {
+    poses.push_back(make_pose(Vec3(0.4, -0.2, height), rot_y(kPi / 2)));
+    double raised = height + 0.008;
+    for (int ulp = 0; ulp < 4; ++ulp) raised = std::nextafter(raised, 0.0);
+    for (int ulp = 0; ulp < 9; ++ulp, raised = std::nextafter(raised, 1.0)) {
+      poses.push_back(make_pose(Vec3(0.4, -0.2, raised), rot_y(kPi / 2) * rot_z(kPi)));
+    }
+  }
+  std::vector<std::vector<PlanarPose>> fresh;
+  std::size_t reachable = 0;
+  for (const Pose& X_WG : poses) {
+    fresh.push_back(make_youbot()->base_placements(X_WG, resolution));
+    if (!fresh.back().empty()) ++reachable;
+  }
+  ASSERT_GT(reachable, poses.size() / 2);
+
+  const auto warm = make_youbot();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    expect_same_placements(warm->base_placements(poses[i], resolution), fresh[i],
+                           "one thread, pose " + std::to_string(i));
+  }
+  // Two threads on a new model, in opposite orders, so that each reads scans the other made.
+  const auto shared = make_youbot();
+  std::vector<std::vector<PlanarPose>> forward(poses.size()), backward(poses.size());
+  std::thread other([&] {
+    for (std::size_t i = poses.size(); i-- > 0;) {
+      backward[i] = shared->base_placements(poses[i], resolution);
+    }
+  });
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    forward[i] = shared->base_placements(poses[i], resolution);
+  }
+  other.join();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    expect_same_placements(forward[i], fresh[i], "two threads, pose " + std::to_string(i));
+    expect_same_placements(backward[i], fresh[i],
+                           "two threads, other order, pose " + std::to_string(i));
   }
 }
 

@@ -115,9 +115,9 @@ int solve_planar(double rho, double zeta, const Pitch& pitch, std::array<PlanarS
 
 // What a line's reach scan (PlacementSampler::feasible_intervals) depends on, to the bit: the
 // wrist point's height, each family's pitch, sign and roll fit, the scanned span and the distance
-// step. Not the line's azimuth nor the grasp's position: grasps along a bar at one height, and every
-// azimuth of a vertical approach, share one scan (the coarse chair's domains scan 2232 lines with
-// 103 different keys).
+// step. Not the line's azimuth nor the grasp's position: grasps along a bar at one height, and
+// every azimuth of a vertical approach, share one scan (the coarse chair's domains scan 2232 lines
+// with 103 different keys).
 struct ReachScanKey {
   std::array<std::uint64_t, 9> bits{};
   bool operator==(const ReachScanKey&) const = default;
