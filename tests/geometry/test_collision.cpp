@@ -106,6 +106,82 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
   EXPECT_GT(misses, 2000);
 }
 
+// A box, a cylinder or a cube mesh whose vertices sit off its frame's origin, of random size.
+Shape random_solid(Rng& rng) {
+  switch (rng.below(3)) {
+    case 0:
+      return Box{random_box_size(rng)};
+    case 1:
+      return Cylinder{rng.uniform(0.01, 0.2), rng.uniform(0.02, 0.8)};
+    default: {
+      auto mesh = std::make_shared<TriangleMesh>(*unit_cube_mesh());
+      const Vec3 scale = random_box_size(rng);
+      const Vec3 offset(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+      for (Vec3& vertex : mesh->vertices) vertex = scale.cwiseProduct(vertex) + offset;
+      return std::shared_ptr<const TriangleMesh>(std::move(mesh));
+    }
+  }
+}
+
+// Bodies of boxes, cylinders and off-centre meshes answer as FCL does on their primitives, at
+// random poses and around the contact distance found by bisection on FCL's answer: the oriented
+// bounding boxes that prove pairs apart before FCL is asked never prove apart a pair that
+// touches.
+TEST(Collision, MixedBodiesAgreeWithFclOnEveryPrimitivePair) {
+  Rng rng(24);
+  const auto random_rotation = [&] {
+    return rot_rpy(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+  };
+  int hits = 0, misses = 0, near_hits = 0, near_misses = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    std::vector<Primitive> parts_a, parts_b;
+    for (int i = 0; i < 3; ++i) {
+      parts_a.push_back({random_solid(rng),
+                         make_pose(Vec3(rng.uniform(-0.3, 0.3), 0, 0), random_rotation()), "a"});
+      parts_b.push_back({random_solid(rng),
+                         make_pose(Vec3(0, rng.uniform(-0.3, 0.3), 0), random_rotation()), "b"});
+    }
+    const CollisionBody a("a", parts_a), b("b", parts_b);
+    const Pose X_WA = make_pose(Vec3::Zero(), random_rotation());
+    const Mat3 R_WB = random_rotation();
+    const Vec3 direction =
+        Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+    const auto fcl_at = [&](double distance) {
+      const Pose X_WB = make_pose(distance * direction, R_WB);
+      for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+        for (std::size_t j = 0; j < b.shapes().size(); ++j) {
+          if (intersects(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b.shapes()[j],
+                         X_WB * b.primitives()[j].X_FS)) {
+            return true;
+          }
+        }
+      }
+      return false;
+    };
+    const auto expect_agreement = [&](double distance, int& hit, int& miss) {
+      const bool fcl = fcl_at(distance);
+      ASSERT_EQ(primitives_intersect(a, X_WA, b, make_pose(distance * direction, R_WB)), fcl)
+          << "trial " << trial << ", distance " << distance;
+      (fcl ? hit : miss) += 1;
+    };
+    expect_agreement(rng.uniform(0.0, 2.0), hits, misses);
+    if (trial % 4 != 0) continue;
+    double inside = 0.0, outside = 4.0;
+    if (!fcl_at(inside)) continue;
+    for (int step = 0; step < 40; ++step) {
+      const double middle = (inside + outside) / 2;
+      (fcl_at(middle) ? inside : outside) = middle;
+    }
+    for (const double offset : {-1e-3, -2e-5, 2e-5, 1e-3}) {
+      expect_agreement(outside + offset, near_hits, near_misses);
+    }
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 1000);
+  EXPECT_GT(near_hits, 1000);
+  EXPECT_GT(near_misses, 1000);
+}
+
 // The same on two boxes set face to face, a random gap or overlap of at most 20 micrometres
 // apart, with edges parallel or nearly so: where the shortcuts must leave the answer to FCL.
 TEST(Collision, BoxBodiesAgreeWithFclAtContact) {

@@ -368,12 +368,33 @@ PosedPrimitive pose_primitive(const CollisionBody& body, std::size_t i, const Po
   return posed;
 }
 
+// A shape's own bounding box (in its frame) as an oriented box in the world: its half extents and
+// its centre's pose.
+struct OrientedBox {
+  Vec3 half;
+  Pose X_WO;
+};
+
+OrientedBox oriented_box(const CollisionShape& shape, const Pose& X_WS) {
+  const Aabb& local = shape.local_aabb();
+  Pose X_WO = X_WS;
+  X_WO.translation() = X_WS * ((local.min + local.max) / 2);
+  return {(local.max - local.min) / 2, X_WO};
+}
+
 bool posed_primitives_intersect(const CollisionShape& shape_a, const PosedPrimitive& a,
                                 const CollisionShape& shape_b, const PosedPrimitive& b) {
   if (!a.box.overlaps(b.box)) return false;
   if (a.cuboid != nullptr && b.cuboid != nullptr) {
     if (boxes_apart(a.cuboid->size / 2, a.X_WS, b.cuboid->size / 2, b.X_WS)) return false;
     if (boxes_overlap(a.cuboid->size / 2, a.X_WS, b.cuboid->size / 2, b.X_WS)) return true;
+  } else if (!shape_a.is_half_space() && !shape_b.is_half_space()) {
+    // A cylinder or a mesh lies inside its own bounding box, so boxes proven apart prove the
+    // shapes apart, for the price of a fraction of FCL's cylinder-box or mesh test. World boxes
+    // that overlap often hide oriented boxes that do not: a robot's link beside a part's leg.
+    const OrientedBox box_a = oriented_box(shape_a, a.X_WS);
+    const OrientedBox box_b = oriented_box(shape_b, b.X_WS);
+    if (boxes_apart(box_a.half, box_a.X_WO, box_b.half, box_b.X_WO)) return false;
   }
   return intersects(shape_a, a.X_WS, shape_b, b.X_WS);
 }
