@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "tenon/core/error.h"
+#include "tenon/robot/reachability_map.h"
 
 namespace tenon::robot {
 namespace {
@@ -125,9 +126,8 @@ struct ReachScanKey {
 
 struct ReachScanKeyHash {
   std::size_t operator()(const ReachScanKey& key) const {
-    std::uint64_t hash = 1469598103934665603ull;
-    for (const std::uint64_t word : key.bits) hash = (hash ^ word) * 1099511628211ull;
-    return static_cast<std::size_t>(hash);
+    return static_cast<std::size_t>(
+        fnv1a({reinterpret_cast<const char*>(key.bits.data()), sizeof key.bits}));
   }
 };
 
