@@ -60,6 +60,20 @@ Vec3 random_box_size(Rng& rng) {
   return Vec3(rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6));
 }
 
+// FCL alone, primitive by primitive: the shape-level query has none of the bodies' shortcuts.
+bool fcl_on_some_primitive_pair(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
+                                const Pose& X_WB) {
+  for (std::size_t i = 0; i < a.shapes().size(); ++i) {
+    for (std::size_t j = 0; j < b.shapes().size(); ++j) {
+      if (intersects(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b.shapes()[j],
+                     X_WB * b.primitives()[j].X_FS)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 // Bodies of boxes skip FCL for box pairs that a separating axis proves apart, with or without the
 // bodies' own boxes first. Against FCL on every primitive pair (the shape-level query has no such
 // shortcut), on random poses, many of them near contact and some with aligned edges, where a
@@ -91,13 +105,7 @@ TEST(Collision, BoxBodiesAgreeWithFclOnEveryPrimitivePair) {
     const Pose X_WB = make_pose(
         Vec3(reach * std::cos(heading), reach * std::sin(heading), rng.uniform(-0.3, 0.3)),
         random_rotation(aligned));
-    bool any_pair = false;
-    for (std::size_t i = 0; i < a.shapes().size(); ++i) {
-      for (std::size_t j = 0; j < b.shapes().size(); ++j) {
-        any_pair = any_pair || intersects(a.shapes()[i], X_WA * a.primitives()[i].X_FS,
-                                          b.shapes()[j], X_WB * b.primitives()[j].X_FS);
-      }
-    }
+    const bool any_pair = fcl_on_some_primitive_pair(a, X_WA, b, X_WB);
     ASSERT_EQ(intersects(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
     ASSERT_EQ(primitives_intersect(a, X_WA, b, X_WB), any_pair) << "trial " << trial;
     (any_pair ? hits : misses) += 1;
@@ -147,16 +155,7 @@ TEST(Collision, MixedBodiesAgreeWithFclOnEveryPrimitivePair) {
     const Vec3 direction =
         Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
     const auto fcl_at = [&](double distance) {
-      const Pose X_WB = make_pose(distance * direction, R_WB);
-      for (std::size_t i = 0; i < a.shapes().size(); ++i) {
-        for (std::size_t j = 0; j < b.shapes().size(); ++j) {
-          if (intersects(a.shapes()[i], X_WA * a.primitives()[i].X_FS, b.shapes()[j],
-                         X_WB * b.primitives()[j].X_FS)) {
-            return true;
-          }
-        }
-      }
-      return false;
+      return fcl_on_some_primitive_pair(a, X_WA, b, make_pose(distance * direction, R_WB));
     };
     const auto expect_agreement = [&](double distance, int& hit, int& miss) {
       const bool fcl = fcl_at(distance);
