@@ -365,6 +365,7 @@ bool TreeSolver::keep_every_link() {
   }
   if (memo != nullptr && !memo->rows) memo->rows = std::make_shared<KeepEveryLinkRowStore>();
   keep_all_rows_ = memo != nullptr ? memo->rows : std::make_shared<KeepEveryLinkRowStore>();
+  bool cut_short = false;  // some pass ran out of its work
   for (const bool thorough : {false, true}) {
     keep_all_thorough_ = thorough;
     // The pass works on the memo's answers and hands them back, grown, once the plan is read off.
@@ -381,12 +382,14 @@ bool TreeSolver::keep_every_link() {
       if (values) read_off_kept(c, *values, plan);
       kept = values.has_value();
     }
+    cut_short = cut_short || keep_all_work_ >= keep_all_limit_;
     // Whether work is left for the second pass goes by the whole budget, not the first's share.
     keep_all_limit_ = options_.keep_every_link_work;
     if (remembered != nullptr) kept_.swap(*remembered);
     if (kept || keep_all_spent() || !options_.keep_every_link_thorough) break;
     kept_.clear();
   }
+  outcome_.keep_every_link_exhausted = !kept && !cut_short && !keep_all_stopped_;
   if (kept) {
     const double cost = tree_cost(tree_, plan);
     if (!outcome_.best || cost < outcome_.cost) {

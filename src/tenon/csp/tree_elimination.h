@@ -142,6 +142,9 @@ struct TreeOutcome {
   std::uint64_t compatibility_checks = 0;
   // Clusters whose tables the elimination finished (0 when a plan was optimal before any).
   std::size_t clusters_eliminated = 0;
+  // The search for a plan keeping every link ran to its end and found none, no pass cut short by
+  // its work: from the same known plans it finds none with any work.
+  bool keep_every_link_exhausted = false;
 };
 
 // Cluster-tree elimination from the leaves to the root (Dechter's bucket-tree scheme on the

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <limits>
 
 #include "tenon/core/parallel.h"
 #include "tenon/csp/tree_elimination.h"
@@ -236,11 +237,18 @@ class ExactPlanner final : public Planner {
     return outcome;
   }
 
+  // What a search for a plan keeping every link from the warm start's best plan came to.
+  enum class ProbeResult {
+    kFound,        // a plan keeping every link, offered to the run
+    kOutOfWork,    // none within its work: more work may find one
+    kNoneFromHere  // none, and it ran to its end: no more work from this plan finds one
+  };
+
   // The search for a plan keeping every link, from the warm start's best plan, within `work`
-  // compatibility checks and search nodes; true when it found one (offered to the run). The
-  // warm start waits for it, so its second pass revises large domains on every core.
-  static bool keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t work,
-                                   const std::shared_ptr<csp::KeepEveryLinkMemo>& memo) {
+  // compatibility checks and search nodes. The warm start waits for it, so its second pass
+  // revises large domains on every core.
+  static ProbeResult keep_every_link_from(Run& run, const csp::Assignment& best, std::uint64_t work,
+                                          const std::shared_ptr<csp::KeepEveryLinkMemo>& memo) {
     csp::TreeSolveOptions options = tree_options(run);
     options.keep_every_link_memo = memo;
     options.threads = thread_count(run.options.threads);
@@ -253,7 +261,10 @@ class ExactPlanner final : public Planner {
     options.keep_every_link_thorough = broken * kCloseShare <= run.csp.potential_transfers();
     options.keep_every_link_dive_share = kCloseDiveShare;
     const csp::TreeOutcome outcome = solve_grasp_tree(run, options);
-    return outcome.status == csp::TreeStatus::kOptimal && outcome.cost == 0.0;
+    if (outcome.status == csp::TreeStatus::kOptimal && outcome.cost == 0.0) {
+      return ProbeResult::kFound;
+    }
+    return outcome.keep_every_link_exhausted ? ProbeResult::kNoneFromHere : ProbeResult::kOutOfWork;
   }
 
   // The outer run's stop for the warm start, which also passes the inner run's new work on to the
@@ -263,9 +274,10 @@ class ExactPlanner final : public Planner {
   // Once the warm start has answered as many collision questions (kMemoHitsPerQuestion) since its
   // last better plan as up to it, it pauses for the search for a plan keeping every link
   // (`probe`, from that plan, within half as many compatibility checks and search nodes as the
-  // questions so far) and ends if that search found one; the next pause comes after twice as many
-  // again, or after as many as up to the next better plan. The probes' work then stays within about
-  // as many as the warm start's questions. Min-conflicts finds the staircases' plans fast but
+  // questions so far) and ends if that search found one. After one that ran out of work, the next
+  // pause comes after a quarter of the questions up to that plan, with twice the last one's work;
+  // after one that ran to its end, none comes before a better plan, which brings its own pause
+  // after as many questions as up to it. Min-conflicts finds the staircases' plans fast but
   // stalls a few regrasps short on the larger grids, where the row changes need a grasp passed
   // along through several operations; there the search for a plan keeping every link, from the
   // stalled plan, finds one.
@@ -276,7 +288,7 @@ class ExactPlanner final : public Planner {
   // that the plan does not depend on the machine.
   class WarmStartStop final : public StopCondition {
    public:
-    using Probe = std::function<bool(std::uint64_t work)>;
+    using Probe = std::function<ProbeResult(std::uint64_t work)>;
     WarmStartStop(Run& outer, std::shared_ptr<const PlannerProgress> inner, Probe probe)
         : outer_(outer), inner_(std::move(inner)), probe_(std::move(probe)), start_(answered()) {}
 
@@ -294,11 +306,22 @@ class ExactPlanner final : public Planner {
       const std::uint64_t stalled = since - at_last_better_;
       const std::uint64_t patience = outer_.options.warm_start_patience;
       if (patience != 0 && stalled > patience * at_last_better_) return StopReason::kBudget;
-      if (probe_ && stalled > probe_after_ * at_last_better_) {
-        probe_after_ *= 2;
+      if (probe_ && stalled > next_pause_) {
+        // The first probe from a plan gets half the questions so far, each later one twice the
+        // last, all of them together at most kProbesPerQuestion times the questions.
+        const std::uint64_t cap = kProbesPerQuestion * since;
+        const std::uint64_t work = std::min(next_probe_work_ != 0 ? next_probe_work_ : since / 2,
+                                            cap > probe_budgets_ ? cap - probe_budgets_ : 0);
+        next_pause_ = stalled + at_last_better_ / kQuestionsBetweenProbes;
+        if (work == 0) return StopReason::kNone;
+        probe_budgets_ += work;
+        next_probe_work_ = 2 * work;
         const std::uint64_t before = answered();
-        kept_every_link_ = probe_(since / kProbeShare);
+        const ProbeResult result = probe_(work);
         probed_ += answered() - before;
+        kept_every_link_ = result == ProbeResult::kFound;
+        // It would ask the same again from the same memo and find nothing again.
+        if (result == ProbeResult::kNoneFromHere) next_pause_ = kNever;
         if (kept_every_link_) return StopReason::kBudget;
         return outer_.stop_reason();
       }
@@ -308,7 +331,8 @@ class ExactPlanner final : public Planner {
     void improved() {
       improved_ = true;
       at_last_better_ = answered_since_start();
-      probe_after_ = 1;
+      next_pause_ = at_last_better_;
+      next_probe_work_ = 0;
     }
     // The collision questions the warm start answered since it began, the probes' not counted.
     [[nodiscard]] std::uint64_t answered_since_start() const {
@@ -318,7 +342,15 @@ class ExactPlanner final : public Planner {
     [[nodiscard]] bool kept_every_link() const { return kept_every_link_; }
 
    private:
-    static constexpr std::uint64_t kProbeShare = 2;  // the questions so far per check
+    // After a probe that ran out of work, min-conflicts answers one in this many of the
+    // questions up to the plan before the next probe: on Grid-3x3 (seeds 1 to 6) no plan close
+    // enough for the second pass got better after its first probe, every plan keeping every link
+    // came from a probe, and a probe from the same plan skips what the last one's memo holds.
+    static constexpr std::uint64_t kQuestionsBetweenProbes = 4;
+    // So that a close plan with no plan keeping every link behind it (a link no grasp can keep)
+    // does not spend the warm start on ever larger probes.
+    static constexpr std::uint64_t kProbesPerQuestion = 4;
+    static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
     // A memo hit counts as a quarter of a question asked afresh: once stalled, min-conflicts
     // mostly asks again what it asked before, and counting fresh questions alone let it run on for
     // seconds of memo hits before a pause (the coarse Grid-2x2 with seed 7: 2.8 s, against 0.2 s
@@ -336,7 +368,9 @@ class ExactPlanner final : public Planner {
     std::uint64_t start_;
     std::uint64_t at_last_better_ = 0;
     bool improved_ = false;
-    mutable std::uint64_t probe_after_ = 1;
+    mutable std::uint64_t next_pause_ = 0;
+    mutable std::uint64_t next_probe_work_ = 0;
+    mutable std::uint64_t probe_budgets_ = 0;
     mutable std::uint64_t probed_ = 0;
     mutable bool kept_every_link_ = false;
     mutable std::uint64_t calls_seen_ = 0, nodes_seen_ = 0;
