@@ -479,6 +479,38 @@ TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkAloneFindsOneOrStopsWitho
   EXPECT_THROW(solve_tree(t->tree, without_plan), Error);
 }
 
+// The search for a plan keeping every link says when it ran to its end without finding one, so
+// that a caller asks no more from the same plan: then no budget finds one, and no search cut short
+// by its budget says so.
+TEST(TreeElimination, TheSearchForAPlanKeepingEveryLinkSaysWhenMoreWorkCannotHelp) {
+  Rng rng(39);
+  int exhausted = 0, cut_short = 0;
+  for_each_search_trial(rng, 400, /*costly=*/true, [&](const SearchTrial& drawn) {
+    const auto& t = drawn.t;
+    TreeSolveOptions options = drawn.keep_every_link_only();
+    const TreeOutcome roomy = solve_tree(t->tree, options);
+    if (roomy.status == TreeStatus::kOptimal) {
+      EXPECT_FALSE(roomy.keep_every_link_exhausted);
+    } else {
+      // These domains are small enough for the whole search to fit its default budget.
+      EXPECT_TRUE(roomy.keep_every_link_exhausted);
+      EXPECT_FALSE(t->some_solution_keeps_every_link(drawn.solutions));
+      options.keep_every_link_work *= 4;
+      EXPECT_NE(solve_tree(t->tree, options).status, TreeStatus::kOptimal);
+      ++exhausted;
+    }
+    const std::uint64_t work = roomy.compatibility_checks + roomy.nodes;
+    if (work < 2) return;
+    options.keep_every_link_work = work / 2;
+    const TreeOutcome cut = solve_tree(t->tree, options);
+    if (cut.status == TreeStatus::kOptimal) return;
+    EXPECT_FALSE(cut.keep_every_link_exhausted);
+    ++cut_short;
+  });
+  EXPECT_GT(exhausted, 40);
+  EXPECT_GT(cut_short, 40);
+}
+
 // Asked again and again with a small budget and a memo, the search for a plan keeping every link
 // goes on where the last call stopped: it finds the plan a fresh search with room finds, where a
 // fresh search with the small budget finds none. A memo from another plan is dropped.
