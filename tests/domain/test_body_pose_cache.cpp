@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <map>
-#include <variant>
 
 #include "tenon/core/random.h"
 #include "tenon/domain/body_pose_cache.h"
@@ -22,26 +21,12 @@ const Stairs& stairs() {
   return instance;
 }
 
-// The cache's posed robot against the bodies domain building posed: the same boxes, and each
-// primitive where its body's pose puts it.
-void expect_same_bodies(const robot::PosedRobot& a, const robot::WorldBodies& b,
-                        const robot::RobotModel& model) {
-  const auto bodies = model.bodies();
-  ASSERT_EQ(a.body_aabbs.size(), b.X_WB.size());
-  ASSERT_EQ(a.first_primitive.size(), bodies.size() + 1);
-  for (std::size_t i = 0; i < b.X_WB.size(); ++i) {
+void expect_same_bodies(const robot::WorldBodies& a, const robot::WorldBodies& b) {
+  ASSERT_EQ(a.X_WB.size(), b.X_WB.size());
+  for (std::size_t i = 0; i < a.X_WB.size(); ++i) {
+    EXPECT_EQ(a.X_WB[i].matrix(), b.X_WB[i].matrix());
     EXPECT_EQ(a.body_aabbs[i].min, b.body_aabbs[i].min);
     EXPECT_EQ(a.body_aabbs[i].max, b.body_aabbs[i].max);
-    const auto& primitives = bodies[i].geometry.primitives();
-    ASSERT_EQ(a.first_primitive[i + 1] - a.first_primitive[i], primitives.size());
-    for (std::size_t k = 0; k < primitives.size(); ++k) {
-      const auto& posed = a.primitives[a.first_primitive[i] + k];
-      const Pose X_WS = b.X_WB[i] * primitives[k].X_FS;
-      EXPECT_EQ(posed.X_WS.linear(), X_WS.linear());
-      EXPECT_EQ(posed.X_WS.translation(), X_WS.translation());
-      EXPECT_EQ(posed.cuboid != nullptr,
-                std::holds_alternative<geometry::Box>(primitives[k].shape));
-    }
   }
   EXPECT_EQ(a.robot_aabb.min, b.robot_aabb.min);
   EXPECT_EQ(a.robot_aabb.max, b.robot_aabb.max);
@@ -58,7 +43,7 @@ TEST(BodyPoseCache, PosesEveryValueAsDomainBuildingDidWhateverTheCapacity) {
     const auto& variable = s.domains.variables[rng.index(s.domains.variables.size())];
     const ValueId u(rng.index(variable.values.size()));
     world.world_bodies(variable.values[u.index()].q, expected);
-    expect_same_bodies(small.bodies(variable.id, u), expected, model);
+    expect_same_bodies(small.bodies(variable.id, u), expected);
     // The box the domain keeps is the one the cache recomputes.
     EXPECT_EQ(small.bodies(variable.id, u).robot_aabb.min, variable.robot_aabbs[u.index()].min);
   }
@@ -74,12 +59,9 @@ TEST(BodyPoseCache, StandsTheRobotsOnTheDomainsFloor) {
   const VariableId x = s.domains.variables.front().id;
   const auto& low = on_floor.bodies(x, ValueId(0));
   const auto& high = raised.bodies(x, ValueId(0));
-  ASSERT_FALSE(low.primitives.empty());
-  for (std::size_t k = 0; k < low.primitives.size(); ++k) {
-    EXPECT_DOUBLE_EQ(high.primitives[k].X_WS.translation().z(),
-                     low.primitives[k].X_WS.translation().z() + 0.25);
+  for (std::size_t b = 0; b < low.X_WB.size(); ++b) {
+    EXPECT_DOUBLE_EQ(high.X_WB[b].translation().z(), low.X_WB[b].translation().z() + 0.25);
   }
-  EXPECT_DOUBLE_EQ(high.robot_aabb.min.z(), low.robot_aabb.min.z() + 0.25);
 }
 
 TEST(BodyPoseCache, KeepsTheMostRecentlyUsedValues) {

@@ -43,7 +43,7 @@ void BodyPoseCache::push_front(std::int32_t e) {
   if (tail_ < 0) tail_ = e;
 }
 
-const robot::PosedRobot& BodyPoseCache::bodies(VariableId x, ValueId u) {
+const robot::WorldBodies& BodyPoseCache::bodies(VariableId x, ValueId u) {
   const std::size_t value = first_value_.at(x.index()) + u.index();
   if (const std::int32_t e = slot_of_.at(value); e >= 0) {
     if (e != head_) {
@@ -64,7 +64,7 @@ const robot::PosedRobot& BodyPoseCache::bodies(VariableId x, ValueId u) {
   }
   Entry& entry = entries_[static_cast<std::size_t>(e)];
   entry.value = value;
-  world_.pose_for_collision(domains_.variable(x).values.at(u.index()).q, entry.bodies, X_WB_);
+  world_.world_bodies(domains_.variable(x).values.at(u.index()).q, entry.bodies);
   push_front(e);
   slot_of_[value] = e;
   return entry.bodies;

@@ -10,18 +10,17 @@
 
 namespace tenon::domain {
 
-// The robot posed for collision tests (robot::PosedRobot) for values of the domains, recomputed
-// from the value's configuration when asked and kept for the most recently used values only (least
-// recently used out first). Domains keep one AABB per value and nothing posed: at 13 bodies a
-// youBot value's posed primitives and boxes take about 3 KB, so keeping all of them would cost
-// gigabytes on large problems, while a narrow-phase check needs only the two robots it compares.
-// Recomputing is bit for bit what domain building computed, so answers do not depend on the
-// capacity.
+// The robot's bodies posed in the world for values of the domains, recomputed from the value's
+// configuration when asked and kept for the most recently used values only (least recently used
+// out first). Domains keep one AABB per value and no body poses: at 13 bodies a youBot value's
+// poses and boxes take about 2.3 KB, so keeping all of them cost gigabytes on large problems,
+// while a narrow-phase check needs only the two robots it compares. Recomputing is bit for bit
+// what domain building computed, so answers do not depend on the capacity.
 //
 // Not thread-safe: one per thread. The Domains and the model must outlive it.
 class BodyPoseCache {
  public:
-  // About 100 MB for the youBot (13 bodies): enough for the values a five-robot operation of the
+  // About 80 MB for the youBot (13 bodies): enough for the values a five-robot operation of the
   // grids keeps comparing, so that posing them again costs little.
   static constexpr std::size_t kDefaultCapacity = 32768;
 
@@ -29,8 +28,8 @@ class BodyPoseCache {
   BodyPoseCache(const Domains& domains, const robot::RobotModel& model,
                 std::size_t capacity = kDefaultCapacity);
 
-  // Value u of x posed. The reference stays valid until the second call after this one.
-  const robot::PosedRobot& bodies(VariableId x, ValueId u);
+  // The bodies of value u of x. The reference stays valid until the second call after this one.
+  const robot::WorldBodies& bodies(VariableId x, ValueId u);
 
   [[nodiscard]] std::size_t capacity() const { return capacity_; }
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
@@ -44,14 +43,13 @@ class BodyPoseCache {
   struct Entry {
     std::size_t value = 0;  // flat index of the value it holds
     std::int32_t previous = -1, next = -1;
-    robot::PosedRobot bodies;
+    robot::WorldBodies bodies;
   };
   void unlink(std::int32_t e);
   void push_front(std::int32_t e);
 
   const Domains& domains_;
   robot::RobotInWorld world_;
-  std::vector<Pose> X_WB_;  // room for posing a value
   std::size_t capacity_;
   std::vector<std::size_t> first_value_;  // per variable, into slot_of_
   std::vector<std::int32_t> slot_of_;     // per value: its entry, or -1

@@ -150,15 +150,14 @@ void RobotCollisionQuery::remember(PairTable& memo, std::size_t cell, bool colli
 
 bool RobotCollisionQuery::collide_uncached(VariableId x, ValueId u, VariableId y, ValueId v) const {
   if (!robots_overlap(x, u, y, v)) return false;
-  robot::PosedRobot posed_u, posed_v;
-  pose_uncached(x, u, posed_u);
-  pose_uncached(y, v, posed_v);
+  robot::WorldBodies posed_u, posed_v;
+  world_.world_bodies(domains_.variable(x).values.at(u.index()).q, posed_u);
+  world_.world_bodies(domains_.variable(y).values.at(v.index()).q, posed_v);
   return bodies_collide(posed_u, posed_v);
 }
 
-void RobotCollisionQuery::pose_uncached(VariableId x, ValueId u, robot::PosedRobot& posed) const {
-  std::vector<Pose> X_WB;
-  world_.pose_for_collision(domains_.variable(x).values.at(u.index()).q, posed, X_WB);
+void RobotCollisionQuery::pose_uncached(VariableId x, ValueId u, robot::WorldBodies& posed) const {
+  world_.world_bodies(domains_.variable(x).values.at(u.index()).q, posed);
 }
 
 void RobotCollisionQuery::count_external(const Statistics& answered) {
@@ -174,30 +173,22 @@ bool RobotCollisionQuery::robots_overlap(VariableId x, ValueId u, VariableId y, 
 }
 
 bool RobotCollisionQuery::narrow_phase(VariableId x, ValueId u, VariableId y, ValueId v) const {
-  const robot::PosedRobot& posed_u = poses_.bodies(x, u);
+  const robot::WorldBodies& posed_u = poses_.bodies(x, u);
   return bodies_collide(posed_u, poses_.bodies(y, v));
 }
 
-bool RobotCollisionQuery::bodies_collide(const robot::PosedRobot& posed_u,
-                                         const robot::PosedRobot& posed_v) const {
+bool RobotCollisionQuery::bodies_collide(const robot::WorldBodies& posed_u,
+                                         const robot::WorldBodies& posed_v) const {
   const auto bodies = model_.bodies();
   for (std::size_t i = 0; i < bodies_; ++i) {
     const auto& box_i = posed_u.body_aabbs[i];
     if (!box_i.overlaps(posed_v.robot_aabb)) continue;
-    const auto& shapes_i = bodies[i].geometry.shapes();
-    const std::uint32_t first_i = posed_u.first_primitive[i];
     for (std::size_t j = 0; j < bodies_; ++j) {
       if (!box_i.overlaps(posed_v.body_aabbs[j])) continue;
       // The bodies' world boxes overlap (above): only their primitives are left to compare.
-      const auto& shapes_j = bodies[j].geometry.shapes();
-      const std::uint32_t first_j = posed_v.first_primitive[j];
-      for (std::size_t a = 0; a < shapes_i.size(); ++a) {
-        for (std::size_t b = 0; b < shapes_j.size(); ++b) {
-          if (geometry::posed_primitives_intersect(shapes_i[a], posed_u.primitives[first_i + a],
-                                                   shapes_j[b], posed_v.primitives[first_j + b])) {
-            return true;
-          }
-        }
+      if (geometry::primitives_intersect(bodies[i].geometry, posed_u.X_WB[i], bodies[j].geometry,
+                                         posed_v.X_WB[j])) {
+        return true;
       }
     }
   }

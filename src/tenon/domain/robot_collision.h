@@ -60,9 +60,9 @@ class RobotCollisionQuery {
   // (the exact planner's compatibility rows): the whole-robot box test, the posing of one value,
   // and the narrow phase on two posed robots. Thread-safe.
   [[nodiscard]] bool robots_overlap(VariableId x, ValueId u, VariableId y, ValueId v) const;
-  void pose_uncached(VariableId x, ValueId u, robot::PosedRobot& posed) const;
-  [[nodiscard]] bool bodies_collide(const robot::PosedRobot& posed_u,
-                                    const robot::PosedRobot& posed_v) const;
+  void pose_uncached(VariableId x, ValueId u, robot::WorldBodies& posed) const;
+  [[nodiscard]] bool bodies_collide(const robot::WorldBodies& posed_u,
+                                    const robot::WorldBodies& posed_v) const;
 
   struct Statistics {
     std::uint64_t queries = 0;

@@ -99,9 +99,9 @@ bool add_collision_functions(planners::GraspCsp& csp, CostNetwork& network,
         std::vector<bool> allowed(rows * columns, true);
         // Each value posed once per pair of variables, and only when some box overlaps: asking
         // collide_uncached pair by pair posed both robots for every pair past the broad phase.
-        std::vector<robot::PosedRobot> posed_y(columns);
+        std::vector<robot::WorldBodies> posed_y(columns);
         std::vector<char> is_posed_y(columns, 0);
-        robot::PosedRobot posed_u;
+        robot::WorldBodies posed_u;
         for (std::size_t u = 0; u < rows; ++u) {
           bool is_posed_u = false;
           for (std::size_t v = 0; v < columns; ++v) {

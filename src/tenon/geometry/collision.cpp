@@ -47,9 +47,7 @@ constexpr double kParallelSlack = 1e-9;
 // 15 of the two boxes; false when no axis proves it, for FCL to decide. Most box pairs of two
 // posed robots whose bounding boxes overlap are apart, and proving it here costs a fraction of
 // FCL's box-box test, which also computes contact points.
-// Templates for the posed primitives' compact poses: only linear() and translation() are read.
-template <class PoseA, class PoseB>
-bool boxes_apart(const Vec3& half_a, const PoseA& X_WA, const Vec3& half_b, const PoseB& X_WB) {
+bool boxes_apart(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const Pose& X_WB) {
   const Mat3 R = X_WA.linear().transpose() * X_WB.linear();
   const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
   const Mat3 absR = (R.cwiseAbs().array() + kParallelSlack).matrix();
@@ -85,8 +83,7 @@ constexpr double kParallelSine = 1e-6;
 // means that two boxes intersect). False proves nothing, for FCL to decide. Most box pairs that
 // a separating axis does not prove apart overlap by far, and FCL's box-box test, which also
 // builds contact points in a vector it allocates, took a tenth of a grid run.
-template <class PoseA, class PoseB>
-bool boxes_overlap(const Vec3& half_a, const PoseA& X_WA, const Vec3& half_b, const PoseB& X_WB) {
+bool boxes_overlap(const Vec3& half_a, const Pose& X_WA, const Vec3& half_b, const Pose& X_WB) {
   const Mat3 R = X_WA.linear().transpose() * X_WB.linear();
   const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
   const Mat3 absR = R.cwiseAbs();
@@ -355,40 +352,35 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
 
 namespace {
 
+// A primitive posed in the world, its world box, and its shape when that is a box (for the
+// separating-axis shortcuts).
+struct PosedPrimitive {
+  Pose X_WS;
+  Aabb box;
+  const Box* cuboid = nullptr;
+};
+
 PosedPrimitive pose_primitive(const CollisionBody& body, std::size_t i, const Pose& X_WB) {
   PosedPrimitive posed;
-  const Pose X_WS = X_WB * body.primitives()[i].X_FS;
-  posed.X_WS.linear() = X_WS.linear();
-  posed.X_WS.translation() = X_WS.translation();
-  posed.box = body.shapes()[i].local_aabb().transformed(X_WS);
+  posed.X_WS = X_WB * body.primitives()[i].X_FS;
+  posed.box = body.shapes()[i].local_aabb().transformed(posed.X_WS);
   posed.cuboid = std::get_if<Box>(&body.primitives()[i].shape);
   return posed;
 }
 
 // A shape's own bounding box (in its frame) as an oriented box in the world: its half extents and
 // its centre's pose.
-using CompactPose = decltype(PosedPrimitive::X_WS);
-
 struct OrientedBox {
   Vec3 half;
-  CompactPose X_WO;
+  Pose X_WO;
 };
 
-OrientedBox oriented_box(const CollisionShape& shape, const CompactPose& X_WS) {
+OrientedBox oriented_box(const CollisionShape& shape, const Pose& X_WS) {
   const Aabb& local = shape.local_aabb();
-  CompactPose X_WO = X_WS;
+  Pose X_WO = X_WS;
   X_WO.translation() = X_WS * ((local.min + local.max) / 2);
   return {(local.max - local.min) / 2, X_WO};
 }
-
-Pose full_pose(const CompactPose& X) {
-  Pose full = Pose::Identity();
-  full.linear() = X.linear();
-  full.translation() = X.translation();
-  return full;
-}
-
-}  // namespace
 
 bool posed_primitives_intersect(const CollisionShape& shape_a, const PosedPrimitive& a,
                                 const CollisionShape& shape_b, const PosedPrimitive& b) {
@@ -404,14 +396,10 @@ bool posed_primitives_intersect(const CollisionShape& shape_a, const PosedPrimit
     const OrientedBox box_b = oriented_box(shape_b, b.X_WS);
     if (boxes_apart(box_a.half, box_a.X_WO, box_b.half, box_b.X_WO)) return false;
   }
-  return intersects(shape_a, full_pose(a.X_WS), shape_b, full_pose(b.X_WS));
+  return intersects(shape_a, a.X_WS, shape_b, b.X_WS);
 }
 
-void append_posed_primitives(const CollisionBody& body, const Pose& X_WB,
-                             std::vector<PosedPrimitive>& posed) {
-  for (std::size_t i = 0; i < body.shapes().size(); ++i)
-    posed.push_back(pose_primitive(body, i, X_WB));
-}
+}  // namespace
 
 bool primitives_intersect(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
                           const Pose& X_WB) {

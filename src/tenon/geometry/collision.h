@@ -65,23 +65,6 @@ bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b
 // The same without the bodies' own boxes, for a caller that has found them overlapping already.
 bool primitives_intersect(const CollisionBody& a, const Pose& X_WA, const CollisionBody& b,
                           const Pose& X_WB);
-// One primitive of a body posed in the world: its pose, its world box, and its shape when that is
-// a box (for the separating-axis shortcuts). A caller that tests one pose of a body against many
-// poses of others poses its primitives once (append_posed_primitives) and asks
-// posed_primitives_intersect for each pair, which multiplies no poses.
-struct PosedPrimitive {
-  // The pose without Pose's constant last row: a quarter of a posed robot's bytes fewer, and the
-  // same numbers.
-  Eigen::Transform<double, 3, Eigen::AffineCompact> X_WS;
-  Aabb box;
-  const Box* cuboid = nullptr;  // into the body's primitives, which must outlive it
-};
-// body's primitives at X_WB, in the body's order, appended to `posed`.
-void append_posed_primitives(const CollisionBody& body, const Pose& X_WB,
-                             std::vector<PosedPrimitive>& posed);
-// The test primitives_intersect makes for one pair: the same answer, bit for bit.
-bool posed_primitives_intersect(const CollisionShape& shape_a, const PosedPrimitive& a,
-                                const CollisionShape& shape_b, const PosedPrimitive& b);
 // Body against a single shape (e.g. the floor).
 bool intersects(const CollisionBody& a, const Pose& X_WA, const CollisionShape& b,
                 const Pose& X_WB);

@@ -16,7 +16,7 @@ namespace tenon::planners {
 namespace {
 
 // Robots posed on first use and kept for the variables of the operations being solved, at most
-// kCapacity values at once (about 3 KB each for the youBot); past that a value is posed again
+// kCapacity values at once (about 2.3 KB each for the youBot); past that a value is posed again
 // for each row that needs it. Thread-safe: a slot is published once, by compare-and-swap.
 class PosedValues {
  public:
@@ -25,7 +25,7 @@ class PosedValues {
   PosedValues(const domain::RobotCollisionQuery& query, const domain::Domains& domains)
       : query_(query), slots_(domains.variables.size()) {
     for (std::size_t x = 0; x < slots_.size(); ++x) {
-      slots_[x] = std::vector<std::atomic<robot::PosedRobot*>>(domains.variables[x].values.size());
+      slots_[x] = std::vector<std::atomic<robot::WorldBodies*>>(domains.variables[x].values.size());
     }
   }
   ~PosedValues() {
@@ -35,17 +35,17 @@ class PosedValues {
   PosedValues& operator=(const PosedValues&) = delete;
 
   // Value u of x posed: kept, or in `scratch` when the store is full.
-  const robot::PosedRobot& get(VariableId x, ValueId u, robot::PosedRobot& scratch) const {
+  const robot::WorldBodies& get(VariableId x, ValueId u, robot::WorldBodies& scratch) const {
     auto& slot = slots_[x.index()][u.index()];
-    if (const robot::PosedRobot* kept = slot.load(std::memory_order_acquire)) return *kept;
+    if (const robot::WorldBodies* kept = slot.load(std::memory_order_acquire)) return *kept;
     if (stored_.fetch_add(1) >= kCapacity) {
       stored_.fetch_sub(1);
       query_.pose_uncached(x, u, scratch);
       return scratch;
     }
-    auto posed = std::make_unique<robot::PosedRobot>();
+    auto posed = std::make_unique<robot::WorldBodies>();
     query_.pose_uncached(x, u, *posed);
-    robot::PosedRobot* expected = nullptr;
+    robot::WorldBodies* expected = nullptr;
     if (slot.compare_exchange_strong(expected, posed.get(), std::memory_order_acq_rel)) {
       return *posed.release();
     }
@@ -56,7 +56,7 @@ class PosedValues {
   // Not while another thread asks about x.
   void release(VariableId x) const {
     for (auto& slot : slots_[x.index()]) {
-      if (robot::PosedRobot* kept = slot.exchange(nullptr)) {
+      if (robot::WorldBodies* kept = slot.exchange(nullptr)) {
         delete kept;
         stored_.fetch_sub(1);
       }
@@ -65,7 +65,7 @@ class PosedValues {
 
  private:
   const domain::RobotCollisionQuery& query_;
-  mutable std::vector<std::vector<std::atomic<robot::PosedRobot*>>> slots_;
+  mutable std::vector<std::vector<std::atomic<robot::WorldBodies*>>> slots_;
   mutable std::atomic<std::size_t> stored_{0};
 };
 
@@ -84,7 +84,7 @@ class CollisionCompatibility final : public csp::ConcurrentCompatibility {
       return true;
     }
     narrow_phase_.fetch_add(1, std::memory_order_relaxed);
-    robot::PosedRobot scratch_u, scratch_v;
+    robot::WorldBodies scratch_u, scratch_v;
     return !query_.bodies_collide(posed_.get(x, u, scratch_u), posed_.get(y, v, scratch_v));
   }
 
@@ -93,8 +93,8 @@ class CollisionCompatibility final : public csp::ConcurrentCompatibility {
                   csp::Bitset& consistent) const override {
     const geometry::Aabb& box_u = domains_.variable(x).robot_aabbs[u.index()];
     const auto& boxes_y = domains_.variable(y).robot_aabbs;
-    robot::PosedRobot scratch_u, scratch_v;
-    const robot::PosedRobot* posed_u = nullptr;
+    robot::WorldBodies scratch_u, scratch_v;
+    const robot::WorldBodies* posed_u = nullptr;
     std::uint64_t asked_count = 0, narrow = 0;
     for (std::size_t v = asked.first(); v != csp::Bitset::npos; v = asked.next(v + 1)) {
       answered.set(v);

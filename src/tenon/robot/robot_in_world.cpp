@@ -43,24 +43,6 @@ void RobotInWorld::world_bodies(const RobotConfiguration& q, WorldBodies& bodies
   }
 }
 
-void RobotInWorld::pose_for_collision(const RobotConfiguration& q, PosedRobot& posed,
-                                      std::vector<Pose>& X_WB) const {
-  body_poses(q, X_WB);
-  const auto model_bodies = model_->bodies();
-  posed.primitives.clear();
-  posed.first_primitive.clear();
-  posed.body_aabbs.resize(model_bodies.size());
-  posed.robot_aabb = geometry::Aabb{};
-  for (std::size_t b = 0; b < model_bodies.size(); ++b) {
-    const geometry::CollisionBody& body = model_bodies[b].geometry;
-    posed.body_aabbs[b] = body.local_aabb().transformed(X_WB[b]);
-    posed.robot_aabb.extend(posed.body_aabbs[b]);
-    posed.first_primitive.push_back(static_cast<std::uint32_t>(posed.primitives.size()));
-    geometry::append_posed_primitives(body, X_WB[b], posed.primitives);
-  }
-  posed.first_primitive.push_back(static_cast<std::uint32_t>(posed.primitives.size()));
-}
-
 Pose RobotInWorld::gripper_pose(const RobotConfiguration& q) const {
   Pose X_WG = model_->gripper_pose(q);
   to_world(X_WG);

@@ -1,10 +1,8 @@
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
 #include "tenon/core/math.h"
-#include "tenon/geometry/collision.h"
 #include "tenon/geometry/shape.h"
 #include "tenon/robot/robot_model.h"
 
@@ -15,18 +13,6 @@ namespace tenon::robot {
 // world AABB of every body, and the AABB of the whole robot. Reuse one across configurations.
 struct WorldBodies {
   std::vector<Pose> X_WB;
-  std::vector<geometry::Aabb> body_aabbs;
-  geometry::Aabb robot_aabb;
-};
-
-// A robot posed for the test of robot against robot, the one the planners ask millions of times:
-// the world AABB of the robot and of every body, and every body's primitives posed in the world
-// (body b's are primitives[first_primitive[b]] up to primitives[first_primitive[b + 1]]), so that
-// comparing two posed robots multiplies no poses. Holds no body poses: the primitives' poses are
-// all the narrow phase reads.
-struct PosedRobot {
-  std::vector<geometry::PosedPrimitive> primitives;
-  std::vector<std::uint32_t> first_primitive;  // one per body, and one past the last
   std::vector<geometry::Aabb> body_aabbs;
   geometry::Aabb robot_aabb;
 };
@@ -55,10 +41,6 @@ class RobotInWorld {
   void body_poses(const RobotConfiguration& q, std::vector<Pose>& X_WB) const;
   // World poses and AABBs of every body, and the robot's AABB.
   void world_bodies(const RobotConfiguration& q, WorldBodies& bodies) const;
-  // The robot at q posed for collision tests. X_WB: room for the body poses, left holding them.
-  // The boxes are world_bodies()' bit for bit.
-  void pose_for_collision(const RobotConfiguration& q, PosedRobot& posed,
-                          std::vector<Pose>& X_WB) const;
   // Forward kinematics of the grasp frame G (see GripperGeometry) in the world: X_WG.
   [[nodiscard]] Pose gripper_pose(const RobotConfiguration& q) const;
 
