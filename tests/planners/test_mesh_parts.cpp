@@ -78,7 +78,10 @@ PlannerResult optimum(const tenon::testing::LoadedProblem& p) {
 TEST(MeshParts, ABoxAsAMeshGetsTheBoxGraspsAndPlansToTheSameOptimum) {
   const auto& with_box =
       tenon::testing::loaded(std::string(TENON_SOURCE_DIR) + "/tests/data/small_pair.yaml");
-  const auto& with_mesh = tenon::testing::loaded(small_pair_with_mesh_plate().string());
+  const fs::path mesh_problem = small_pair_with_mesh_plate();
+  const auto& with_mesh = tenon::testing::loaded(mesh_problem.string());
+  // Loading read the mesh into the problem: its folder is not read again, and is not left behind.
+  fs::remove_all(mesh_problem.parent_path());
   const auto& box_grasps = with_box.problem.parts[0].grasps;
   const auto& mesh_grasps = with_mesh.problem.parts[0].grasps;
   const double step = with_box.problem.discretization.grasp_step;
